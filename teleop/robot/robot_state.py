@@ -1,0 +1,46 @@
+"""Everything a control step needs of one arm at one state, from one kinematics update."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class RobotState:
+    """Joint-space dynamics and task-space kinematics of one arm at (q, v).
+
+    The dynamics are those of eq. (1): ``M(q) qdd + C(q, v) v + g(q) = tau + tau_f``.
+
+    Attributes:
+        q: Joint configuration (nq,) [rad or m].
+        v: Joint velocity (nv,) [rad/s].
+        M: Joint-space inertia (nv, nv) [kg m^2], full symmetric (CRBA).
+        C: Coriolis matrix (nv, nv) [kg m^2/s], Christoffel-consistent: Mdot = C + C^T.
+        g: Generalized gravity (nv,) [N m].
+        x: Task position (m,) [m], eq. (5).
+        xdot: Task velocity J v (m,) [m/s], eq. (6).
+        J: Task Jacobian (m, nv) [m/rad].
+        Jdot: Time derivative of J along v (m, nv) [m/(rad s)].
+    """
+
+    q: np.ndarray
+    v: np.ndarray
+    M: np.ndarray
+    C: np.ndarray
+    g: np.ndarray
+    x: np.ndarray
+    xdot: np.ndarray
+    J: np.ndarray
+    Jdot: np.ndarray
+
+    @property
+    def Mdot(self) -> np.ndarray:
+        """Time derivative of M along v [kg m^2/s]: Mdot = C + C^T (NOTES.md 9)."""
+        return self.C + self.C.T
+
+    @property
+    def kinetic_energy(self) -> float:
+        """Kinetic energy 1/2 v^T M v [J], eq. (16)."""
+        return 0.5 * float(self.v @ self.M @ self.v)

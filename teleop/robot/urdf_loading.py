@@ -1,0 +1,175 @@
+"""Find, validate and load URDF files into Pinocchio models.
+
+yourdfpy checks a URDF before Pinocchio sees it (and reports mimic joints);
+Pinocchio builds the models that all the dynamics run on.
+"""
+
+from __future__ import annotations
+
+import logging
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+from teleop.errors import RobotModelError, listing
+
+
+@dataclass(frozen=True)
+class Mimic:
+    """A URDF ``<mimic>``: ``q[joint] = multiplier * q[mimicked] + offset``."""
+
+    joint: str
+    mimicked: str
+    multiplier: float
+    offset: float
+
+
+@dataclass(frozen=True)
+class UrdfSource:
+    """A checked URDF file and where its meshes live.
+
+    Attributes:
+        path: The URDF file.
+        package_dirs: Folders that ``package://`` mesh URIs resolve against.
+        mimics: The mimic joints the file declares.
+        reference_q: A reference posture (from an SRDF) as joint name -> q values.
+    """
+
+    path: Path
+    package_dirs: tuple[str, ...] = ()
+    mimics: tuple[Mimic, ...] = ()
+    reference_q: dict[str, np.ndarray] | None = field(default=None, compare=False)
+
+
+def packaged_urdf_dir() -> Path:
+    """Folder of the URDF files shipped with teleop (the repository's ``urdf/``)."""
+    try:
+        return Path(str(resources.files("teleop.urdf")))
+    except ModuleNotFoundError:  # running from a source tree without install
+        return Path(__file__).resolve().parents[2] / "urdf"
+
+
+def packaged_urdfs() -> dict[str, Path]:
+    """The shipped URDF files by name (file stem), e.g. ``"planar_3r"``."""
+    return {p.stem: p for p in sorted(packaged_urdf_dir().glob("*.urdf"))}
+
+
+def resolve_urdf_path(path_or_name: str | Path) -> Path:
+    """Turn a file path, or the name of a shipped URDF, into an existing file path.
+
+    Raises:
+        RobotModelError: neither a file nor a shipped URDF name.
+    """
+    path = Path(path_or_name).expanduser()
+    if path.is_file():
+        return path.resolve()
+    shipped = packaged_urdfs()
+    if str(path_or_name) in shipped:
+        return shipped[str(path_or_name)]
+    if path.exists():
+        raise RobotModelError(f"URDF path {str(path)!r} is not a file")
+    raise RobotModelError(
+        f"URDF file {str(path)!r} not found; give a path to a .urdf file or one of the "
+        f"shipped URDFs: {listing(shipped)}"
+    )
+
+
+def check_urdf(path: Path, package_dirs: tuple[str, ...] = ()) -> UrdfSource:
+    """Check that a URDF parses and is valid, and read its mimic joints.
+
+    Raises:
+        RobotModelError: malformed XML, not a ``<robot>``, or invalid for yourdfpy.
+    """
+    try:
+        root = ET.parse(path).getroot()
+    except ET.ParseError as err:
+        raise RobotModelError(f"URDF {str(path)!r} is not well-formed XML: {err}") from None
+    if root.tag != "robot":
+        raise RobotModelError(
+            f"URDF {str(path)!r} has root element <{root.tag}>, expected <robot>"
+        )
+    _validate_with_yourdfpy(path)
+    mimics = []
+    for joint in root.iter("joint"):
+        mimic = joint.find("mimic")
+        if mimic is not None:
+            mimics.append(
+                Mimic(
+                    joint=joint.get("name", ""),
+                    mimicked=mimic.get("joint", ""),
+                    multiplier=float(mimic.get("multiplier", 1.0)),
+                    offset=float(mimic.get("offset", 0.0)),
+                )
+            )
+    return UrdfSource(path=path, package_dirs=package_dirs, mimics=tuple(mimics))
+
+
+def _validate_with_yourdfpy(path: Path) -> None:
+    import yourdfpy
+
+    logger = logging.getLogger("yourdfpy")
+    level = logger.level
+    logger.setLevel(logging.CRITICAL)
+    try:
+        urdf = yourdfpy.URDF.load(
+            str(path), build_scene_graph=False, load_meshes=False, load_collision_meshes=False
+        )
+        valid = urdf.validate()
+    except Exception as err:  # yourdfpy raises many types for bad files
+        raise RobotModelError(f"URDF {str(path)!r} is not a valid URDF: {err}") from None
+    finally:
+        logger.setLevel(level)
+    if not valid:
+        raise RobotModelError(
+            f"URDF {str(path)!r} fails validation (yourdfpy): check joint parents and "
+            "children, and that every joint and link has a name"
+        )
+    if not urdf.robot.joints:
+        raise RobotModelError(f"URDF {str(path)!r} has no joints: nothing to control")
+
+
+def build_model(source: UrdfSource, mimic: bool) -> pin.Model:
+    """Build a Pinocchio model; with ``mimic=False`` mimic joints stay independent."""
+    try:
+        return pin.buildModelFromUrdf(str(source.path), mimic=mimic)
+    except (RuntimeError, ValueError) as err:
+        raise RobotModelError(f"Pinocchio cannot load {str(source.path)!r}: {err}") from None
+
+
+def example_robot_data_source(name: str) -> UrdfSource:
+    """Locate an ``example-robot-data`` robot's URDF, meshes and reference posture.
+
+    Raises:
+        RobotModelError: the name is not one of example-robot-data's robots.
+    """
+    from example_robot_data.robots_loader import ROBOTS, getModelPath, readParamsFromSrdf
+
+    if name not in ROBOTS:
+        raise RobotModelError(
+            f"example-robot-data has no robot {name!r}; robots: {listing(sorted(ROBOTS), 80)}"
+        )
+    loader = ROBOTS[name]
+    if not loader.urdf_filename:
+        raise RobotModelError(f"example-robot-data robot {name!r} ships no URDF (SDF only)")
+    sub = Path(loader.path) / loader.urdf_subpath / loader.urdf_filename
+    model_path = Path(getModelPath(str(sub)))
+    source = check_urdf(model_path / sub, package_dirs=(str(model_path.parent.parent),))
+    reference_q = None
+    if loader.srdf_filename:
+        srdf = model_path / loader.path / loader.srdf_subpath / loader.srdf_filename
+        model = build_model(source, mimic=False)
+        try:
+            q = readParamsFromSrdf(model, str(srdf), False, False, loader.ref_posture)
+        except Exception:  # a posture is a convenience, not a requirement
+            q = None
+        if q is not None:
+            reference_q = {
+                model.names[j]: np.array(q[model.joints[j].idx_q : model.joints[j].idx_q
+                                           + model.joints[j].nq])
+                for j in range(1, model.njoints)
+            }
+    return UrdfSource(source.path, source.package_dirs, source.mimics, reference_q)

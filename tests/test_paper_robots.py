@@ -1,0 +1,82 @@
+"""The paper's robots as URDF: eqs. (39)-(46) at random configurations."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from teleop.urdf import generate
+
+K1, K2, K3, K4 = generate.K1, generate.K2, generate.K3, generate.K4
+
+
+def eq42(q: np.ndarray) -> np.ndarray:
+    l11, l12, lx, ly = 0.133, 0.133, 0.023, 0.168
+    return np.array(
+        [
+            -l12 * np.cos(q[1]) + l11 * np.sin(q[0]) + lx,
+            l11 * np.cos(q[0]) + l12 * np.sin(q[1]) - ly,
+        ]
+    )
+
+
+def eq46(q: np.ndarray) -> np.ndarray:
+    a1, a12, a123 = q[0], q[0] + q[1], q[0] + q[1] + q[2]
+    return 0.127 * np.array(
+        [np.cos(a1) + np.cos(a12) + np.cos(a123), np.sin(a1) + np.sin(a12) + np.sin(a123)]
+    )
+
+
+def eq39(q: np.ndarray) -> np.ndarray:
+    m12 = K2 - 0.5 * K1 * np.sin(q[0] - q[1])
+    return np.array([[K3, m12], [m12, K4]])
+
+
+def test_master_forward_kinematics_is_eq42(master, rng):
+    for _ in range(50):
+        q = rng.uniform(-2.0, 2.0, 2)
+        np.testing.assert_allclose(master.task_position(q), eq42(q), atol=1e-12, rtol=0)
+
+
+def test_slave_forward_kinematics_is_eq46(slave, rng):
+    for _ in range(50):
+        q = rng.uniform(-np.pi, np.pi, 3)
+        np.testing.assert_allclose(slave.task_position(q), eq46(q), atol=1e-12, rtol=0)
+
+
+def test_master_uses_absolute_angles_with_two_dofs(master):
+    assert (master.nq, master.nv) == (2, 2)
+    assert master.joint_names == ["joint2", "joint3"]
+
+
+def test_master_inertia_matches_eq39_but_for_k2(master, rng):
+    for _ in range(50):
+        q = rng.uniform(-2.0, 2.0, 2)
+        diff = master.mass_matrix(q) - eq39(q)
+        np.testing.assert_allclose(diff[[0, 1], [0, 1]], 0.0, atol=1e-12)
+        np.testing.assert_allclose(diff[0, 1], -K2, atol=1e-12)
+
+
+def test_slave_inertia_matches_eq43_within_2e4(slave, rng):
+    worst = 0.0
+    for _ in range(200):
+        q = rng.uniform(-np.pi, np.pi, 3)
+        worst = max(worst, np.abs(slave.mass_matrix(q) - generate.printed_slave_inertia(q)).max())
+    assert worst <= 2e-4
+
+
+def test_printed_slave_parameters_are_a_3r_arm_to_the_rounding():
+    p = generate.P
+    assert p["p1"] == pytest.approx(2 * p["p6"], abs=1.5e-4)  # printed to 4 decimals: 0.5e-4 + 2 x 0.5e-4
+    assert p["p2"] == pytest.approx(2 * p["p7"], abs=1.5e-4)  # printed to 4 decimals: 0.5e-4 + 2 x 0.5e-4
+
+
+def test_generator_reproduces_the_shipped_files():
+    here = generate.HERE
+    assert (here / "phantom_omni_2dof.urdf").read_text() == generate.master_urdf()
+    assert (here / "planar_3r.urdf").read_text() == generate.slave_urdf()
+
+
+def test_fitted_links_are_physical():
+    for link in (*generate.master_links(), *generate.slave_links(generate.fit_slave_lumped())):
+        assert link.mass > 0 and link.izz > 0

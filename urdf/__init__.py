@@ -1,0 +1,1 @@
+"""URDF files shipped with teleop (installed as ``teleop.urdf``)."""
