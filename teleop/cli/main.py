@@ -1,0 +1,40 @@
+"""The ``teleop`` command line: ``inspect``, ``list``, ``run``."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+
+from teleop.errors import TeleopError
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser with one sub-command per module under ``teleop.cli``."""
+    from teleop.cli import inspect_command, list_command, run_command
+
+    parser = argparse.ArgumentParser(
+        prog="teleop",
+        description="Passivity-based bilateral tele-operation of dissimilar robot arms.",
+    )
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    for module in (inspect_command, list_command, run_command):
+        module.add_parser(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the CLI; a :class:`TeleopError` becomes one line on stderr and exit code 2."""
+    args = build_parser().parse_args(argv)
+    try:
+        return int(args.handler(args) or 0)
+    except TeleopError as err:
+        print(f"teleop {args.command}: error: {err}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"teleop {args.command}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,38 @@
+"""The slave's null-space controller, eqs. (37)-(38)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from teleop.control.secondary.secondary_task import SecondaryTask
+from teleop.decomposition.task_inverse import TaskInverse
+from teleop.robot.robot_state import RobotState
+
+
+class NullSpaceController:
+    """tau_null = -K_null grad g - D_null v_N, added to the slave as N tau_null, eq. (37).
+
+    N is the projector of the decomposition's variant (I - J2+ J2 in ``paper``,
+    I - J2^T J2bar^T in ``consistent``). The damping on the self-motion velocity
+    v_N = (I - J2g J2) v is not in the paper: without it the self-motion driven by the
+    gradient term is undamped. With the consistent projector its power is
+    -v_N^T D v_N <= 0.
+
+    Args:
+        task: The secondary task g(q).
+        gain: Diagonal of K_null (n2,) or a scalar.
+        damping: Diagonal of D_null (n2,) or a scalar [N m s/rad].
+    """
+
+    def __init__(self, task: SecondaryTask, gain: float | np.ndarray = 1.0,
+                 damping: float | np.ndarray = 0.0):
+        self.task = task
+        self.gain = np.asarray(gain, dtype=float)
+        self.damping = np.asarray(damping, dtype=float)
+
+    def torque(self, state: RobotState, inverse: TaskInverse) -> np.ndarray:
+        """The projected null-space torque N tau_null (n2,) [N m]."""
+        tau = -self.gain * self.task.gradient(state.q)
+        if np.any(self.damping):
+            tau = tau - self.damping * inverse.null_velocity(state.J, state.v)
+        return inverse.N @ tau

@@ -1,0 +1,109 @@
+"""Generalized inverses of a task Jacobian, and the task-space inertia each induces.
+
+The two variants of the decomposition differ only here:
+
+* :class:`EuclideanInverse`, the paper's: ``J+ = J^T (J J^T)^-1`` (eq. 9), task inertia
+  ``Mb = J+^T M J+`` (eqs. 21-22), null-space projector ``I - J+ J`` (eq. 37).
+* :class:`InertiaWeightedInverse` (NOTES.md 8): ``Jbar = M^-1 J^T Lambda``,
+  ``Lambda = (J M^-1 J^T)^-1 = Mb``, projector ``I - J^T Jbar^T``.
+
+For a square Jacobian both are ``J^-1`` and ``Mb = J^-T M J^-1``.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from dataclasses import dataclass
+
+import numpy as np
+
+from teleop.robot.robot_state import RobotState
+
+
+@dataclass(frozen=True)
+class TaskInverse:
+    """A right inverse of J at one state and what the decomposition needs of it.
+
+    Attributes:
+        Jinv: Right inverse (n, m), J Jinv = I.
+        Mb: Task-space inertia Jinv^T M Jinv (m, m) [kg].
+        Mb_dot: Its time derivative along the state's velocity [kg/s].
+        N: Null-space projector (n, n) applied to joint torques, eq. (37).
+    """
+
+    Jinv: np.ndarray
+    Mb: np.ndarray
+    Mb_dot: np.ndarray
+    N: np.ndarray
+
+    def null_velocity(self, J: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """Joint velocity of the self-motion, (I - Jinv J) v [rad/s]."""
+        return v - self.Jinv @ (J @ v)
+
+
+class JacobianInverse(ABC):
+    """Computes a :class:`TaskInverse` from a robot state; subclasses pick the inverse."""
+
+    name: str
+
+    @abstractmethod
+    def compute(self, state: RobotState) -> TaskInverse:
+        """The inverse, task inertia, its derivative and the projector at ``state``."""
+
+
+class EuclideanInverse(JacobianInverse):
+    """The paper's Moore-Penrose inverse, eq. (9).
+
+    With G = J J^T:  dJ+/dt = (I - J+ J) Jdot^T G^-1 - J+ Jdot J+, and
+    dMb/dt = P + P^T + J+^T Mdot J+ with P = (dJ+/dt)^T M J+.
+    """
+
+    name = "paper"
+
+    def compute(self, state: RobotState) -> TaskInverse:
+        """See the class docstring."""
+        J, Jd, M = state.J, state.Jdot, state.M
+        n = J.shape[1]
+        G = J @ J.T
+        Jinv = np.linalg.solve(G, J).T
+        N = np.eye(n) - Jinv @ J
+        Jinv_dot = N @ np.linalg.solve(G, Jd).T - Jinv @ Jd @ Jinv
+        MJ = M @ Jinv
+        Mb = Jinv.T @ MJ
+        P = Jinv_dot.T @ MJ
+        Mb_dot = P + P.T + Jinv.T @ state.Mdot @ Jinv
+        return TaskInverse(Jinv=Jinv, Mb=0.5 * (Mb + Mb.T), Mb_dot=Mb_dot, N=N)
+
+
+class InertiaWeightedInverse(JacobianInverse):
+    """The dynamically consistent inverse of NOTES.md 8.
+
+    Lambda = (J M^-1 J^T)^-1,  Jbar = M^-1 J^T Lambda, and
+    dLambda/dt = -Lambda Jdot Jbar - (Lambda Jdot Jbar)^T + Jbar^T Mdot Jbar.
+    """
+
+    name = "consistent"
+
+    def compute(self, state: RobotState) -> TaskInverse:
+        """See the class docstring."""
+        J, M = state.J, state.M
+        n = J.shape[1]
+        chol = np.linalg.cholesky(M)
+        Y = _cho_solve(chol, J.T)  # M^-1 J^T
+        Lam = np.linalg.inv(J @ Y)
+        Lam = 0.5 * (Lam + Lam.T)
+        Jbar = Y @ Lam
+        P = Lam @ state.Jdot @ Jbar
+        Mb_dot = -P - P.T + Jbar.T @ state.Mdot @ Jbar
+        return TaskInverse(Jinv=Jbar, Mb=Lam, Mb_dot=Mb_dot, N=np.eye(n) - J.T @ Jbar.T)
+
+
+def _cho_solve(L: np.ndarray, B: np.ndarray) -> np.ndarray:
+    """Solve (L L^T) X = B for a lower Cholesky factor L."""
+    return np.linalg.solve(L.T, np.linalg.solve(L, B))
+
+
+INVERSES: dict[str, type[JacobianInverse]] = {
+    EuclideanInverse.name: EuclideanInverse,
+    InertiaWeightedInverse.name: InertiaWeightedInverse,
+}

@@ -1,0 +1,36 @@
+"""Base class of the slave's environment: a task-space force on its end-effector."""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+
+import numpy as np
+
+
+class Environment(ABC):
+    """Something the slave's end-effector touches; subclasses supply the force.
+
+    The joint torque follows as tau_f2 = J2^T f, eq. (52).
+    """
+
+    @abstractmethod
+    def force(self, x: np.ndarray, xdot: np.ndarray) -> np.ndarray:
+        """Task-space force f (m,) [N] on the end-effector at x [m], xdot [m/s]."""
+
+    def joint_torque(self, x: np.ndarray, xdot: np.ndarray, J: np.ndarray) -> np.ndarray:
+        """Joint torque J^T f [N m], eq. (52)."""
+        return J.T @ self.force(x, xdot)
+
+
+class CompositeEnvironment(Environment):
+    """Several environments acting at once: their forces add."""
+
+    def __init__(self, parts: list[Environment]):
+        self.parts = list(parts)
+
+    def force(self, x: np.ndarray, xdot: np.ndarray) -> np.ndarray:
+        """Sum of the parts' forces [N]."""
+        total = np.zeros_like(x)
+        for part in self.parts:
+            total = total + part.force(x, xdot)
+        return total

@@ -1,0 +1,67 @@
+"""Spring-damper walls, eqs. (51)-(52): a convex solid region bounded by planes."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from teleop.environment.environment import Environment
+from teleop.errors import ConfigError
+
+
+class Wall(Environment):
+    """A solid convex region {x : n_i^T (x - p_i) <= 0 for all faces i}.
+
+    Inside it the end-effector is pushed out through the nearest face, with normal n
+    (unit, pointing out of the solid), depth d = -n^T (x - p) and depth rate
+    d_dot = -n^T xdot:
+
+        f = Ks (d n) + Kd (d_dot n),   eq. (51) with x* = d n,
+
+    and f is dropped when it would pull (n^T f < 0): a wall pushes and never pulls.
+
+    Args:
+        faces: (point [m], outward normal) per bounding plane.
+        stiffness: Diagonal of Ks (m,) or a scalar [N/m].
+        damping: Diagonal of Kd (m,) or a scalar [N s/m].
+    """
+
+    def __init__(self, faces: Sequence[tuple[Sequence[float], Sequence[float]]],
+                 stiffness: float | Sequence[float], damping: float | Sequence[float] = 0.0):
+        if not faces:
+            raise ConfigError("a wall needs at least one face (point, normal)")
+        self.points = np.array([np.asarray(p, float) for p, _ in faces])
+        normals = np.array([np.asarray(n, float) for _, n in faces])
+        norms = np.linalg.norm(normals, axis=1)
+        if np.any(norms == 0) or self.points.shape != normals.shape:
+            raise ConfigError("wall faces need a point and a non-zero normal of the same size")
+        self.normals = normals / norms[:, None]
+        self.stiffness = np.asarray(stiffness, dtype=float)
+        self.damping = np.asarray(damping, dtype=float)
+        self._offsets = np.einsum("ij,ij->i", self.normals, self.points)
+
+    @classmethod
+    def half_space(cls, point, normal, stiffness, damping=0.0) -> Wall:
+        """A single plane: solid on the side opposite to ``normal``."""
+        return cls([(point, normal)], stiffness, damping)
+
+    @property
+    def dim(self) -> int:
+        """Dimension of the space the wall lives in."""
+        return self.points.shape[1]
+
+    def depth(self, x: np.ndarray) -> tuple[float, int]:
+        """Penetration depth [m] (<= 0 outside) and the index of the nearest face."""
+        depths = self._offsets - self.normals @ x
+        k = int(np.argmin(depths))
+        return float(depths[k]), k
+
+    def force(self, x: np.ndarray, xdot: np.ndarray) -> np.ndarray:
+        """Wall force f (m,) [N] on the end-effector."""
+        d, k = self.depth(x)
+        if d <= 0.0:
+            return np.zeros_like(x)
+        n = self.normals[k]
+        f = self.stiffness * (d * n) + self.damping * (-(n @ xdot) * n)
+        return f if n @ f > 0.0 else np.zeros_like(x)

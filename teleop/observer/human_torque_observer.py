@@ -1,0 +1,55 @@
+"""The human-torque observer on the master, eqs. (47)-(50)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from teleop.robot.robot_state import RobotState
+
+
+class HumanTorqueObserver:
+    """Estimates the human's joint torque from the master's measured velocity.
+
+    The acceleration model (48), ``thetahat_ddot = M1^-1 (tau1 - C1 v - g1) + tauF_hat``,
+    is integrated at the control rate; with ``e_f = v - thetahat_dot`` (49),
+
+        tauF_hat = (Kf + I)(e_f + int e_f) + Kl int tanh(e_f)            (50)
+
+    estimates M1^-1 tau_f1, so the human joint torque is ``M1 tauF_hat`` [N m].
+
+    Args:
+        kf: Diagonal of Kf (n1,).
+        kl: Diagonal of Kl (n1,).
+    """
+
+    def __init__(self, kf: np.ndarray, kl: np.ndarray):
+        self.kf = np.asarray(kf, dtype=float)
+        self.kl = np.asarray(kl, dtype=float)
+        self._vhat: np.ndarray | None = None
+
+    def reset(self, v0: np.ndarray) -> None:
+        """Start from the measured velocity v0 [rad/s] with empty integrals."""
+        self._vhat = np.array(v0, dtype=float)
+        self._int_e = np.zeros_like(self._vhat)
+        self._int_tanh = np.zeros_like(self._vhat)
+        self._accel = np.zeros_like(self._vhat)
+
+    def update(self, state: RobotState, dt: float) -> np.ndarray:
+        """Advance one control period dt [s] to ``state``; return tau_h estimate [N m].
+
+        Call :meth:`commit` with the torque applied from this tick before the next one.
+        """
+        if self._vhat is None:
+            self.reset(state.v)
+        self._vhat = self._vhat + dt * self._accel
+        e = state.v - self._vhat
+        self._int_e += dt * e
+        self._int_tanh += dt * np.tanh(e)
+        self._tauF = (self.kf + 1.0) * (e + self._int_e) + self.kl * self._int_tanh
+        self._state = state
+        return state.M @ self._tauF
+
+    def commit(self, tau1: np.ndarray) -> None:
+        """Record the master torque tau1 [N m] held until the next tick, for eq. (48)."""
+        s = self._state
+        self._accel = np.linalg.solve(s.M, tau1 - s.C @ s.v - s.g) + self._tauF

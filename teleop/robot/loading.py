@@ -1,0 +1,52 @@
+"""Load a robot from whatever a user types: a file, a shipped URDF or an example-robot-data name."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from teleop.errors import RobotModelError, listing
+from teleop.robot.robot import Robot
+from teleop.robot.task_space import TaskSpace
+from teleop.robot.urdf_loading import packaged_urdfs
+
+
+def example_robot_data_names() -> list[str]:
+    """Names of the robots example-robot-data ships with a URDF."""
+    from example_robot_data.robots_loader import ROBOTS
+
+    return sorted(name for name, loader in ROBOTS.items() if loader.urdf_filename)
+
+
+def load_robot(
+    spec: str | Path,
+    frame: str | None = None,
+    task: str | TaskSpace = "xyz",
+    *,
+    gravity: bool = True,
+) -> Robot:
+    """Load a robot from a URDF path, a shipped URDF name, or an example-robot-data name.
+
+    Args:
+        spec: ``path/to/arm.urdf``, ``"planar_3r"`` (shipped) or ``"panda"``
+            (example-robot-data).
+        frame: End-effector frame; default ``"ee"`` when the model has it, else its
+            last frame.
+        task: Task-space axes.
+        gravity: ``False`` zeroes the model's gravity.
+
+    Raises:
+        RobotModelError: the spec names no file, shipped URDF or example-robot-data robot.
+    """
+    text = str(spec)
+    is_file = Path(text).expanduser().is_file() or text.endswith(".urdf")
+    if is_file or text in packaged_urdfs():
+        if frame is None:
+            probe = Robot.from_urdf(text, frame="universe", task=task, locked_joints=[])
+            frame = "ee" if probe.model.existFrame("ee") else probe.model.frames[-1].name
+        return Robot.from_urdf(text, frame=frame, task=task, gravity=gravity)
+    if text in example_robot_data_names():
+        return Robot.from_example_robot_data(text, frame=frame, task=task, gravity=gravity)
+    raise RobotModelError(
+        f"no robot {text!r}: not a file, not a shipped URDF ({listing(packaged_urdfs())}) "
+        f"and not an example-robot-data robot ({listing(example_robot_data_names(), 12)})"
+    )

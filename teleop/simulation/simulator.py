@@ -1,0 +1,200 @@
+"""`Simulator`: both arms integrated with Pinocchio's forward dynamics, closed by the controller."""
+
+from __future__ import annotations
+
+import sys
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from teleop.control.teleop_controller import TeleopController
+from teleop.environment.environment import Environment
+from teleop.errors import ConfigError
+from teleop.operator.impedance_operator import ImpedanceOperator
+from teleop.robot.robot import Robot
+from teleop.simulation.run_log import RunLog, log_columns
+
+
+@dataclass(frozen=True)
+class Divergence:
+    """Why and when a run stopped early."""
+
+    time_s: float
+    cause: str
+
+
+@dataclass(frozen=True)
+class RunResult:
+    """A finished (or stopped) run.
+
+    Attributes:
+        log: One row per control tick.
+        diverged: None, or when and why the run stopped.
+        wall_clock_s: Time the run took [s].
+    """
+
+    log: RunLog
+    diverged: Divergence | None
+    wall_clock_s: float
+
+
+class Simulator:
+    """Integrates master and slave at the physics rate; the controller runs at the control rate.
+
+    Torques are held between control ticks (zero-order hold). Each physics step is a
+    classical Runge-Kutta 4 step of the joint dynamics, with the human and wall forces
+    evaluated at every stage and the cumulative works ``W = int tau^T v dt`` integrated
+    as extra states of the same step, so that the energy balance
+    ``E(t) - E(0) = W_ctrl + W_human + W_env`` closes to the integrator's accuracy.
+
+    Args:
+        master, slave: The arms.
+        controller: The control step.
+        environment: Forces on the slave's end-effector (None: free space).
+        operator: The scripted human on the master (None: hands off).
+        control_rate_hz: Controller rate [Hz].
+        physics_rate_hz: Integration rate [Hz], a multiple of the control rate.
+        use_true_human_torque: Give the controller the true human torque (no observer).
+        energy_limit_J: Kinetic energy [J] above which the run counts as diverged.
+    """
+
+    def __init__(
+        self,
+        master: Robot,
+        slave: Robot,
+        controller: TeleopController,
+        environment: Environment | None = None,
+        operator: ImpedanceOperator | None = None,
+        control_rate_hz: float = 1000.0,
+        physics_rate_hz: float = 1000.0,
+        use_true_human_torque: bool = False,
+        energy_limit_J: float = 1e3,
+    ):
+        ratio = physics_rate_hz / control_rate_hz
+        if control_rate_hz <= 0 or ratio < 1 or abs(ratio - round(ratio)) > 1e-9:
+            raise ConfigError(
+                f"physics rate {physics_rate_hz} Hz must be a positive multiple of the control "
+                f"rate {control_rate_hz} Hz"
+            )
+        self.master, self.slave = master, slave
+        self.controller = controller
+        self.environment = environment
+        self.operator = operator
+        self.control_dt = 1.0 / control_rate_hz
+        self.substeps = int(round(ratio))
+        self.physics_dt = self.control_dt / self.substeps
+        self.use_true_human_torque = use_true_human_torque
+        self.energy_limit_J = energy_limit_J
+
+    # ------------------------------------------------------------------ forces
+    def _human(self, t: float, x1, xd1, J1) -> np.ndarray:
+        if self.operator is None:
+            return np.zeros(self.master.nv)
+        return self.operator.joint_torque(t, x1, xd1, J1)
+
+    def _wall(self, x2, xd2, J2) -> tuple[np.ndarray, np.ndarray]:
+        if self.environment is None:
+            return np.zeros(self.slave.nv), np.zeros(len(x2))
+        f = self.environment.force(x2, xd2)
+        return J2.T @ f, f
+
+    def _accelerations(self, t, q1, v1, q2, v2, tau1, tau2):
+        tau_h = self._human(t, *self.master.task_kinematics(q1, v1))
+        tau_e, _ = self._wall(*self.slave.task_kinematics(q2, v2))
+        a1 = self.master.forward_dynamics(q1, v1, tau1 + tau_h)
+        a2 = self.slave.forward_dynamics(q2, v2, tau2 + tau_e)
+        power = np.array([tau1 @ v1 + tau2 @ v2, tau_h @ v1, tau_e @ v2])
+        return a1, a2, power
+
+    def _rk4(self, t, q1, v1, q2, v2, tau1, tau2):
+        h = self.physics_dt
+        m, s = self.master, self.slave
+        k1 = self._accelerations(t, q1, v1, q2, v2, tau1, tau2)
+        v1b, v2b = v1 + 0.5 * h * k1[0], v2 + 0.5 * h * k1[1]
+        k2 = self._accelerations(t + 0.5 * h, m.integrate(q1, v1, 0.5 * h), v1b,
+                                 s.integrate(q2, v2, 0.5 * h), v2b, tau1, tau2)
+        v1c, v2c = v1 + 0.5 * h * k2[0], v2 + 0.5 * h * k2[1]
+        k3 = self._accelerations(t + 0.5 * h, m.integrate(q1, v1b, 0.5 * h), v1c,
+                                 s.integrate(q2, v2b, 0.5 * h), v2c, tau1, tau2)
+        v1d, v2d = v1 + h * k3[0], v2 + h * k3[1]
+        k4 = self._accelerations(t + h, m.integrate(q1, v1c, h), v1d,
+                                 s.integrate(q2, v2c, h), v2d, tau1, tau2)
+        q1n = m.integrate(q1, (v1 + 2 * v1b + 2 * v1c + v1d) / 6.0, h)
+        q2n = s.integrate(q2, (v2 + 2 * v2b + 2 * v2c + v2d) / 6.0, h)
+        v1n = v1 + h / 6.0 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
+        v2n = v2 + h / 6.0 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
+        dW = h / 6.0 * (k1[2] + 2 * k2[2] + 2 * k3[2] + k4[2])
+        return q1n, v1n, q2n, v2n, dW
+
+    # --------------------------------------------------------------------- run
+    def run(
+        self,
+        duration_s: float,
+        q1: np.ndarray,
+        q2: np.ndarray,
+        v1: np.ndarray | None = None,
+        v2: np.ndarray | None = None,
+        progress: Callable[[float], None] | None = None,
+    ) -> RunResult:
+        """Simulate from (q1, v1), (q2, v2) for ``duration_s`` [s]."""
+        m, s = self.master, self.slave
+        q1, q2 = m.check_q(q1).copy(), s.check_q(q2).copy()
+        v1 = np.zeros(m.nv) if v1 is None else m.check_v(v1).copy()
+        v2 = np.zeros(s.nv) if v2 is None else s.check_v(v2).copy()
+        ticks = int(round(duration_s / self.control_dt))
+        log = RunLog(log_columns(m.nv, s.nv, m.task_dim), ticks + 1)
+        self.controller.reset(v1)
+        works = np.zeros(3)
+        diverged = None
+        start = time.perf_counter()
+        for k in range(ticks + 1):
+            t = k * self.control_dt
+            tau1, tau2, cause = self._tick(t, q1, v1, q2, v2, works, log)
+            if cause is None and k < ticks:
+                for _ in range(self.substeps):
+                    q1, v1, q2, v2, dW = self._rk4(t, q1, v1, q2, v2, tau1, tau2)
+                    works = works + dW
+                    t += self.physics_dt
+                if not all(np.all(np.isfinite(a)) for a in (q1, v1, q2, v2)):
+                    cause = "non-finite joint state"
+                    t = (k + 1) * self.control_dt
+            if cause is not None:
+                diverged = Divergence(time_s=t, cause=cause)
+                break
+            if progress is not None and k % 500 == 0:
+                progress(t / max(duration_s, 1e-12))
+        return RunResult(log, diverged, time.perf_counter() - start)
+
+    def _tick(self, t, q1, v1, q2, v2, works, log):
+        s1, s2 = self.master.update(q1, v1), self.slave.update(q2, v2)
+        tau_h = self._human(t, s1.x, s1.xdot, s1.J)
+        tau_e, f_e = self._wall(s2.x, s2.xdot, s2.J)
+        true_h = tau_h if self.use_true_human_torque else None
+        out = self.controller.control(s1, s2, tau_e, self.control_dt, true_h)
+        e_kin = s1.kinetic_energy + s2.kinetic_energy
+        e_pot = self.master.potential_energy(q1) + self.slave.potential_energy(q2)
+        log.append(t, q1, v1, q2, v2, s1.x, s2.x, out.tau1, out.tau2, tau_h, out.tau_h_used,
+                   tau_e, f_e, e_kin, e_pot, works)
+        cause = None
+        if not (np.all(np.isfinite(out.tau1)) and np.all(np.isfinite(out.tau2))):
+            cause = "non-finite control torque (singular Jacobian?)"
+        elif e_kin > self.energy_limit_J:
+            cause = f"runaway kinetic energy {e_kin:.3g} J > limit {self.energy_limit_J:.3g} J"
+        return out.tau1, out.tau2, cause
+
+
+def terminal_progress(label: str = "simulating") -> Callable[[float], None] | None:
+    """A one-line progress bar on stderr when it is a terminal, else None."""
+    if not sys.stderr.isatty():
+        return None
+
+    def show(fraction: float) -> None:
+        done = int(30 * min(fraction, 1.0))
+        sys.stderr.write(f"\r{label} [{'#' * done}{'.' * (30 - done)}] {100 * fraction:5.1f}%")
+        if fraction >= 1.0:
+            sys.stderr.write("\n")
+        sys.stderr.flush()
+
+    return show
