@@ -1,0 +1,54 @@
+"""Secondary tasks: gradients against finite differences, sums and weights."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from teleop.control.secondary import (
+    FunctionTask,
+    JointDifferenceTask,
+    JointLimitTask,
+    JointReferenceTask,
+    ManipulabilityTask,
+)
+
+
+def fd_gradient(task, q, h=1e-6):
+    return np.array([(task.cost(q + h * e) - task.cost(q - h * e)) / (2 * h) for e in np.eye(len(q))])
+
+
+@pytest.fixture
+def tasks(slave):
+    return [
+        JointDifferenceTask(1, 2),
+        JointReferenceTask(np.array([1.0, 0.5, -0.3]), np.array([1.0, 2.0, 3.0])),
+        JointLimitTask(slave.limits),
+        ManipulabilityTask(slave),
+        FunctionTask(lambda q: float(np.sin(q).sum() ** 2)),
+    ]
+
+
+def test_gradients_match_finite_differences(tasks, rng):
+    for task in tasks:
+        q = rng.uniform(-1.5, 1.5, 3)
+        np.testing.assert_allclose(task.gradient(q), fd_gradient(task, q), atol=1e-6)
+
+
+def test_paper_task_is_zero_when_joints_agree():
+    task = JointDifferenceTask(1, 2)
+    assert task.cost(np.array([0.3, 1.2, 1.2])) == 0.0
+    assert task.cost(np.array([0.3, 1.2, 1.0])) == pytest.approx(0.04)
+
+
+def test_weighted_sum_adds_costs_and_gradients(tasks, rng):
+    a, b = tasks[0], tasks[1]
+    total = 2.0 * a + b
+    q = rng.normal(size=3)
+    assert total.cost(q) == pytest.approx(2 * a.cost(q) + b.cost(q))
+    np.testing.assert_allclose(total.gradient(q), 2 * a.gradient(q) + b.gradient(q))
+
+
+def test_manipulability_is_higher_away_from_a_stretched_arm(slave):
+    task = ManipulabilityTask(slave)
+    assert task.cost(np.array([0.0, 0.01, 0.01])) > task.cost(np.array([0.0, 1.0, 1.0]))
