@@ -29,10 +29,6 @@ class ConfigError(TeleopError):
     """A pair config with an unknown key, a bad value or a missing entry."""
 
 
-class SimulationDiverged(TeleopError):
-    """A run whose state became non-finite or whose energy ran away."""
-
-
 def listing(names: Iterable[str], limit: int = 40) -> str:
     """Format valid alternatives for an error message: ``'a', 'b', 'c'``.
 

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from teleop.urdf import generate
 
 K1, K2, K3, K4 = generate.K1, generate.K2, generate.K3, generate.K4
@@ -67,8 +66,9 @@ def test_slave_inertia_matches_eq43_within_2e4(slave, rng):
 
 def test_printed_slave_parameters_are_a_3r_arm_to_the_rounding():
     p = generate.P
-    assert p["p1"] == pytest.approx(2 * p["p6"], abs=1.5e-4)  # printed to 4 decimals: 0.5e-4 + 2 x 0.5e-4
-    assert p["p2"] == pytest.approx(2 * p["p7"], abs=1.5e-4)  # printed to 4 decimals: 0.5e-4 + 2 x 0.5e-4
+    rounding = 1.5e-4  # printed to 4 decimals: 0.5e-4 + 2 x 0.5e-4
+    assert p["p1"] == pytest.approx(2 * p["p6"], abs=rounding)
+    assert p["p2"] == pytest.approx(2 * p["p7"], abs=rounding)
 
 
 def test_generator_reproduces_the_shipped_files():

@@ -13,10 +13,14 @@ def run_paper(mode: str, **overrides):
     config = PairConfig.load("paper").with_overrides(mode=mode, **overrides)
     scenario = Scenario.from_config(config)
     result = scenario.run()
-    summary = summarize(result, mode=mode, control_rate_hz=config["control_rate_hz"],
-                        physics_rate_hz=config["physics_rate_hz"],
-                        settling_time_s=scenario.settling_time_s,
-                        secondary_cost=scenario.controller.null_space.task.cost)
+    summary = summarize(
+        result,
+        mode=mode,
+        control_rate_hz=config["control_rate_hz"],
+        physics_rate_hz=config["physics_rate_hz"],
+        settling_time_s=scenario.settling_time_s,
+        secondary_cost=scenario.controller.null_space.task.cost,
+    )
     return result, summary
 
 
@@ -62,8 +66,9 @@ def test_slave_touches_the_wall_and_the_operator_feels_it(paper_run):
     tau_h, tau_hat = log.block("tau_h"), log.block("tau_h_hat")
     free = ~contact & (log.column("t") > 5)
     assert np.abs(tau_h[contact]).mean() > 2 * np.abs(tau_h[free]).mean()
-    np.testing.assert_allclose(tau_hat[contact].mean(0), tau_h[contact].mean(0),
-                               atol=0.1 * np.abs(tau_h[contact]).max())
+    np.testing.assert_allclose(
+        tau_hat[contact].mean(0), tau_h[contact].mean(0), atol=0.1 * np.abs(tau_h[contact]).max()
+    )
 
 
 def test_observer_tracks_the_true_human_torque(paper_run):

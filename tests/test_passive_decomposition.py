@@ -107,8 +107,9 @@ def square_slave():
     """A 2-dof planar arm: n2 = n1, where both modes must coincide."""
     from teleop.robot.urdf_loading import packaged_urdf_dir
 
-    return Robot.from_urdf(packaged_urdf_dir() / "planar_3r.urdf", "ee", "xy",
-                           locked_joints=["joint3"], gravity=False)
+    return Robot.from_urdf(
+        packaged_urdf_dir() / "planar_3r.urdf", "ee", "xy", locked_joints=["joint3"], gravity=False
+    )
 
 
 def test_modes_agree_when_slave_is_square(master, square_slave, rng):

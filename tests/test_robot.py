@@ -25,7 +25,7 @@ def random_state(robot, rng):
 def test_mdot_equals_c_plus_ct_by_finite_differences(arm, rng):
     for _ in range(5):
         q, v = random_state(arm, rng)
-        mdot = (arm.mass_matrix(arm.integrate(q, v, H)) - arm.mass_matrix(arm.integrate(q, v, -H)))
+        mdot = arm.mass_matrix(arm.integrate(q, v, H)) - arm.mass_matrix(arm.integrate(q, v, -H))
         mdot /= 2 * H
         c = arm.coriolis_matrix(q, v)
         np.testing.assert_allclose(mdot, c + c.T, atol=1e-7 * max(1, np.abs(mdot).max()))

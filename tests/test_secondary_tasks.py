@@ -15,7 +15,8 @@ from teleop.control.secondary import (
 
 
 def fd_gradient(task, q, h=1e-6):
-    return np.array([(task.cost(q + h * e) - task.cost(q - h * e)) / (2 * h) for e in np.eye(len(q))])
+    steps = np.eye(len(q)) * h
+    return np.array([(task.cost(q + e) - task.cost(q - e)) / (2 * h) for e in steps])
 
 
 @pytest.fixture

@@ -36,21 +36,32 @@ def report(robot: Robot, q: np.ndarray) -> str:
     """A plain-text report of a robot at configuration q."""
     m = robot.model
     lim = robot.limits
-    lines = [f"robot {robot.name!r}: nq = {robot.nq}, nv = {robot.nv}, source "
-             f"{robot.source.path if robot.source else '-'}",
-             f"end-effector frame {robot.frame!r}, task {robot.task.spec!r} "
-             f"(dim {robot.task_dim}), gravity {'on' if robot.has_gravity else 'off'}",
-             "", "joints:  name  type  lower [rad]  upper [rad]  velocity [rad/s]  effort [N m]"]
-    for k, name in enumerate(robot.joint_names):
+    lines = [
+        f"robot {robot.name!r}: nq = {robot.nq}, nv = {robot.nv}, source "
+        f"{robot.source.path if robot.source else '-'}",
+        f"end-effector frame {robot.frame!r}, task {robot.task.spec!r} "
+        f"(dim {robot.task_dim}), gravity {'on' if robot.has_gravity else 'off'}",
+        "",
+        "joints:  name  type  lower [rad]  upper [rad]  velocity [rad/s]  effort [N m]",
+    ]
+    for name in robot.joint_names:
         joint = m.joints[m.getJointId(name)]
         iq, iv = joint.idx_q, joint.idx_v
-        lines.append(f"  {name:28s} {joint.shortname():28s} {lim.lower[iq]:9.4g} "
-                     f"{lim.upper[iq]:9.4g} {lim.velocity[iv]:9.4g} {lim.effort[iv]:9.4g}")
+        lines.append(
+            f"  {name:28s} {joint.shortname():28s} {lim.lower[iq]:9.4g} "
+            f"{lim.upper[iq]:9.4g} {lim.velocity[iv]:9.4g} {lim.effort[iv]:9.4g}"
+        )
     lines += ["", "bodies:  joint  mass [kg]"]
     lines += [f"  {m.names[j]:28s} {m.inertias[j].mass:.6g}" for j in range(1, m.njoints)]
     lines += ["", "frames: " + ", ".join(f.name for f in m.frames)]
     st = robot.update(q)
     with np.printoptions(precision=6, suppress=True, linewidth=110):
-        lines += ["", f"at q = {q}", f"M(q) [kg m^2] =\n{st.M}", f"x(q) [m] = {st.x}",
-                  f"J(q) [m/rad] =\n{st.J}", f"g(q) [N m] = {st.g}"]
+        lines += [
+            "",
+            f"at q = {q}",
+            f"M(q) [kg m^2] =\n{st.M}",
+            f"x(q) [m] = {st.x}",
+            f"J(q) [m/rad] =\n{st.J}",
+            f"g(q) [N m] = {st.g}",
+        ]
     return "\n".join(lines)

@@ -22,13 +22,17 @@ def add_parser(sub) -> None:
     p = sub.add_parser("run", help="simulate a master-slave pair from a config")
     p.add_argument("config", help="a shipped config name (see 'teleop list') or a TOML file")
     p.add_argument("--duration", type=float, default=None, help="simulated time [s]")
-    p.add_argument("--mode", choices=["paper", "consistent"], default=None,
-                   help="decomposition variant")
+    p.add_argument(
+        "--mode", choices=["paper", "consistent"], default=None, help="decomposition variant"
+    )
     p.add_argument("--out", default=None, help="output folder (default: a new one under runs/)")
     p.add_argument("--control-rate", type=float, default=None, help="control rate [Hz]")
     p.add_argument("--physics-rate", type=float, default=None, help="physics rate [Hz]")
-    p.add_argument("--true-human-torque", action="store_true",
-                   help="give the controller the true human torque instead of the observer's")
+    p.add_argument(
+        "--true-human-torque",
+        action="store_true",
+        help="give the controller the true human torque instead of the observer's",
+    )
     p.add_argument("--force", action="store_true", help="overwrite an earlier run in --out")
     p.set_defaults(handler=run)
 
@@ -36,7 +40,9 @@ def add_parser(sub) -> None:
 def run(args: argparse.Namespace) -> int:
     """Build the scenario, run it, write the outputs, print the headline figures."""
     config = PairConfig.load(args.config).with_overrides(
-        duration_s=args.duration, mode=args.mode, control_rate_hz=args.control_rate,
+        duration_s=args.duration,
+        mode=args.mode,
+        control_rate_hz=args.control_rate,
         physics_rate_hz=args.physics_rate,
     )
     if args.true_human_torque:
@@ -48,8 +54,11 @@ def run(args: argparse.Namespace) -> int:
     scenario = Scenario.from_config(config)
     result = scenario.run(progress=terminal_progress(f"teleop run {config['name']}"))
     summary = summarize(
-        result, mode=config["mode"], control_rate_hz=config["control_rate_hz"],
-        physics_rate_hz=config["physics_rate_hz"], settling_time_s=scenario.settling_time_s,
+        result,
+        mode=config["mode"],
+        control_rate_hz=config["control_rate_hz"],
+        physics_rate_hz=config["physics_rate_hz"],
+        settling_time_s=scenario.settling_time_s,
         secondary_cost=_secondary_cost(scenario),
     )
     out.mkdir(parents=True, exist_ok=True)
@@ -58,8 +67,11 @@ def run(args: argparse.Namespace) -> int:
     (out / "config.toml").write_text(config.to_toml())
     print(headline(summary, out))
     if result.diverged is not None:
-        print(f"teleop run: diverged at t = {result.diverged.time_s:.3f} s: "
-              f"{result.diverged.cause}; log kept up to there in {out}", file=sys.stderr)
+        print(
+            f"teleop run: diverged at t = {result.diverged.time_s:.3f} s: "
+            f"{result.diverged.cause}; log kept up to there in {out}",
+            file=sys.stderr,
+        )
         return EXIT_DIVERGED
     return 0
 
@@ -95,17 +107,19 @@ def headline(summary: dict, out: Path) -> str:
     e = summary["coordination_error_m"]
     settled = "-" if e["settled"] is None else f"{1e3 * e['settled']:.3f}"
     en = summary["energy"]
-    return "\n".join([
-        f"mode {summary['mode']}, {summary['duration_s']:.1f} s simulated in "
-        f"{summary['wall_clock_s']:.1f} s (x{summary['real_time_factor'] or 0:.2f} real time)",
-        f"coordination error: max {1e3 * e['max']:.2f} mm, after settling {settled} mm, "
-        f"final {1e3 * e['final']:.3f} mm",
-        f"max |tau1| {summary['max_abs_tau1_Nm']:.3f} N m, max |tau2| "
-        f"{summary['max_abs_tau2_Nm']:.3f} N m",
-        f"wall contact {summary['wall_contact_s']:.2f} s, max force "
-        f"{summary['max_wall_force_N']:.3f} N; observer rms error "
-        f"{summary['observer_rms_error_Nm']:.2e} N m",
-        f"energy balance residual {en['balance_residual_rel']:.2e} of the total work; "
-        f"max W_ctrl {en['W_ctrl_max_J']:.3e} J",
-        f"written to {out}/ (log.csv, summary.json, config.toml)",
-    ])
+    return "\n".join(
+        [
+            f"mode {summary['mode']}, {summary['duration_s']:.1f} s simulated in "
+            f"{summary['wall_clock_s']:.1f} s (x{summary['real_time_factor'] or 0:.2f} real time)",
+            f"coordination error: max {1e3 * e['max']:.2f} mm, after settling {settled} mm, "
+            f"final {1e3 * e['final']:.3f} mm",
+            f"max |tau1| {summary['max_abs_tau1_Nm']:.3f} N m, max |tau2| "
+            f"{summary['max_abs_tau2_Nm']:.3f} N m",
+            f"wall contact {summary['wall_contact_s']:.2f} s, max force "
+            f"{summary['max_wall_force_N']:.3f} N; observer rms error "
+            f"{summary['observer_rms_error_Nm']:.2e} N m",
+            f"energy balance residual {en['balance_residual_rel']:.2e} of the total work; "
+            f"max W_ctrl {en['W_ctrl_max_J']:.3e} J",
+            f"written to {out}/ (log.csv, summary.json, config.toml)",
+        ]
+    )

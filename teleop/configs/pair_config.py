@@ -31,8 +31,12 @@ SCHEMA: dict[str, Any] = {
     "observer": {"enabled": True, "kf": REQUIRED, "kl": REQUIRED},
     "walls": [],
     "operator": {
-        "stiffness": 50.0, "damping": 2.0, "origin": "start", "interpolation": "minjerk",
-        "waypoints": None, "csv": None,
+        "stiffness": 50.0,
+        "damping": 2.0,
+        "origin": "start",
+        "interpolation": "minjerk",
+        "waypoints": None,
+        "csv": None,
     },
 }
 WALL_KEYS = ("faces", "stiffness", "damping")
@@ -112,14 +116,13 @@ def _resolve(raw: Any, schema: dict, where: str) -> dict:
         raise ConfigError(f"{where} must be a table, got {type(raw).__name__}")
     unknown = [k for k in raw if k not in schema]
     if unknown:
-        raise ConfigError(
-            f"unknown key {unknown[0]!r} in {where}; valid keys: {listing(schema)}"
-        )
+        raise ConfigError(f"unknown key {unknown[0]!r} in {where}; valid keys: {listing(schema)}")
     out = {}
     for key, default in schema.items():
         if isinstance(default, dict):
-            out[key] = _resolve(raw.get(key, {}), default, f"[{key}]" if where == "config"
-                                else f"{where}.{key}")
+            out[key] = _resolve(
+                raw.get(key, {}), default, f"[{key}]" if where == "config" else f"{where}.{key}"
+            )
         elif key in raw:
             out[key] = raw[key]
         elif default is REQUIRED:

@@ -24,8 +24,9 @@ class NullSpaceController:
         damping: Diagonal of D_null (n2,) or a scalar [N m s/rad].
     """
 
-    def __init__(self, task: SecondaryTask, gain: float | np.ndarray = 1.0,
-                 damping: float | np.ndarray = 0.0):
+    def __init__(
+        self, task: SecondaryTask, gain: float | np.ndarray = 1.0, damping: float | np.ndarray = 0.0
+    ):
         self.task = task
         self.gain = np.asarray(gain, dtype=float)
         self.damping = np.asarray(damping, dtype=float)

@@ -94,8 +94,10 @@ class TeleopController:
         """One control tick.
 
         Args:
-            q1, v1: Master joint state [rad], [rad/s].
-            q2, v2: Slave joint state.
+            q1: Master joint configuration [rad].
+            v1: Master joint velocity [rad/s].
+            q2: Slave joint configuration [rad].
+            v2: Slave joint velocity [rad/s].
             tau_e: Measured environment joint torque on the slave (n2,) [N m].
             dt: Control period [s] (the observer integrates over it).
             tau_h_true: True human joint torque; used when there is no observer.

@@ -142,9 +142,21 @@ class PassiveDecomposition:
         Cbar = Si1.T @ s1.C @ Si1 + Si2.T @ s2.C @ Si2
         Cbar -= Mbar @ (S_dot[:, :n1] @ Si1 + S_dot[:, n1:] @ Si2)
         return Decomposition(
-            Phi=Phi, S=S, S_inv=np.vstack([Si1, Si2]), S_dot=S_dot, M_L=ML, M_E=ME,
-            C_L=Cbar[:m, :m], C_LE=Cbar[:m, m:], C_EL=Cbar[m:, :m], C_E=Cbar[m:, m:],
-            M_L_dot=Ad + Bd, M_E_dot=Ad @ Phi + A @ Phid,
-            xL_dot=Psi @ s1.xdot + Phi @ s2.xdot, xE=s1.x - s2.x, xE_dot=s1.xdot - s2.xdot,
-            master=inv1, slave=inv2,
+            Phi=Phi,
+            S=S,
+            S_inv=np.vstack([Si1, Si2]),
+            S_dot=S_dot,
+            M_L=ML,
+            M_E=ME,
+            C_L=Cbar[:m, :m],
+            C_LE=Cbar[:m, m:],
+            C_EL=Cbar[m:, :m],
+            C_E=Cbar[m:, m:],
+            M_L_dot=Ad + Bd,
+            M_E_dot=Ad @ Phi + A @ Phid,
+            xL_dot=Psi @ s1.xdot + Phi @ s2.xdot,
+            xE=s1.x - s2.x,
+            xE_dot=s1.xdot - s2.xdot,
+            master=inv1,
+            slave=inv2,
         )

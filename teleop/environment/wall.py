@@ -27,8 +27,12 @@ class Wall(Environment):
         damping: Diagonal of Kd (m,) or a scalar [N s/m].
     """
 
-    def __init__(self, faces: Sequence[tuple[Sequence[float], Sequence[float]]],
-                 stiffness: float | Sequence[float], damping: float | Sequence[float] = 0.0):
+    def __init__(
+        self,
+        faces: Sequence[tuple[Sequence[float], Sequence[float]]],
+        stiffness: float | Sequence[float],
+        damping: float | Sequence[float] = 0.0,
+    ):
         if not faces:
             raise ConfigError("a wall needs at least one face (point, normal)")
         self.points = np.array([np.asarray(p, float) for p, _ in faces])

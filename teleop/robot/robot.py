@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 import pinocchio as pin
@@ -22,6 +23,14 @@ from teleop.robot.urdf_loading import (
 )
 
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+
+
+class TaskKinematics(NamedTuple):
+    """End-effector task position x [m], velocity xdot [m/s] and Jacobian J [m/rad]."""
+
+    x: np.ndarray
+    xdot: np.ndarray
+    J: np.ndarray
 
 
 class Robot:
@@ -135,7 +144,8 @@ class Robot:
         if lock:
             twin = _lock_joints(twin, lock)
         mimics = tuple(
-            m for m in source.mimics
+            m
+            for m in source.mimics
             if twin.existJointName(m.joint) and twin.existJointName(m.mimicked)
         )
         if not mimics:
@@ -145,8 +155,9 @@ class Robot:
             lock = [n for n in lock if model.existJointName(n)]
             model = _lock_joints(model, lock) if lock else model
             expansion = MimicExpansion(model, twin, mimics)
-            robot = cls(model, frame, task, source=source, twin=expansion, name=name,
-                        gravity=gravity)
+            robot = cls(
+                model, frame, task, source=source, twin=expansion, name=name, gravity=gravity
+            )
         robot.reference_q = _reference_configuration(robot.model, source.reference_q)
         return robot
 
@@ -252,7 +263,7 @@ class Robot:
         """Time derivative Jdot(q, v) (task_dim, nv) of the task Jacobian along v."""
         return self.update(q, v).Jdot
 
-    def task_kinematics(self, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def task_kinematics(self, q: np.ndarray, v: np.ndarray) -> TaskKinematics:
         """Task position x [m], velocity xdot [m/s] and Jacobian J: what a contact needs.
 
         One joint-Jacobian pass, cheaper than :meth:`update`; used by the simulator.
@@ -265,7 +276,7 @@ class Robot:
         J = pin.getFrameJacobian(model, data, fid, _LWA)[self._rows]
         if tw is not None:
             J = J @ tw.G
-        return data.oMf[fid].translation[self._rows].copy(), J @ v, J
+        return TaskKinematics(data.oMf[fid].translation[self._rows].copy(), J @ v, J)
 
     def forward_dynamics(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
         """Joint acceleration qdd [rad/s^2] solving M qdd + C v + g = tau (ABA).

@@ -89,9 +89,7 @@ def check_urdf(path: Path, package_dirs: tuple[str, ...] = ()) -> UrdfSource:
     except ET.ParseError as err:
         raise RobotModelError(f"URDF {str(path)!r} is not well-formed XML: {err}") from None
     if root.tag != "robot":
-        raise RobotModelError(
-            f"URDF {str(path)!r} has root element <{root.tag}>, expected <robot>"
-        )
+        raise RobotModelError(f"URDF {str(path)!r} has root element <{root.tag}>, expected <robot>")
     _validate_with_yourdfpy(path)
     mimics = []
     for joint in root.iter("joint"):
@@ -168,8 +166,9 @@ def example_robot_data_source(name: str) -> UrdfSource:
             q = None
         if q is not None:
             reference_q = {
-                model.names[j]: np.array(q[model.joints[j].idx_q : model.joints[j].idx_q
-                                           + model.joints[j].nq])
+                model.names[j]: np.array(
+                    q[model.joints[j].idx_q : model.joints[j].idx_q + model.joints[j].nq]
+                )
                 for j in range(1, model.njoints)
             }
     return UrdfSource(source.path, source.package_dirs, source.mimics, reference_q)

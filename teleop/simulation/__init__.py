@@ -5,5 +5,4 @@ from teleop.simulation.scenario import Scenario
 from teleop.simulation.simulator import Divergence, RunResult, Simulator
 from teleop.simulation.summary import summarize
 
-__all__ = ["Divergence", "RunLog", "RunResult", "Scenario", "Simulator", "log_columns",
-           "summarize"]
+__all__ = ["Divergence", "RunLog", "RunResult", "Scenario", "Simulator", "log_columns", "summarize"]

@@ -14,9 +14,19 @@ def log_columns(n1: int, n2: int, m: int) -> list[str]:
         return [f"{name}_{i}" for i in range(n)]
 
     return (
-        ["t"] + vec("q1", n1) + vec("dq1", n1) + vec("q2", n2) + vec("dq2", n2)
-        + vec("x1", m) + vec("x2", m) + vec("tau1", n1) + vec("tau2", n2)
-        + vec("tau_h", n1) + vec("tau_h_hat", n1) + vec("tau_e", n2) + vec("f_e", m)
+        ["t"]
+        + vec("q1", n1)
+        + vec("dq1", n1)
+        + vec("q2", n2)
+        + vec("dq2", n2)
+        + vec("x1", m)
+        + vec("x2", m)
+        + vec("tau1", n1)
+        + vec("tau2", n2)
+        + vec("tau_h", n1)
+        + vec("tau_h_hat", n1)
+        + vec("tau_e", n2)
+        + vec("f_e", m)
         + ["E_kin", "E_pot", "W_ctrl", "W_human", "W_env"]
     )
 
@@ -51,14 +61,18 @@ class RunLog:
 
     def block(self, prefix: str) -> np.ndarray:
         """All columns ``prefix_0, prefix_1, ...`` as a (rows, k) array."""
-        cols = [k for c, k in self._index.items() if c.rsplit("_", 1)[0] == prefix
-                and c.rsplit("_", 1)[-1].isdigit()]
+        cols = [
+            k
+            for c, k in self._index.items()
+            if c.rsplit("_", 1)[0] == prefix and c.rsplit("_", 1)[-1].isdigit()
+        ]
         return self.data[:, cols]
 
     def write_csv(self, path: str | Path) -> None:
         """Write ``log.csv`` with a header row."""
-        np.savetxt(path, self.data, delimiter=",", header=",".join(self.columns), comments="",
-                   fmt="%.10g")
+        np.savetxt(
+            path, self.data, delimiter=",", header=",".join(self.columns), comments="", fmt="%.10g"
+        )
 
     @classmethod
     def read_csv(cls, path: str | Path) -> RunLog:

@@ -54,20 +54,31 @@ class Scenario:
         """Load the robots and build controller, walls and operator."""
         c = config.data
         axes = c["task"]["axes"]
-        master = load_robot(c["master"]["urdf"], c["master"]["frame"], axes,
-                            gravity=c["master"]["gravity"])
-        slave = load_robot(c["slave"]["urdf"], c["slave"]["frame"], axes,
-                           gravity=c["slave"]["gravity"])
+        master = load_robot(
+            c["master"]["urdf"], c["master"]["frame"], axes, gravity=c["master"]["gravity"]
+        )
+        slave = load_robot(
+            c["slave"]["urdf"], c["slave"]["frame"], axes, gravity=c["slave"]["gravity"]
+        )
         q1 = _initial_q(master, c["master"]["q0"], "master")
         q2 = _initial_q(slave, c["slave"]["q0"], "slave")
         controller = TeleopController(
-            master, slave, PassiveDecomposition(c["mode"]),
-            ShapeController(_vec(c["shape"]["kp"], master.task_dim, "shape.kp"),
-                            _vec(c["shape"]["kv"], master.task_dim, "shape.kv")),
-            LockedController(), _null_space(c["null_space"], slave), _observer(c, master),
+            master,
+            slave,
+            PassiveDecomposition(c["mode"]),
+            ShapeController(
+                _vec(c["shape"]["kp"], master.task_dim, "shape.kp"),
+                _vec(c["shape"]["kv"], master.task_dim, "shape.kv"),
+            ),
+            LockedController(),
+            _null_space(c["null_space"], slave),
+            _observer(c, master),
         )
         simulator = Simulator(
-            master, slave, controller, _walls(c["walls"], master.task_dim),
+            master,
+            slave,
+            controller,
+            _walls(c["walls"], master.task_dim),
             _operator(c["operator"], master.task_position(q1)),
             control_rate_hz=float(c["control_rate_hz"]),
             physics_rate_hz=float(c["physics_rate_hz"]),
@@ -80,13 +91,17 @@ class Scenario:
 
     def run(self, progress=None) -> RunResult:
         """Simulate the config's duration from the initial configurations."""
-        return self.simulator.run(float(self.config["duration_s"]), self.q1_0, self.q2_0,
-                                  progress=progress)
+        return self.simulator.run(
+            float(self.config["duration_s"]), self.q1_0, self.q2_0, progress=progress
+        )
 
 
 def _vec(value, n: int, name: str) -> np.ndarray:
-    arr = np.broadcast_to(np.asarray(value, dtype=float), (n,)) if np.ndim(value) == 0 else \
-        np.asarray(value, dtype=float)
+    arr = (
+        np.broadcast_to(np.asarray(value, dtype=float), (n,))
+        if np.ndim(value) == 0
+        else np.asarray(value, dtype=float)
+    )
     if arr.shape != (n,):
         raise DimensionError(f"{name} has {arr.size} entries, expected {n}")
     return np.array(arr)
@@ -117,8 +132,9 @@ def _null_space(section: dict, slave: Robot) -> NullSpaceController | None:
             task: SecondaryTask = JointDifferenceTask(int(i), int(j))
         elif kind == "joint_reference":
             q_ref = spec.get("q_ref", slave.reference_q)
-            task = JointReferenceTask(_vec(q_ref, slave.nv, "joint_reference.q_ref"),
-                                      spec.get("weights"))
+            task = JointReferenceTask(
+                _vec(q_ref, slave.nv, "joint_reference.q_ref"), spec.get("weights")
+            )
         elif kind == "joint_limits":
             task = JointLimitTask(slave.limits)
         else:
@@ -132,8 +148,10 @@ def _null_space(section: dict, slave: Robot) -> NullSpaceController | None:
 def _observer(c: dict, master: Robot) -> HumanTorqueObserver | None:
     if not c["observer"]["enabled"]:
         return None
-    return HumanTorqueObserver(_vec(c["observer"]["kf"], master.nv, "observer.kf"),
-                               _vec(c["observer"]["kl"], master.nv, "observer.kl"))
+    return HumanTorqueObserver(
+        _vec(c["observer"]["kf"], master.nv, "observer.kf"),
+        _vec(c["observer"]["kl"], master.nv, "observer.kl"),
+    )
 
 
 def _walls(specs: list, m: int) -> CompositeEnvironment | None:
@@ -163,8 +181,11 @@ def _operator(section: dict, x1_0: np.ndarray) -> ImpedanceOperator:
         path = path.shifted(x1_0)
     if path.dim != m:
         raise DimensionError(f"operator path points are {path.dim}-D, the task space is {m}-D")
-    return ImpedanceOperator(path, _vec(section["stiffness"], m, "operator.stiffness"),
-                             _vec(section["damping"], m, "operator.damping"))
+    return ImpedanceOperator(
+        path,
+        _vec(section["stiffness"], m, "operator.stiffness"),
+        _vec(section["damping"], m, "operator.damping"),
+    )
 
 
 def _waypoint(values: list, x1_0: np.ndarray, origin: str) -> np.ndarray:

@@ -113,14 +113,29 @@ class Simulator:
         m, s = self.master, self.slave
         k1 = self._accelerations(t, q1, v1, q2, v2, tau1, tau2)
         v1b, v2b = v1 + 0.5 * h * k1[0], v2 + 0.5 * h * k1[1]
-        k2 = self._accelerations(t + 0.5 * h, m.integrate(q1, v1, 0.5 * h), v1b,
-                                 s.integrate(q2, v2, 0.5 * h), v2b, tau1, tau2)
+        k2 = self._accelerations(
+            t + 0.5 * h,
+            m.integrate(q1, v1, 0.5 * h),
+            v1b,
+            s.integrate(q2, v2, 0.5 * h),
+            v2b,
+            tau1,
+            tau2,
+        )
         v1c, v2c = v1 + 0.5 * h * k2[0], v2 + 0.5 * h * k2[1]
-        k3 = self._accelerations(t + 0.5 * h, m.integrate(q1, v1b, 0.5 * h), v1c,
-                                 s.integrate(q2, v2b, 0.5 * h), v2c, tau1, tau2)
+        k3 = self._accelerations(
+            t + 0.5 * h,
+            m.integrate(q1, v1b, 0.5 * h),
+            v1c,
+            s.integrate(q2, v2b, 0.5 * h),
+            v2c,
+            tau1,
+            tau2,
+        )
         v1d, v2d = v1 + h * k3[0], v2 + h * k3[1]
-        k4 = self._accelerations(t + h, m.integrate(q1, v1c, h), v1d,
-                                 s.integrate(q2, v2c, h), v2d, tau1, tau2)
+        k4 = self._accelerations(
+            t + h, m.integrate(q1, v1c, h), v1d, s.integrate(q2, v2c, h), v2d, tau1, tau2
+        )
         q1n = m.integrate(q1, (v1 + 2 * v1b + 2 * v1c + v1d) / 6.0, h)
         q2n = s.integrate(q2, (v2 + 2 * v2b + 2 * v2c + v2d) / 6.0, h)
         v1n = v1 + h / 6.0 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
@@ -175,8 +190,24 @@ class Simulator:
         out = self.controller.control(s1, s2, tau_e, self.control_dt, true_h)
         e_kin = s1.kinetic_energy + s2.kinetic_energy
         e_pot = self.master.potential_energy(q1) + self.slave.potential_energy(q2)
-        log.append(t, q1, v1, q2, v2, s1.x, s2.x, out.tau1, out.tau2, tau_h, out.tau_h_used,
-                   tau_e, f_e, e_kin, e_pot, works)
+        log.append(
+            t,
+            q1,
+            v1,
+            q2,
+            v2,
+            s1.x,
+            s2.x,
+            out.tau1,
+            out.tau2,
+            tau_h,
+            out.tau_h_used,
+            tau_e,
+            f_e,
+            e_kin,
+            e_pot,
+            works,
+        )
         cause = None
         if not (np.all(np.isfinite(out.tau1)) and np.all(np.isfinite(out.tau2))):
             cause = "non-finite control torque (singular Jacobian?)"

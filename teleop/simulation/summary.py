@@ -8,14 +8,22 @@ from teleop.simulation.run_log import RunLog
 from teleop.simulation.simulator import RunResult
 
 
-def summarize(result: RunResult, *, mode: str, control_rate_hz: float, physics_rate_hz: float,
-              settling_time_s: float, secondary_cost=None) -> dict:
+def summarize(
+    result: RunResult,
+    *,
+    mode: str,
+    control_rate_hz: float,
+    physics_rate_hz: float,
+    settling_time_s: float,
+    secondary_cost=None,
+) -> dict:
     """Summary figures of a run (SI units, names carry the unit).
 
     Args:
         result: The run.
         mode: The decomposition's mode.
-        control_rate_hz, physics_rate_hz: The rates used.
+        control_rate_hz: The control rate used [Hz].
+        physics_rate_hz: The physics rate used [Hz].
         settling_time_s: Start of the ``settled`` window [s].
         secondary_cost: q2 -> g(q2), the secondary task's cost, if any.
     """
@@ -42,8 +50,10 @@ def summarize(result: RunResult, *, mode: str, control_rate_hz: float, physics_r
         "physics_rate_hz": physics_rate_hz,
         "settling_time_s": settling_time_s,
         "coordination_error_m": {
-            "max": float(err.max()), "rms": float(np.sqrt(np.mean(err**2))),
-            "final": float(err[-1]), "settled": settled_max(err),
+            "max": float(err.max()),
+            "rms": float(np.sqrt(np.mean(err**2))),
+            "final": float(err[-1]),
+            "settled": settled_max(err),
         },
         "max_abs_tau1_Nm": float(np.abs(log.block("tau1")).max()),
         "max_abs_tau2_Nm": float(np.abs(log.block("tau2")).max()),
@@ -52,8 +62,9 @@ def summarize(result: RunResult, *, mode: str, control_rate_hz: float, physics_r
         "wall_contact_s": float(np.count_nonzero(f_e > 0) * dt),
         "max_wall_force_N": float(f_e.max()),
         "energy": energy_figures(log),
-        "diverged": None if result.diverged is None else {
-            "time_s": result.diverged.time_s, "cause": result.diverged.cause},
+        "diverged": None
+        if result.diverged is None
+        else {"time_s": result.diverged.time_s, "cause": result.diverged.cause},
         "wall_clock_s": result.wall_clock_s,
         "real_time_factor": duration / result.wall_clock_s if result.wall_clock_s > 0 else None,
     }

@@ -18,8 +18,9 @@ class FunctionTask(SecondaryTask):
         name: A label for logs.
     """
 
-    def __init__(self, function: Callable[[np.ndarray], float], step: float = 1e-6,
-                 name: str = "function"):
+    def __init__(
+        self, function: Callable[[np.ndarray], float], step: float = 1e-6, name: str = "function"
+    ):
         self.function = function
         self.step = step
         self.name = name

@@ -1,0 +1,86 @@
+"""The command line: inspect, list, run; errors are one line and a non-zero exit."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from teleop.cli.main import main
+
+
+def teleop(*args, cwd=None):
+    return subprocess.run(
+        [sys.executable, "-m", "teleop", *args],
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        timeout=300,
+    )
+
+
+def test_inspect_prints_joints_masses_and_matrices(capsys):
+    assert main(["inspect", "planar_3r", "--task", "xy", "--q", "0.1", "0.2", "0.3"]) == 0
+    out = capsys.readouterr().out
+    for word in ("joint1", "joint3", "mass [kg]", "M(q) [kg m^2]", "J(q)", "x(q) [m]"):
+        assert word in out
+
+
+def test_inspect_example_robot_data(capsys):
+    assert main(["inspect", "ur5", "--frame", "tool0"]) == 0
+    assert "shoulder_pan_joint" in capsys.readouterr().out
+
+
+def test_list_names_the_paper_config_and_robots(capsys):
+    assert main(["list"]) == 0
+    out = capsys.readouterr().out
+    assert "paper" in out and "phantom_omni_2dof" in out and "panda" in out
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["inspect", "nope.urdf"], "not found"),
+        (["inspect", "planar_3r", "--frame", "tool"], "frames:"),
+        (["inspect", "planar_3r", "--task", "xq"], "valid tasks"),
+        (["inspect", "planar_3r", "--q", "0", "0"], "expected nq = 3"),
+        (["run", "nonexistent_config"], "shipped configs"),
+    ],
+)
+def test_bad_input_is_one_line_and_exit_2(tmp_path, args, message):
+    proc = teleop(*args, cwd=tmp_path)
+    assert proc.returncode == 2
+    assert message in proc.stderr
+    assert "Traceback" not in proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1
+
+
+def test_run_writes_log_summary_and_config_and_refuses_to_overwrite(tmp_path):
+    out = tmp_path / "run"
+    proc = teleop("run", "paper", "--duration", "0.3", "--out", str(out))
+    assert proc.returncode == 0, proc.stderr
+    summary = json.loads((out / "summary.json").read_text())
+    for key in ("mode", "n1", "n2", "coordination_error_m", "energy", "real_time_factor"):
+        assert key in summary
+    header = (out / "log.csv").read_text().splitlines()[0].split(",")
+    assert header[:3] == ["t", "q1_0", "q1_1"] and header[-1] == "W_env"
+    assert len((out / "log.csv").read_text().splitlines()) == 302  # header + 301 ticks
+    before = (out / "log.csv").read_text()
+    again = teleop("run", "paper", "--duration", "0.3", "--out", str(out))
+    assert again.returncode == 2 and "--force" in again.stderr
+    assert (out / "log.csv").read_text() == before
+    # the written config repeats the run
+    rerun = teleop("run", str(out / "config.toml"), "--out", str(tmp_path / "rerun"))
+    assert rerun.returncode == 0, rerun.stderr
+    assert (tmp_path / "rerun" / "log.csv").read_text() == before
+
+
+def test_diverging_run_exits_non_zero_and_keeps_its_log(tmp_path):
+    out = tmp_path / "run100"
+    proc = teleop("run", "paper", "--duration", "2", "--control-rate", "100", "--out", str(out))
+    assert proc.returncode == 3
+    assert "diverged at t =" in proc.stderr and "Traceback" not in proc.stderr
+    assert json.loads((out / "summary.json").read_text())["diverged"]["cause"]
+    assert (out / "log.csv").exists()
