@@ -11,7 +11,8 @@ import pytest
 from teleop.cli.main import main
 
 
-def teleop(*args, cwd=None):
+def teleop(*args, cwd):
+    """Run the CLI from ``cwd``, away from the source tree, as a user would."""
     return subprocess.run(
         [sys.executable, "-m", "teleop", *args],
         capture_output=True,
@@ -59,7 +60,7 @@ def test_bad_input_is_one_line_and_exit_2(tmp_path, args, message):
 
 def test_run_writes_log_summary_and_config_and_refuses_to_overwrite(tmp_path):
     out = tmp_path / "run"
-    proc = teleop("run", "paper", "--duration", "0.3", "--out", str(out))
+    proc = teleop("run", "paper", "--duration", "0.3", "--out", str(out), cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
     summary = json.loads((out / "summary.json").read_text())
     for key in ("mode", "n1", "n2", "coordination_error_m", "energy", "real_time_factor"):
@@ -68,18 +69,20 @@ def test_run_writes_log_summary_and_config_and_refuses_to_overwrite(tmp_path):
     assert header[:3] == ["t", "q1_0", "q1_1"] and header[-1] == "W_env"
     assert len((out / "log.csv").read_text().splitlines()) == 302  # header + 301 ticks
     before = (out / "log.csv").read_text()
-    again = teleop("run", "paper", "--duration", "0.3", "--out", str(out))
+    again = teleop("run", "paper", "--duration", "0.3", "--out", str(out), cwd=tmp_path)
     assert again.returncode == 2 and "--force" in again.stderr
     assert (out / "log.csv").read_text() == before
     # the written config repeats the run
-    rerun = teleop("run", str(out / "config.toml"), "--out", str(tmp_path / "rerun"))
+    rerun = teleop("run", str(out / "config.toml"), "--out", str(tmp_path / "rerun"), cwd=tmp_path)
     assert rerun.returncode == 0, rerun.stderr
     assert (tmp_path / "rerun" / "log.csv").read_text() == before
 
 
 def test_diverging_run_exits_non_zero_and_keeps_its_log(tmp_path):
     out = tmp_path / "run100"
-    proc = teleop("run", "paper", "--duration", "2", "--control-rate", "100", "--out", str(out))
+    proc = teleop(
+        "run", "paper", "--duration", "2", "--control-rate", "100", "--out", str(out), cwd=tmp_path
+    )
     assert proc.returncode == 3
     assert "diverged at t =" in proc.stderr and "Traceback" not in proc.stderr
     assert json.loads((out / "summary.json").read_text())["diverged"]["cause"]
