@@ -109,39 +109,25 @@ class Simulator:
         return a1, a2, power
 
     def _rk4(self, t, q1, v1, q2, v2, tau1, tau2):
+        """One classical RK4 step; stage c starts from q integrated along the last stage's v."""
         h = self.physics_dt
         m, s = self.master, self.slave
-        k1 = self._accelerations(t, q1, v1, q2, v2, tau1, tau2)
-        v1b, v2b = v1 + 0.5 * h * k1[0], v2 + 0.5 * h * k1[1]
-        k2 = self._accelerations(
-            t + 0.5 * h,
-            m.integrate(q1, v1, 0.5 * h),
-            v1b,
-            s.integrate(q2, v2, 0.5 * h),
-            v2b,
-            tau1,
-            tau2,
+        a1, a2, power = self._accelerations(t, q1, v1, q2, v2, tau1, tau2)
+        w1, w2 = v1, v2  # velocities of the latest stage
+        sums = [v1, v2, a1, a2, power]  # RK4 weighted sums (weights 1, 2, 2, 1)
+        for c, weight in ((0.5, 2.0), (0.5, 2.0), (1.0, 1.0)):
+            qa, qb = m.integrate(q1, w1, c * h), s.integrate(q2, w2, c * h)
+            w1, w2 = v1 + c * h * a1, v2 + c * h * a2
+            a1, a2, power = self._accelerations(t + c * h, qa, w1, qb, w2, tau1, tau2)
+            sums = [acc + weight * x for acc, x in zip(sums, (w1, w2, a1, a2, power), strict=True)]
+        vel1, vel2, acc1, acc2, work_rate = (x / 6.0 for x in sums)
+        return (
+            m.integrate(q1, vel1, h),
+            v1 + h * acc1,
+            s.integrate(q2, vel2, h),
+            v2 + h * acc2,
+            h * work_rate,
         )
-        v1c, v2c = v1 + 0.5 * h * k2[0], v2 + 0.5 * h * k2[1]
-        k3 = self._accelerations(
-            t + 0.5 * h,
-            m.integrate(q1, v1b, 0.5 * h),
-            v1c,
-            s.integrate(q2, v2b, 0.5 * h),
-            v2c,
-            tau1,
-            tau2,
-        )
-        v1d, v2d = v1 + h * k3[0], v2 + h * k3[1]
-        k4 = self._accelerations(
-            t + h, m.integrate(q1, v1c, h), v1d, s.integrate(q2, v2c, h), v2d, tau1, tau2
-        )
-        q1n = m.integrate(q1, (v1 + 2 * v1b + 2 * v1c + v1d) / 6.0, h)
-        q2n = s.integrate(q2, (v2 + 2 * v2b + 2 * v2c + v2d) / 6.0, h)
-        v1n = v1 + h / 6.0 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
-        v2n = v2 + h / 6.0 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
-        dW = h / 6.0 * (k1[2] + 2 * k2[2] + 2 * k3[2] + k4[2])
-        return q1n, v1n, q2n, v2n, dW
 
     # --------------------------------------------------------------------- run
     def run(
