@@ -7,7 +7,7 @@ from pathlib import Path
 from teleop.errors import RobotModelError, listing
 from teleop.robot.robot import Robot
 from teleop.robot.task_space import TaskSpace
-from teleop.robot.urdf_loading import packaged_urdfs
+from teleop.robot.urdf_loading import build_model, check_urdf, packaged_urdfs, resolve_urdf_path
 
 
 def example_robot_data_names() -> list[str]:
@@ -41,8 +41,8 @@ def load_robot(
     is_file = Path(text).expanduser().is_file() or text.endswith(".urdf")
     if is_file or text in packaged_urdfs():
         if frame is None:
-            probe = Robot.from_urdf(text, frame="universe", task=task, locked_joints=[])
-            frame = "ee" if probe.model.existFrame("ee") else probe.model.frames[-1].name
+            model = build_model(check_urdf(resolve_urdf_path(text)), mimic=False)
+            frame = "ee" if model.existFrame("ee") else model.frames[-1].name
         return Robot.from_urdf(text, frame=frame, task=task, gravity=gravity)
     if text in example_robot_data_names():
         return Robot.from_example_robot_data(text, frame=frame, task=task, gravity=gravity)
