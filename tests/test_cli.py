@@ -81,7 +81,7 @@ def test_run_writes_log_summary_and_config_and_refuses_to_overwrite(tmp_path):
 def test_diverging_run_exits_non_zero_and_keeps_its_log(tmp_path):
     out = tmp_path / "run100"
     proc = teleop(
-        "run", "paper", "--duration", "2", "--control-rate", "100", "--out", str(out), cwd=tmp_path
+        "run", "paper", "--duration", "4", "--control-rate", "100", "--out", str(out), cwd=tmp_path
     )
     assert proc.returncode == 3
     assert "diverged at t =" in proc.stderr and "Traceback" not in proc.stderr

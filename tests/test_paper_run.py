@@ -45,6 +45,7 @@ def test_every_joint_torque_under_the_phantom_limit(paper_run):
     _, summary = paper_run
     assert summary["max_abs_tau1_Nm"] < 2.2
     assert summary["max_abs_tau2_Nm"] < 2.2
+    assert summary["events"]["saturated_ticks"] == 0  # the bound is met, not clipped to
 
 
 def test_secondary_task_holds_after_5s(paper_run):

@@ -108,7 +108,7 @@ def test_panda_fingers_are_locked_by_default(panda):
 
 def test_task_kinematics_matches_update(arm, rng):
     q, v = random_state(arm, rng)
-    x, xdot, J = arm.task_kinematics(q, v)
+    x, xdot, J, _ = arm.task_kinematics(q, v)
     st = arm.update(q, v)
     np.testing.assert_allclose(x, st.x)
     np.testing.assert_allclose(J, st.J)

@@ -40,5 +40,5 @@ def test_wall_never_pulls():
 def test_joint_torque_is_jacobian_transpose(slave):
     wall = paper_region()
     q = np.array([-0.5, -0.8, 0.4])
-    x, xdot, J = slave.task_kinematics(q, np.zeros(3))
+    x, xdot, J, _ = slave.task_kinematics(q, np.zeros(3))
     np.testing.assert_allclose(wall.joint_torque(x, xdot, J), J.T @ wall.force(x, xdot))

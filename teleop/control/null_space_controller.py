@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
 from teleop.control.secondary.secondary_task import SecondaryTask
@@ -22,18 +24,26 @@ class NullSpaceController:
         task: The secondary task g(q).
         gain: Diagonal of K_null (n2,) or a scalar.
         damping: Diagonal of D_null (n2,) or a scalar [N m s/rad].
+        angles: q -> joint coordinates (nv,) that the task is a function of (default q;
+            ``robot.angles`` for arms with continuous joints).
     """
 
     def __init__(
-        self, task: SecondaryTask, gain: float | np.ndarray = 1.0, damping: float | np.ndarray = 0.0
+        self,
+        task: SecondaryTask,
+        gain: float | np.ndarray = 1.0,
+        damping: float | np.ndarray = 0.0,
+        angles: Callable[[np.ndarray], np.ndarray] | None = None,
     ):
         self.task = task
+        self.angles = angles
         self.gain = np.asarray(gain, dtype=float)
         self.damping = np.asarray(damping, dtype=float)
 
     def torque(self, state: RobotState, inverse: TaskInverse) -> np.ndarray:
         """The projected null-space torque N tau_null (n2,) [N m]."""
-        tau = -self.gain * self.task.gradient(state.q)
+        theta = state.q if self.angles is None else self.angles(state.q)
+        tau = -self.gain * self.task.gradient(theta)
         if np.any(self.damping):
             tau = tau - self.damping * inverse.null_velocity(state.J, state.v)
         return inverse.N @ tau

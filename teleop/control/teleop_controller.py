@@ -10,9 +10,11 @@ from teleop.control.locked_controller import LockedController
 from teleop.control.null_space_controller import NullSpaceController
 from teleop.control.shape_controller import ShapeController
 from teleop.decomposition.passive_decomposition import Decomposition, PassiveDecomposition
+from teleop.mapping.workspace_mapping import WorkspaceMapping
 from teleop.observer.human_torque_observer import HumanTorqueObserver
 from teleop.robot.robot import Robot
 from teleop.robot.robot_state import RobotState
+from teleop.robot.task_space import task_error
 
 
 @dataclass(frozen=True)
@@ -20,15 +22,18 @@ class ControlOutput:
     """What one control step computed.
 
     Attributes:
-        tau1: Master joint torque to apply (n1,) [N m].
-        tau2: Slave joint torque to apply (n2,) [N m].
+        tau1: Master joint torque to apply (n1,) [N m], after saturation.
+        tau2: Slave joint torque to apply (n2,) [N m], after saturation.
         tau_L: Locked-system force (m,) [N], eq. (35).
         tau_E: Shape-system force (m,) [N], eq. (32).
         tau_null: Projected null-space torque (n2,) [N m], eq. (37).
         tau_h_used: Human joint torque the controller used (estimate or true) [N m].
-        decomposition: The decomposition at this state.
-        master: The master's state.
+        decomposition: The decomposition at this state (master in mapped coordinates).
+        master: The master's state (its own coordinates).
         slave: The slave's state.
+        saturated: Some torque hit the URDF's effort limit and was clipped.
+        damped: Some task inverse was damped near a singularity.
+        clutched: The clutch was pressed (slave holding, master free).
     """
 
     tau1: np.ndarray
@@ -40,23 +45,31 @@ class ControlOutput:
     decomposition: Decomposition
     master: RobotState
     slave: RobotState
+    saturated: bool = False
+    damped: bool = False
+    clutched: bool = False
 
 
 class TeleopController:
-    """Kinematics update, decomposition, shape/locked/null-space control, observer.
+    """Kinematics update, mapping, decomposition, shape/locked/null-space control, observer.
 
     The joint torques are ``[tau1; tau2] = S^T [tau_L; tau_E] + [0; N tau_null] + g``:
     S^T inverts eq. (29) (S S_inv = I), the null-space term is eq. (37), and g
-    compensates gravity when the models have it.
+    compensates gravity when the models have it. Torques are clipped to the URDF's effort
+    limits. While the clutch is pressed the master only gets its gravity compensation
+    (it moves freely) and the slave holds the task position it had when the clutch was
+    pressed; on release the mapping re-latches, so the coordination error restarts at zero.
 
     Args:
         master: The master arm (square Jacobian in the task space).
         slave: The slave arm (n2 >= task dimension).
         decomposition: The decomposition (its mode picks the inverses).
-        shape: Shape controller, eq. (32).
+        shape: Shape controller, eq. (32) (its gains also hold the slave while clutched).
         locked: Locked controller, eq. (35).
         null_space: Null-space controller, eqs. (37)-(38), or None.
         observer: Human-torque observer, or None to use the true human torque.
+        mapping: Master-to-slave workspace mapping (default: identity, absolute).
+        saturate: Clip torques to the effort limits.
     """
 
     def __init__(
@@ -68,6 +81,8 @@ class TeleopController:
         locked: LockedController | None = None,
         null_space: NullSpaceController | None = None,
         observer: HumanTorqueObserver | None = None,
+        mapping: WorkspaceMapping | None = None,
+        saturate: bool = True,
     ):
         self.master, self.slave = master, slave
         self.decomposition = decomposition
@@ -75,23 +90,29 @@ class TeleopController:
         self.locked = locked or LockedController()
         self.null_space = null_space
         self.observer = observer
+        self.mapping = mapping or WorkspaceMapping(master.task)
+        self._limits = (master.limits.effort, slave.limits.effort) if saturate else None
+        self._clutch_wanted = self._clutched = False
+        self._hold: RobotState | None = None
+        self.master_state: RobotState | None = None
 
-    def reset(self, v1: np.ndarray) -> None:
-        """Reset the observer to the master's initial velocity v1 [rad/s]."""
+    def start(self, q1, v1, q2, v2) -> None:
+        """Reset the observer and latch the mapping (relative anchoring) at the start."""
+        s1, s2 = self.master.update(q1, v1), self.slave.update(q2, v2)
+        self.master_state = s1
         if self.observer is not None:
-            self.observer.reset(v1)
+            self.observer.reset(s1.v)
+        self.mapping.start(s1, s2)
+        self._clutch_wanted = self._clutched = False
+
+    def set_clutch(self, pressed: bool) -> None:
+        """Press or release the clutch; it takes effect at the next control tick."""
+        self._clutch_wanted = bool(pressed)
 
     def step(
-        self,
-        q1: np.ndarray,
-        v1: np.ndarray,
-        q2: np.ndarray,
-        v2: np.ndarray,
-        tau_e: np.ndarray,
-        dt: float,
-        tau_h_true: np.ndarray | None = None,
+        self, q1, v1, q2, v2, tau_e: np.ndarray, dt: float, tau_h_true: np.ndarray | None = None
     ) -> ControlOutput:
-        """One control tick.
+        """One control tick from joint states.
 
         Args:
             q1: Master joint configuration [rad].
@@ -114,20 +135,49 @@ class TeleopController:
         tau_h_true: np.ndarray | None = None,
     ) -> ControlOutput:
         """One control tick from already updated states (see :meth:`step`)."""
+        self.master_state = s1
         if self.observer is not None:
             tau_h = self.observer.update(s1, dt)
         else:
             tau_h = np.zeros(self.master.nv) if tau_h_true is None else tau_h_true
-        d = self.decomposition.decompose(s1, s2)
-        _, tau_fE = d.split_forces(tau_h, tau_e)
-        tau_E = self.shape.torque(d, tau_fE)
-        tau_L = self.locked.torque(d)
-        tau1, tau2 = d.joint_torques(tau_L, tau_E)
+        self._update_clutch(s1, s2)
+        d = self.decomposition.decompose(self.mapping.apply(s1), s2)
+        if self._clutched:
+            tau_L = tau_E = np.zeros(len(d.xE))
+            tau1, tau2 = np.zeros(self.master.nv), self._hold_torque(s2)
+        else:
+            _, tau_fE = d.split_forces(tau_h, tau_e)
+            tau_E = self.shape.torque(d, tau_fE)
+            tau_L = self.locked.torque(d)
+            tau1, tau2 = d.joint_torques(tau_L, tau_E)
         tau_null = (
             self.null_space.torque(s2, d.slave) if self.null_space else np.zeros(self.slave.nv)
         )
-        tau1 = tau1 + s1.g
-        tau2 = tau2 + tau_null + s2.g
+        tau1, tau2, saturated = self._saturate(tau1 + s1.g, tau2 + tau_null + s2.g)
         if self.observer is not None:
             self.observer.commit(tau1)
-        return ControlOutput(tau1, tau2, tau_L, tau_E, tau_null, tau_h, d, s1, s2)
+        damped = d.master.damped or d.slave.damped
+        return ControlOutput(
+            tau1, tau2, tau_L, tau_E, tau_null, tau_h, d, s1, s2, saturated, damped, self._clutched
+        )
+
+    def _update_clutch(self, s1: RobotState, s2: RobotState) -> None:
+        if self._clutch_wanted and not self._clutched:
+            self._hold = s2
+        elif self._clutched and not self._clutch_wanted:
+            self.mapping.latch(s1, s2)
+        self._clutched = self._clutch_wanted
+
+    def _hold_torque(self, s2: RobotState) -> np.ndarray:
+        """Task-space PD that holds the slave where the clutch found it [N m]."""
+        h = self._hold
+        error = task_error(h.x, h.R, s2.x, s2.R)
+        return s2.J.T @ (self.shape.kp * error - self.shape.kv * s2.xdot)
+
+    def _saturate(self, tau1, tau2):
+        if self._limits is None:
+            return tau1, tau2, False
+        e1, e2 = self._limits
+        c1, c2 = np.clip(tau1, -e1, e1), np.clip(tau2, -e2, e2)
+        saturated = bool(np.any(c1 != tau1) or np.any(c2 != tau2))
+        return c1, c2, saturated

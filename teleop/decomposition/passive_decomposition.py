@@ -24,6 +24,7 @@ import numpy as np
 from teleop.decomposition.task_inverse import INVERSES, TaskInverse
 from teleop.errors import ConfigError, listing
 from teleop.robot.robot_state import RobotState
+from teleop.robot.task_space import task_error
 
 MODES = tuple(INVERSES)
 
@@ -107,13 +108,14 @@ class PassiveDecomposition:
     Args:
         mode: ``"paper"`` (Euclidean inverses, as printed) or ``"consistent"``
             (inertia-weighted inverses, passive to round-off).
+        singular_threshold: Singular value of J [m/rad] below which inverses are damped.
     """
 
-    def __init__(self, mode: str = "consistent"):
+    def __init__(self, mode: str = "consistent", singular_threshold: float = 1e-2):
         if mode not in INVERSES:
             raise ConfigError(f"mode {mode!r} is not known; modes: {listing(MODES)}")
         self.mode = mode
-        self._inverse = INVERSES[mode]()
+        self._inverse = INVERSES[mode](singular_threshold)
 
     def decompose(self, s1: RobotState, s2: RobotState) -> Decomposition:
         """Decompose at the master state ``s1`` and the slave state ``s2``."""
@@ -162,7 +164,7 @@ class PassiveDecomposition:
             M_L_dot=Ad + Bd,
             M_E_dot=Ad @ Phi + A @ Phid,
             xL_dot=Psi @ s1.xdot + Phi @ s2.xdot,
-            xE=s1.x - s2.x,
+            xE=task_error(s1.x, s1.R, s2.x, s2.R),
             xE_dot=s1.xdot - s2.xdot,
             master=inv1,
             slave=inv2,

@@ -29,12 +29,14 @@ class TaskInverse:
         Mb: Task-space inertia Jinv^T M Jinv (m, m) [kg].
         Mb_dot: Its time derivative along the state's velocity [kg/s].
         N: Null-space projector (n, n) applied to joint torques, eq. (37).
+        damped: Whether the inverse was damped (J close to singular).
     """
 
     Jinv: np.ndarray
     Mb: np.ndarray
     Mb_dot: np.ndarray
     N: np.ndarray
+    damped: bool = False
 
     def null_velocity(self, J: np.ndarray, v: np.ndarray) -> np.ndarray:
         """Joint velocity of the self-motion, (I - Jinv J) v [rad/s]."""
@@ -42,9 +44,29 @@ class TaskInverse:
 
 
 class JacobianInverse(ABC):
-    """Computes a :class:`TaskInverse` from a robot state; subclasses pick the inverse."""
+    """Computes a :class:`TaskInverse` from a robot state; subclasses pick the inverse.
+
+    Near a singularity the inverse is damped (Nakamura-Hanafusa): when the smallest
+    singular value sigma of J falls below ``threshold`` [m/rad], lambda^2 =
+    (1 - (sigma / threshold)^2) threshold^2 is added to the Gram matrix before inverting.
+    The right inverse is then only approximate (J Jinv != I) while it lasts.
+
+    Args:
+        threshold: Singular value [m/rad] below which damping starts (0: never).
+    """
 
     name: str
+
+    def __init__(self, threshold: float = 1e-2):
+        self.threshold = threshold
+
+    def damping(self, J: np.ndarray) -> float:
+        """lambda^2 for this Jacobian: 0 away from singularities."""
+        if self.threshold <= 0:
+            return 0.0
+        sigma2 = max(float(np.linalg.eigvalsh(J @ J.T)[0]), 0.0)
+        t2 = self.threshold**2
+        return 0.0 if sigma2 >= t2 else (1.0 - sigma2 / t2) * t2
 
     @abstractmethod
     def compute(self, state: RobotState) -> TaskInverse:
@@ -64,7 +86,8 @@ class EuclideanInverse(JacobianInverse):
         """See the class docstring."""
         J, Jd, M = state.J, state.Jdot, state.M
         n = J.shape[1]
-        G = J @ J.T
+        lam2 = self.damping(J)
+        G = J @ J.T + lam2 * np.eye(J.shape[0])
         Jinv = np.linalg.solve(G, J).T
         N = np.eye(n) - Jinv @ J
         Jinv_dot = N @ np.linalg.solve(G, Jd).T - Jinv @ Jd @ Jinv
@@ -72,7 +95,7 @@ class EuclideanInverse(JacobianInverse):
         Mb = Jinv.T @ MJ
         P = Jinv_dot.T @ MJ
         Mb_dot = P + P.T + Jinv.T @ state.Mdot @ Jinv
-        return TaskInverse(Jinv=Jinv, Mb=0.5 * (Mb + Mb.T), Mb_dot=Mb_dot, N=N)
+        return TaskInverse(Jinv=Jinv, Mb=0.5 * (Mb + Mb.T), Mb_dot=Mb_dot, N=N, damped=lam2 > 0)
 
 
 class InertiaWeightedInverse(JacobianInverse):
@@ -90,12 +113,17 @@ class InertiaWeightedInverse(JacobianInverse):
         n = J.shape[1]
         chol = np.linalg.cholesky(M)
         Y = _cho_solve(chol, J.T)  # M^-1 J^T
-        Lam = np.linalg.inv(J @ Y)
+        lam2 = self.damping(J)
+        G = J @ Y
+        if lam2 > 0:  # damping scaled by the mean inverse inertia, to keep units
+            G = G + lam2 * np.trace(_cho_solve(chol, np.eye(n))) / n * np.eye(J.shape[0])
+        Lam = np.linalg.inv(G)
         Lam = 0.5 * (Lam + Lam.T)
         Jbar = Y @ Lam
         P = Lam @ state.Jdot @ Jbar
         Mb_dot = -P - P.T + Jbar.T @ state.Mdot @ Jbar
-        return TaskInverse(Jinv=Jbar, Mb=Lam, Mb_dot=Mb_dot, N=np.eye(n) - J.T @ Jbar.T)
+        N = np.eye(n) - J.T @ Jbar.T
+        return TaskInverse(Jinv=Jbar, Mb=Lam, Mb_dot=Mb_dot, N=N, damped=lam2 > 0)
 
 
 def _cho_solve(L: np.ndarray, B: np.ndarray) -> np.ndarray:

@@ -39,6 +39,10 @@ class JointLimits:
         velocity[velocity <= 0.0] = np.inf
         lower = clean(model.lowerPositionLimit, -np.inf)
         upper = clean(model.upperPositionLimit, np.inf)
+        for joint in model.joints[1:]:
+            if joint.nq != joint.nv and joint.idx_q >= 0:  # continuous (cos, sin): unbounded
+                lower[joint.idx_q : joint.idx_q + joint.nq] = -np.inf
+                upper[joint.idx_q : joint.idx_q + joint.nq] = np.inf
         none = lower >= upper
         lower[none], upper[none] = -np.inf, np.inf
         return cls(lower=lower, upper=upper, velocity=velocity, effort=effort)

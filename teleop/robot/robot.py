@@ -26,11 +26,12 @@ _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
 
 class TaskKinematics(NamedTuple):
-    """End-effector task position x [m], velocity xdot [m/s] and Jacobian J [m/rad]."""
+    """End-effector task position x [m], velocity xdot, Jacobian J, orientation R (pose)."""
 
     x: np.ndarray
     xdot: np.ndarray
     J: np.ndarray
+    R: np.ndarray | None = None
 
 
 class Robot:
@@ -78,6 +79,9 @@ class Robot:
         self._dyn_frame_id = self._frame_id(self._dyn_model, frame)
         self.limits = JointLimits.from_model(model)
         self._rows = list(self.task.rows)
+        self._xrows = self.task.position_rows
+        self._pose = self.task.is_pose
+        self._plain_q = model.nq == model.nv
         self.reference_q = pin.neutral(model)
 
     # ------------------------------------------------------------------ building
@@ -231,13 +235,15 @@ class Robot:
         pin.updateFramePlacement(model, data, fid)
         J = pin.getFrameJacobian(model, data, fid, _LWA)[self._rows]
         Jdot = pin.getFrameJacobianTimeVariation(model, data, fid, _LWA)[self._rows]
-        x = data.oMf[fid].translation[self._rows]
+        placement = data.oMf[fid]
+        x = placement.translation[self._xrows]
+        R = placement.rotation.copy() if self._pose else None
         g = pin.computeGeneralizedGravity(model, data, qd) if self._gravity_on else None
         if tw is not None:
             M, C, J, Jdot = tw.congruent(M), tw.congruent(C), J @ tw.G, Jdot @ tw.G
             g = None if g is None else tw.G.T @ g
         g = np.zeros(self.nv) if g is None else g
-        return RobotState(q=q, v=v, M=M, C=C, g=g, x=x, xdot=J @ v, J=J, Jdot=Jdot)
+        return RobotState(q=q, v=v, M=M, C=C, g=g, x=x, xdot=J @ v, J=J, Jdot=Jdot, R=R)
 
     def mass_matrix(self, q: np.ndarray) -> np.ndarray:
         """Joint-space inertia M(q) [kg m^2], full symmetric (CRBA)."""
@@ -276,7 +282,9 @@ class Robot:
         J = pin.getFrameJacobian(model, data, fid, _LWA)[self._rows]
         if tw is not None:
             J = J @ tw.G
-        return TaskKinematics(data.oMf[fid].translation[self._rows].copy(), J @ v, J)
+        placement = data.oMf[fid]
+        R = placement.rotation.copy() if self._pose else None
+        return TaskKinematics(placement.translation[self._xrows].copy(), J @ v, J, R)
 
     def forward_dynamics(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
         """Joint acceleration qdd [rad/s^2] solving M qdd + C v + g = tau (ABA).
@@ -302,13 +310,33 @@ class Robot:
 
     def integrate(self, q: np.ndarray, v: np.ndarray, dt: float) -> np.ndarray:
         """Configuration reached from q along velocity v [rad/s] after dt [s]."""
+        if self._plain_q:
+            return q + v * dt
         return pin.integrate(self.model, q, v * dt)
+
+    def angles(self, q: np.ndarray) -> np.ndarray:
+        """Joint coordinates (nv,) [rad]: q, with continuous joints' (cos, sin) as angles.
+
+        Secondary tasks and the log use these coordinates.
+        """
+        if self._plain_q:
+            return q
+        return pin.difference(self.model, pin.neutral(self.model), q)
+
+    def configuration(self, angles: np.ndarray) -> np.ndarray:
+        """The configuration q (nq,) with the given joint coordinates (nv,) [rad]."""
+        return pin.integrate(self.model, pin.neutral(self.model), np.asarray(angles, float))
 
     # --------------------------------------------------------------- validation
     def check_q(self, q) -> np.ndarray:
         """Return q as a float array, or raise if it is not of length nq."""
         q = np.asarray(q, dtype=float)
         if q.shape != (self.nq,):
+            if q.shape == (self.nv,) and not self._plain_q:
+                raise DimensionError(
+                    f"{self.name}: q has {q.size} entries, expected nq = {self.nq}; joint angles "
+                    f"(nv = {self.nv}) convert with robot.configuration(angles)"
+                )
             raise DimensionError(
                 f"{self.name}: q has {q.size} entries, expected nq = {self.nq} "
                 f"(joints: {listing(self.joint_names)})"

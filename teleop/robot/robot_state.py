@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import pinocchio as pin
 
 
 @dataclass(frozen=True)
@@ -23,6 +24,7 @@ class RobotState:
         xdot: Task velocity J v (m,) [m/s], eq. (6).
         J: Task Jacobian (m, nv) [m/rad].
         Jdot: Time derivative of J along v (m, nv) [m/(rad s)].
+        R: Frame orientation (3, 3) for a pose task, else None.
     """
 
     q: np.ndarray
@@ -34,6 +36,12 @@ class RobotState:
     xdot: np.ndarray
     J: np.ndarray
     Jdot: np.ndarray
+    R: np.ndarray | None = None
+
+    @property
+    def task_coordinates(self) -> np.ndarray:
+        """X [m], and for a pose the rotation vector log(R) [rad] after it (m,)."""
+        return self.x if self.R is None else np.concatenate([self.x, pin.log3(self.R)])
 
     @property
     def Mdot(self) -> np.ndarray:

@@ -7,8 +7,15 @@ from pathlib import Path
 import numpy as np
 
 
-def log_columns(n1: int, n2: int, m: int) -> list[str]:
-    """Column names of ``log.csv`` for a pair with n1, n2 joints and task dimension m."""
+def log_columns(n1: int, n2: int, m: int, k: int | None = None) -> list[str]:
+    """Column names of ``log.csv`` for a pair with n1, n2 joints and task dimension m.
+
+    ``x1_*``, ``x2_*`` are each arm's own task coordinates (for a pose: position, then the
+    rotation vector log R); ``xE_*`` is the coordination error in the mapped coordinates;
+    ``f_e_*`` has one entry per position coordinate (k, default m); ``clutch``,
+    ``saturated`` and ``damped`` are 0/1 flags of the tick.
+    """
+    k = m if k is None else k
 
     def vec(name: str, n: int) -> list[str]:
         return [f"{name}_{i}" for i in range(n)]
@@ -26,7 +33,9 @@ def log_columns(n1: int, n2: int, m: int) -> list[str]:
         + vec("tau_h", n1)
         + vec("tau_h_hat", n1)
         + vec("tau_e", n2)
-        + vec("f_e", m)
+        + vec("f_e", k)
+        + vec("xE", m)
+        + ["clutch", "saturated", "damped"]
         + ["E_kin", "E_pot", "W_ctrl", "W_human", "W_env"]
     )
 

@@ -89,20 +89,22 @@ class Simulator:
         self.energy_limit_J = energy_limit_J
 
     # ------------------------------------------------------------------ forces
-    def _human(self, t: float, x1, xd1, J1) -> np.ndarray:
+    def _human(self, t: float, x1, xd1, J1, R1=None) -> np.ndarray:
         if self.operator is None:
             return np.zeros(self.master.nv)
-        return self.operator.joint_torque(t, x1, xd1, J1)
+        return self.operator.joint_torque(t, x1, xd1, J1, R1)
 
     def _wall(self, x2, xd2, J2) -> tuple[np.ndarray, np.ndarray]:
+        """Wall force on the position coordinates (the first len(x2) task rows)."""
+        k = len(x2)
         if self.environment is None:
-            return np.zeros(self.slave.nv), np.zeros(len(x2))
-        f = self.environment.force(x2, xd2)
-        return J2.T @ f, f
+            return np.zeros(self.slave.nv), np.zeros(k)
+        f = self.environment.force(x2, xd2[:k])
+        return J2[:k].T @ f, f
 
     def _accelerations(self, t, q1, v1, q2, v2, tau1, tau2):
         tau_h = self._human(t, *self.master.task_kinematics(q1, v1))
-        tau_e, _ = self._wall(*self.slave.task_kinematics(q2, v2))
+        tau_e, _ = self._wall(*self.slave.task_kinematics(q2, v2)[:3])
         a1 = self.master.forward_dynamics(q1, v1, tau1 + tau_h)
         a2 = self.slave.forward_dynamics(q2, v2, tau2 + tau_e)
         power = np.array([tau1 @ v1 + tau2 @ v2, tau_h @ v1, tau_e @ v2])
@@ -145,8 +147,10 @@ class Simulator:
         v1 = np.zeros(m.nv) if v1 is None else m.check_v(v1).copy()
         v2 = np.zeros(s.nv) if v2 is None else s.check_v(v2).copy()
         ticks = int(round(duration_s / self.control_dt))
-        log = RunLog(log_columns(m.nv, s.nv, m.task_dim), ticks + 1)
-        self.controller.reset(v1)
+        log = RunLog(log_columns(m.nv, s.nv, m.task_dim, len(m.task.position_rows)), ticks + 1)
+        self.controller.start(q1, v1, q2, v2)
+        if self.operator is not None:
+            self.operator.start(self.controller.master_state.R)
         works = np.zeros(3)
         diverged = None
         start = time.perf_counter()
@@ -170,26 +174,33 @@ class Simulator:
 
     def _tick(self, t, q1, v1, q2, v2, works, log):
         s1, s2 = self.master.update(q1, v1), self.slave.update(q2, v2)
-        tau_h = self._human(t, s1.x, s1.xdot, s1.J)
+        tau_h = self._human(t, s1.x, s1.xdot, s1.J, s1.R)
         tau_e, f_e = self._wall(s2.x, s2.xdot, s2.J)
         true_h = tau_h if self.use_true_human_torque else None
+        if self.operator is not None:
+            self.controller.set_clutch(self.operator.clutch_pressed(t))
         out = self.controller.control(s1, s2, tau_e, self.control_dt, true_h)
         e_kin = s1.kinetic_energy + s2.kinetic_energy
         e_pot = self.master.potential_energy(q1) + self.slave.potential_energy(q2)
+        m, s = self.master, self.slave
         log.append(
             t,
-            q1,
+            m.angles(q1),
             v1,
-            q2,
+            s.angles(q2),
             v2,
-            s1.x,
-            s2.x,
+            s1.task_coordinates,
+            s2.task_coordinates,
             out.tau1,
             out.tau2,
             tau_h,
             out.tau_h_used,
             tau_e,
             f_e,
+            out.decomposition.xE,
+            float(out.clutched),
+            float(out.saturated),
+            float(out.damped),
             e_kin,
             e_pot,
             works,

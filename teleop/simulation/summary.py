@@ -8,6 +8,14 @@ from teleop.simulation.run_log import RunLog
 from teleop.simulation.simulator import RunResult
 
 
+def _limit_excess(angles: np.ndarray, limits) -> float:
+    """Largest excursion [rad] of logged joint coordinates beyond the limits (0: none)."""
+    if limits is None or limits.lower.shape[0] != angles.shape[1]:
+        return 0.0
+    excess = np.maximum(angles - limits.upper, limits.lower - angles)
+    return float(max(excess.max(), 0.0))
+
+
 def summarize(
     result: RunResult,
     *,
@@ -16,6 +24,7 @@ def summarize(
     physics_rate_hz: float,
     settling_time_s: float,
     secondary_cost=None,
+    limits=None,
 ) -> dict:
     """Summary figures of a run (SI units, names carry the unit).
 
@@ -26,11 +35,15 @@ def summarize(
         physics_rate_hz: The physics rate used [Hz].
         settling_time_s: Start of the ``settled`` window [s].
         secondary_cost: q2 -> g(q2), the secondary task's cost, if any.
+        limits: (master, slave) :class:`JointLimits`, to report limit excursions.
     """
     log = result.log
     t = log.column("t")
     q2 = log.block("q2")
-    err = np.linalg.norm(log.block("x1") - log.block("x2"), axis=1)
+    xE = log.block("xE")
+    k = log.block("f_e").shape[1]  # position coordinates
+    err = np.linalg.norm(xE[:, :k], axis=1)
+    rot = np.linalg.norm(xE[:, k:], axis=1) if xE.shape[1] > k else None
     settled = t >= settling_time_s
     dt = 1.0 / control_rate_hz
     f_e = np.linalg.norm(log.block("f_e"), axis=1)
@@ -54,6 +67,22 @@ def summarize(
             "rms": float(np.sqrt(np.mean(err**2))),
             "final": float(err[-1]),
             "settled": settled_max(err),
+        },
+        "orientation_error_rad": None
+        if rot is None
+        else {
+            "max": float(rot.max()),
+            "final": float(rot[-1]),
+            "settled": settled_max(rot),
+        },
+        "events": {
+            "saturated_ticks": int(log.column("saturated").sum()),
+            "damped_ticks": int(log.column("damped").sum()),
+            "clutch_s": float(log.column("clutch").sum() * dt),
+            "joint_limit_excess_rad": max(
+                _limit_excess(log.block("q1"), None if limits is None else limits[0]),
+                _limit_excess(q2, None if limits is None else limits[1]),
+            ),
         },
         "max_abs_tau1_Nm": float(np.abs(log.block("tau1")).max()),
         "max_abs_tau2_Nm": float(np.abs(log.block("tau2")).max()),

@@ -22,5 +22,6 @@ class ManipulabilityTask(FunctionTask):
         self.robot = robot
 
     def _negative_manipulability(self, q: np.ndarray) -> float:
-        J = self.robot.task_jacobian(q)
+        robot = self.robot
+        J = robot.task_jacobian(q if robot.nq == robot.nv else robot.configuration(q))
         return -float(np.sqrt(max(np.linalg.det(J @ J.T), 0.0)))
