@@ -31,3 +31,18 @@ def ur5() -> Robot:
 @pytest.fixture
 def rng() -> np.random.Generator:
     return np.random.default_rng(1234)
+
+
+@pytest.fixture(scope="session")
+def omni3() -> Robot:
+    return Robot.from_urdf("phantom_omni_3dof", frame="ee", task="xyz")
+
+
+@pytest.fixture(scope="session")
+def kinova() -> Robot:
+    return Robot.from_example_robot_data("kinova", frame="j2s6s200_end_effector", task="xyz")
+
+
+@pytest.fixture(scope="session")
+def panda_pose() -> Robot:
+    return Robot.from_example_robot_data("panda", frame="panda_hand_tcp", task="pose")

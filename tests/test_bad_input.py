@@ -91,3 +91,41 @@ def test_initial_q_outside_the_limits_is_refused():
 def test_errors_share_one_root():
     for err in (RobotModelError, FrameNotFoundError, TaskSpaceError, DimensionError, ConfigError):
         assert issubclass(err, TeleopError)
+
+
+def pair(**sections):
+    raw = {
+        "master": {"urdf": "phantom_omni_3dof"},
+        "slave": {"urdf": "panda"},
+        "task": {"axes": "xyz"},
+    }
+    for key, value in sections.items():
+        raw[key] = {**raw.get(key, {}), **value} if isinstance(value, dict) else value
+    return PairConfig.from_dict(raw)
+
+
+def test_master_not_square_in_the_task_names_the_dimensions():
+    with pytest.raises(DimensionError, match="n1 = 3 joints.*dimension 2.*square"):
+        Scenario.from_config(pair(task={"axes": "xy"}))
+
+
+def test_slave_with_fewer_joints_than_the_task_is_refused():
+    with pytest.raises(DimensionError, match="n2 = 3 joints, fewer than the task"):
+        Scenario.from_config(
+            pair(master={"urdf": "ur5"}, slave={"urdf": "planar_3r"}, task={"axes": "pose"})
+        )
+
+
+def test_initial_q_of_the_wrong_length_is_refused():
+    with pytest.raises(DimensionError, match="slave.q0 has 2 entries, expected nq = 7"):
+        Scenario.from_config(pair(slave={"q0": [0.0, 0.0]}))
+
+
+def test_unknown_key_in_an_arm_names_the_valid_keys():
+    with pytest.raises(ConfigError, match=r"unknown key 'joint' in \[slave\].*'urdf'"):
+        pair(slave={"joint": 1})
+
+
+def test_unknown_anchoring_lists_the_valid_ones():
+    with pytest.raises(ConfigError, match="'absolute', 'relative'"):
+        Scenario.from_config(pair(mapping={"anchoring": "floating"}))

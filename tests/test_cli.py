@@ -87,3 +87,48 @@ def test_diverging_run_exits_non_zero_and_keeps_its_log(tmp_path):
     assert "diverged at t =" in proc.stderr and "Traceback" not in proc.stderr
     assert json.loads((out / "summary.json").read_text())["diverged"]["cause"]
     assert (out / "log.csv").exists()
+
+
+def test_run_from_flags_alone_writes_a_repeatable_config(tmp_path):
+    out = tmp_path / "flags"
+    proc = teleop(
+        "run",
+        "--master",
+        "phantom_omni_3dof",
+        "--slave",
+        "ur5",
+        "--task",
+        "xyz",
+        "--duration",
+        "1",
+        "--out",
+        str(out),
+        cwd=tmp_path,
+    )
+    assert proc.returncode == 0, proc.stderr
+    summary = json.loads((out / "summary.json").read_text())
+    assert (summary["n1"], summary["n2"]) == (3, 6)
+    assert summary["settling_time_s"] == 0.25
+    config = (out / "config.toml").read_text()
+    assert "kp = [" in config and "q0 = [" in config  # computed defaults are written down
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["run", "--master", "ur5", "--slave", "panda", "--task", "xyz"], "square"),
+        (["run", "--master", "phantom_omni_3dof"], "--slave"),
+        (["run", "paper", "--master", "ur5"], "not both"),
+        (["run", "--master", "bad.urdf", "--slave", "panda"], "not found"),
+        (
+            ["run", "--master", "phantom_omni_3dof", "--slave", "panda", "--slave-q", "0"],
+            "expected nq = 7",
+        ),
+    ],
+)
+def test_bad_pair_flags_are_one_line_and_exit_2(tmp_path, args, message):
+    proc = teleop(*args, "--out", str(tmp_path / "o"), cwd=tmp_path)
+    assert proc.returncode == 2, proc.stderr
+    assert message in proc.stderr
+    assert "Traceback" not in proc.stderr and len(proc.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / "o").exists()  # nothing written

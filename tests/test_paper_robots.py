@@ -75,6 +75,17 @@ def test_generator_reproduces_the_shipped_files():
     here = generate.HERE
     assert (here / "phantom_omni_2dof.urdf").read_text() == generate.master_urdf()
     assert (here / "planar_3r.urdf").read_text() == generate.slave_urdf()
+    assert (here / "phantom_omni_3dof.urdf").read_text() == generate.omni3_urdf()
+
+
+def test_omni3_follows_the_published_kinematics(omni3, rng):
+    for _ in range(20):
+        t1, t2, t3 = rng.uniform(-0.7, 1.4, 3)
+        reach = 0.133 * np.cos(t2) + 0.133 * np.sin(t3)
+        expected = [reach * np.cos(t1), reach * np.sin(t1), 0.133 * np.sin(t2) - 0.133 * np.cos(t3)]
+        np.testing.assert_allclose(
+            omni3.task_position(np.array([t1, t2, t3])), expected, atol=1e-12
+        )
 
 
 def test_fitted_links_are_physical():

@@ -6,22 +6,14 @@ import numpy as np
 import pytest
 
 from teleop.configs import PairConfig
-from teleop.simulation import Scenario, summarize
+from teleop.simulation import Scenario
 
 
 def run_paper(mode: str, **overrides):
     config = PairConfig.load("paper").with_overrides(mode=mode, **overrides)
     scenario = Scenario.from_config(config)
     result = scenario.run()
-    summary = summarize(
-        result,
-        mode=mode,
-        control_rate_hz=config["control_rate_hz"],
-        physics_rate_hz=config["physics_rate_hz"],
-        settling_time_s=scenario.settling_time_s,
-        secondary_cost=scenario.controller.null_space.task.cost,
-    )
-    return result, summary
+    return result, scenario.summary(result)
 
 
 @pytest.fixture(scope="module", params=["paper", "consistent"])

@@ -146,3 +146,16 @@ def test_unknown_mode_names_the_valid_ones():
 
     with pytest.raises(ConfigError, match="'paper', 'consistent'"):
         PassiveDecomposition("fast")
+
+
+@pytest.mark.parametrize("mode", ["paper", "consistent"])
+def test_inverses_are_damped_at_a_singularity(mode, slave):
+    from teleop.decomposition import EuclideanInverse, InertiaWeightedInverse
+
+    inverse = {"paper": EuclideanInverse, "consistent": InertiaWeightedInverse}[mode]()
+    stretched = slave.update(np.zeros(3))  # all links along +X: rank-1 Jacobian
+    inv = inverse.compute(stretched)
+    assert inv.damped
+    assert np.all(np.isfinite(inv.Jinv)) and np.all(np.isfinite(inv.Mb))
+    regular = inverse.compute(slave.update(np.array([0.3, 1.0, 0.8])))
+    assert not regular.damped

@@ -6,7 +6,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-ARMS = ["master", "slave", "panda", "ur5"]
+ARMS = ["master", "slave", "panda", "ur5", "omni3", "kinova"]
 H = 1e-6
 
 
@@ -119,3 +119,33 @@ def test_limits_come_from_the_urdf(master, ur5):
     np.testing.assert_allclose(master.limits.effort, [2.2, 2.2])
     np.testing.assert_allclose(master.limits.lower, [-2.0, -2.0])
     assert np.all(np.isfinite(ur5.limits.effort))
+
+
+def test_continuous_joints_use_angles(kinova, rng):
+    assert kinova.nq == 9 and kinova.nv == 6
+    theta = rng.uniform(-1.0, 1.0, 6)
+    q = kinova.configuration(theta)
+    np.testing.assert_allclose(kinova.angles(q), theta, atol=1e-12)
+    assert np.all(np.isinf(kinova.limits.lower[[0, 1]]))  # joint 1 is continuous
+
+
+def test_pose_jacobian_matches_finite_differences_on_so3(panda_pose, rng):
+    arm = panda_pose
+    q, _ = random_state(arm, rng)
+    st = arm.update(q)
+    assert st.J.shape == (6, 7) and st.R is not None
+    for k in range(arm.nv):
+        dv = np.zeros(arm.nv)
+        dv[k] = 1.0
+        p, m = arm.update(arm.integrate(q, dv, H)), arm.update(arm.integrate(q, dv, -H))
+        np.testing.assert_allclose(st.J[:3, k], (p.x - m.x) / (2 * H), atol=1e-8)
+        omega = pin.log3(p.R @ m.R.T) / (2 * H)  # world-frame angular velocity
+        np.testing.assert_allclose(st.J[3:, k], omega, atol=1e-7)
+
+
+def test_pose_jacobian_dot_matches_finite_differences(panda_pose, rng):
+    arm = panda_pose
+    q, v = random_state(arm, rng)
+    jp = arm.task_jacobian(arm.integrate(q, v, H))
+    jm = arm.task_jacobian(arm.integrate(q, v, -H))
+    np.testing.assert_allclose(arm.task_jacobian_dot(q, v), (jp - jm) / (2 * H), atol=1e-7)

@@ -14,6 +14,7 @@ PANDA_PAIR = {
     "mode": "consistent",
     "duration_s": 1.5,
     "task": {"axes": "xy"},
+    "mapping": {"anchoring": "absolute"},
     "master": {"urdf": "phantom_omni_2dof", "q0": [0.26, -0.37], "gravity": False},
     "slave": {"urdf": "panda", "frame": "panda_hand_tcp"},
     "shape": {"kp": [200.0, 200.0], "kv": [60.0, 60.0]},
@@ -58,3 +59,13 @@ def test_log_round_trips_through_csv(panda_run, tmp_path):
     back = RunLog.read_csv(path)
     assert back.columns == result.log.columns
     np.testing.assert_allclose(back.data, result.log.data, rtol=1e-9, atol=1e-12)
+
+
+def test_run_near_a_singularity_is_damped_counted_and_goes_on():
+    config = PairConfig.load("paper").with_overrides(duration_s=1.0)
+    config.data["slave"]["q0"] = [-0.2, 0.02, 0.02]  # slave nearly stretched
+    scenario = Scenario.from_config(config)
+    result = scenario.run()
+    summary = scenario.summary(result)
+    assert summary["events"]["damped_ticks"] > 0
+    assert result.diverged is None

@@ -12,15 +12,28 @@ from teleop.configs.pair_config import PairConfig
 from teleop.errors import ConfigError
 from teleop.simulation.scenario import Scenario
 from teleop.simulation.simulator import terminal_progress
-from teleop.simulation.summary import summarize
 
 EXIT_DIVERGED = 3
 
 
 def add_parser(sub) -> None:
     """Register ``run`` on the sub-command parser."""
-    p = sub.add_parser("run", help="simulate a master-slave pair from a config")
-    p.add_argument("config", help="a shipped config name (see 'teleop list') or a TOML file")
+    p = sub.add_parser(
+        "run", help="simulate a master-slave pair from a config, or from --master/--slave"
+    )
+    p.add_argument(
+        "config",
+        nargs="?",
+        default=None,
+        help="a shipped config name (see 'teleop list') or a TOML file",
+    )
+    p.add_argument("--master", help="master URDF, shipped name or example-robot-data name")
+    p.add_argument("--master-frame", help="master end-effector frame")
+    p.add_argument("--master-q", type=float, nargs="+", help="master initial q [rad]")
+    p.add_argument("--slave", help="slave URDF, shipped name or example-robot-data name")
+    p.add_argument("--slave-frame", help="slave end-effector frame")
+    p.add_argument("--slave-q", type=float, nargs="+", help="slave initial q [rad]")
+    p.add_argument("--task", help="task axes (x, y, z, xy, xz, yz, xyz) or pose")
     p.add_argument("--duration", type=float, default=None, help="simulated time [s]")
     p.add_argument(
         "--mode", choices=["paper", "consistent"], default=None, help="decomposition variant"
@@ -37,9 +50,34 @@ def add_parser(sub) -> None:
     p.set_defaults(handler=run)
 
 
-def run(args: argparse.Namespace) -> int:
-    """Build the scenario, run it, write the outputs, print the headline figures."""
-    config = PairConfig.load(args.config).with_overrides(
+def config_from_args(args: argparse.Namespace) -> PairConfig:
+    """The config a command line asks for: a named/TOML config, or a pair from flags."""
+    pair_flags = (
+        args.master,
+        args.slave,
+        args.master_frame,
+        args.slave_frame,
+        args.master_q,
+        args.slave_q,
+        args.task,
+    )
+    if args.config is not None:
+        if any(f is not None for f in pair_flags):
+            raise ConfigError("give either CONFIG or --master/--slave flags, not both")
+        config = PairConfig.load(args.config)
+    elif args.master is None or args.slave is None:
+        raise ConfigError("give a CONFIG (see 'teleop list') or both --master and --slave")
+    else:
+        config = PairConfig.from_dict(
+            {
+                "name": "pair",
+                "task": {"axes": args.task or "xyz"},
+                "master": {"urdf": args.master, "frame": args.master_frame, "q0": args.master_q},
+                "slave": {"urdf": args.slave, "frame": args.slave_frame, "q0": args.slave_q},
+            },
+            source="<flags>",
+        )
+    config = config.with_overrides(
         duration_s=args.duration,
         mode=args.mode,
         control_rate_hz=args.control_rate,
@@ -47,24 +85,22 @@ def run(args: argparse.Namespace) -> int:
     )
     if args.true_human_torque:
         config.data["observer"]["enabled"] = False
-    physics = config["physics_rate_hz"]
-    if args.control_rate is not None and args.physics_rate is None and physics < args.control_rate:
-        config.data["physics_rate_hz"] = args.control_rate
+    if args.control_rate is not None and args.physics_rate is None:
+        config.data["physics_rate_hz"] = max(config["physics_rate_hz"], args.control_rate)
+    return config
+
+
+def run(args: argparse.Namespace) -> int:
+    """Build the scenario, run it, write the outputs, print the headline figures."""
+    config = config_from_args(args)
     out = _output_folder(args.out, config["name"], args.force)
     scenario = Scenario.from_config(config)
     result = scenario.run(progress=terminal_progress(f"teleop run {config['name']}"))
-    summary = summarize(
-        result,
-        mode=config["mode"],
-        control_rate_hz=config["control_rate_hz"],
-        physics_rate_hz=config["physics_rate_hz"],
-        settling_time_s=scenario.settling_time_s,
-        secondary_cost=_secondary_cost(scenario),
-    )
+    summary = scenario.summary(result)
     out.mkdir(parents=True, exist_ok=True)
     result.log.write_csv(out / "log.csv")
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
-    (out / "config.toml").write_text(config.to_toml())
+    (out / "config.toml").write_text(scenario.config.to_toml())
     print(headline(summary, out))
     if result.diverged is not None:
         print(
@@ -95,11 +131,6 @@ def _output_folder(out: str | None, name: str, force: bool) -> Path:
     elif path.exists() and not path.is_dir():
         raise ConfigError(f"output path {str(path)!r} exists and is not a folder")
     return path
-
-
-def _secondary_cost(scenario: Scenario):
-    null = scenario.controller.null_space
-    return None if null is None else null.task.cost
 
 
 def headline(summary: dict, out: Path) -> str:

@@ -14,29 +14,59 @@ from teleop.errors import ConfigError, listing
 
 REQUIRED = object()
 
-#: Every key a config may hold, with its default (REQUIRED: must be given).
+ARM = {
+    "urdf": REQUIRED,  # path, shipped URDF name, or example-robot-data name
+    "frame": None,  # end-effector frame (default 'ee' or the model's last frame)
+    "q0": None,  # initial q (default: away from singularities and joint limits)
+    "gravity": True,
+    "locked_joints": None,  # default: the joints that do not move the frame
+    "base_xyz": [0.0, 0.0, 0.0],  # placement in the scene [m] (display only)
+    "base_rpy": [0.0, 0.0, 0.0],  # [rad]
+}
+
+#: Every key a config may hold, with its default (REQUIRED: must be given). A None gain
+#: is computed at start from a natural frequency and a damping ratio (see Scenario).
 SCHEMA: dict[str, Any] = {
     "name": "custom",
     "mode": "consistent",
     "duration_s": 10.0,
-    "settling_time_s": None,
+    "settling_time_s": None,  # default: a quarter of the duration
     "control_rate_hz": 1000.0,
     "physics_rate_hz": 1000.0,
     "energy_limit_J": 1e3,
+    "saturate_torques": True,
+    "singular_threshold": 1e-2,  # [m/rad] smallest singular value before damping
     "task": {"axes": "xyz"},
-    "master": {"urdf": REQUIRED, "frame": None, "q0": None, "gravity": True},
-    "slave": {"urdf": REQUIRED, "frame": None, "q0": None, "gravity": True},
-    "shape": {"kp": REQUIRED, "kv": REQUIRED},
-    "null_space": {"gain": 1.0, "damping": 0.0, "tasks": []},
-    "observer": {"enabled": True, "kf": REQUIRED, "kl": REQUIRED},
+    "master": dict(ARM),
+    "slave": dict(ARM),
+    "mapping": {
+        "scale": 1.0,
+        "rotation_rpy": [0.0, 0.0, 0.0],
+        "offset": None,
+        "anchoring": "relative",
+    },
+    "shape": {"kp": None, "kv": None, "natural_frequency_hz": 5.0, "damping_ratio": 1.0},
+    "null_space": {
+        "gain": None,
+        "damping": None,
+        "natural_frequency_hz": 1.0,
+        "damping_ratio": 1.0,
+        "tasks": [{"type": "joint_centering"}],
+    },
+    "observer": {"enabled": True, "kf": 200.0, "kl": 10.0},
     "walls": [],
     "operator": {
-        "stiffness": 50.0,
-        "damping": 2.0,
+        "stiffness": None,
+        "damping": None,
+        "natural_frequency_hz": 0.5,
+        "damping_ratio": 1.0,
+        "rotational_stiffness": None,
+        "rotational_damping": None,
         "origin": "start",
         "interpolation": "minjerk",
-        "waypoints": None,
+        "waypoints": None,  # default: a few centimetres around the start
         "csv": None,
+        "clutch": [],  # [[press_s, release_s], ...]
     },
 }
 WALL_KEYS = ("faces", "stiffness", "damping")
@@ -44,6 +74,7 @@ TASK_KEYS = {
     "joint_difference": ("type", "joints", "weight"),
     "joint_reference": ("type", "q_ref", "weights", "weight"),
     "joint_limits": ("type", "weight"),
+    "joint_centering": ("type", "weights", "weight"),
     "manipulability": ("type", "weight"),
 }
 

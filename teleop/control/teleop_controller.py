@@ -144,7 +144,7 @@ class TeleopController:
         d = self.decomposition.decompose(self.mapping.apply(s1), s2)
         if self._clutched:
             tau_L = tau_E = np.zeros(len(d.xE))
-            tau1, tau2 = np.zeros(self.master.nv), self._hold_torque(s2)
+            tau1, tau2 = np.zeros(self.master.nv), self._hold_torque(s2, d)
         else:
             _, tau_fE = d.split_forces(tau_h, tau_e)
             tau_E = self.shape.torque(d, tau_fE)
@@ -168,11 +168,16 @@ class TeleopController:
             self.mapping.latch(s1, s2)
         self._clutched = self._clutch_wanted
 
-    def _hold_torque(self, s2: RobotState) -> np.ndarray:
-        """Task-space PD that holds the slave where the clutch found it [N m]."""
+    def _hold_torque(self, s2: RobotState, d: Decomposition) -> np.ndarray:
+        """Task-space PD that holds the slave where the clutch found it [N m].
+
+        The shape gains rescaled from the shape inertia to the slave's own task inertia,
+        diag(M2b) / diag(M_E): the slave holds with the shape system's natural frequency.
+        """
         h = self._hold
         error = task_error(h.x, h.R, s2.x, s2.R)
-        return s2.J.T @ (self.shape.kp * error - self.shape.kv * s2.xdot)
+        ratio = np.diag(d.slave.Mb) / np.diag(d.M_E)
+        return s2.J.T @ (ratio * (self.shape.kp * error - self.shape.kv * s2.xdot))
 
     def _saturate(self, tau1, tau2):
         if self._limits is None:

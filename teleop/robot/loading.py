@@ -7,7 +7,13 @@ from pathlib import Path
 from teleop.errors import RobotModelError, listing
 from teleop.robot.robot import Robot
 from teleop.robot.task_space import TaskSpace
-from teleop.robot.urdf_loading import build_model, check_urdf, packaged_urdfs, resolve_urdf_path
+from teleop.robot.urdf_loading import (
+    build_model,
+    check_urdf,
+    default_frame,
+    packaged_urdfs,
+    resolve_urdf_path,
+)
 
 
 def example_robot_data_names() -> list[str]:
@@ -23,6 +29,7 @@ def load_robot(
     task: str | TaskSpace = "xyz",
     *,
     gravity: bool = True,
+    locked_joints=None,
 ) -> Robot:
     """Load a robot from a URDF path, a shipped URDF name, or an example-robot-data name.
 
@@ -33,6 +40,7 @@ def load_robot(
             last frame.
         task: Task-space axes.
         gravity: ``False`` zeroes the model's gravity.
+        locked_joints: As in :meth:`Robot.from_urdf` (None: joints off the frame's path).
 
     Raises:
         RobotModelError: the spec names no file, shipped URDF or example-robot-data robot.
@@ -41,11 +49,14 @@ def load_robot(
     is_file = Path(text).expanduser().is_file() or text.endswith(".urdf")
     if is_file or text in packaged_urdfs():
         if frame is None:
-            model = build_model(check_urdf(resolve_urdf_path(text)), mimic=False)
-            frame = "ee" if model.existFrame("ee") else model.frames[-1].name
-        return Robot.from_urdf(text, frame=frame, task=task, gravity=gravity)
+            frame = default_frame(build_model(check_urdf(resolve_urdf_path(text)), mimic=False))
+        return Robot.from_urdf(
+            text, frame=frame, task=task, gravity=gravity, locked_joints=locked_joints
+        )
     if text in example_robot_data_names():
-        return Robot.from_example_robot_data(text, frame=frame, task=task, gravity=gravity)
+        return Robot.from_example_robot_data(
+            text, frame=frame, task=task, gravity=gravity, locked_joints=locked_joints
+        )
     raise RobotModelError(
         f"no robot {text!r}: not a file, not a shipped URDF ({listing(packaged_urdfs())}) "
         f"and not an example-robot-data robot ({listing(example_robot_data_names(), 12)})"

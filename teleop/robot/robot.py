@@ -18,6 +18,7 @@ from teleop.robot.urdf_loading import (
     UrdfSource,
     build_model,
     check_urdf,
+    default_frame,
     example_robot_data_source,
     resolve_urdf_path,
 )
@@ -129,14 +130,14 @@ class Robot:
 
         Args:
             name: The robot's name in example-robot-data.
-            frame: End-effector frame (default: the model's last frame).
+            frame: End-effector frame (default: one named like a TCP or tool, else the last).
             task: Task-space axes.
             locked_joints: As in :meth:`from_urdf`; by default a Panda's fingers are locked.
             gravity: ``False`` zeroes the model's gravity.
         """
         source = example_robot_data_source(name)
         if frame is None:
-            frame = build_model(source, mimic=bool(source.mimics)).frames[-1].name
+            frame = default_frame(build_model(source, mimic=False))
         return cls._from_source(source, frame, task, locked_joints, gravity, name)
 
     @classmethod

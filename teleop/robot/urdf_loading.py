@@ -172,3 +172,18 @@ def example_robot_data_source(name: str) -> UrdfSource:
                 for j in range(1, model.njoints)
             }
     return UrdfSource(source.path, source.package_dirs, source.mimics, reference_q)
+
+
+_FRAME_HINTS = ("tcp", "end_effector", "tool0", "tool", "ee_link", "eef")
+
+
+def default_frame(model: pin.Model) -> str:
+    """A likely end-effector frame: ``ee``, else one named like a tool or TCP, else the last."""
+    names = [f.name for f in model.frames]
+    if "ee" in names:
+        return "ee"
+    for hint in _FRAME_HINTS:
+        for name in reversed(names):
+            if hint in name.lower():
+                return name
+    return names[-1]

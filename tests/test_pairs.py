@@ -1,0 +1,111 @@
+"""Arbitrary URDF pairs from flags-like configs: defaults that settle without tuning."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from teleop.configs import PairConfig
+from teleop.simulation import Scenario
+
+DURATION_S = 6.0
+PAIRS = {
+    "omni3_panda_xyz": ("phantom_omni_3dof", None, "panda", None, "xyz"),
+    "omni3_ur5_xyz": ("phantom_omni_3dof", None, "ur5", None, "xyz"),
+    "omni3_kinova_xyz": ("phantom_omni_3dof", None, "kinova", "j2s6s200_end_effector", "xyz"),
+    "ur5_panda_pose": ("ur5", None, "panda", None, "pose"),
+}
+
+
+def pair_config(master, master_frame, slave, slave_frame, task, **top) -> PairConfig:
+    raw = {
+        "name": "pair",
+        "duration_s": DURATION_S,
+        "task": {"axes": task},
+        "master": {"urdf": master, "frame": master_frame},
+        "slave": {"urdf": slave, "frame": slave_frame},
+        **top,
+    }
+    return PairConfig.from_dict(raw)
+
+
+def run(config: PairConfig):
+    scenario = Scenario.from_config(config)
+    result = scenario.run()
+    return scenario, result, scenario.summary(result)
+
+
+@pytest.fixture(scope="module", params=list(PAIRS))
+def pair_run(request):
+    return request.param, *run(pair_config(*PAIRS[request.param]))
+
+
+def test_pair_runs_to_the_end(pair_run):
+    _, _, result, summary = pair_run
+    assert result.diverged is None
+    assert summary["duration_s"] == pytest.approx(DURATION_S)
+
+
+def test_coordination_settles_under_1mm_and_10mrad(pair_run):
+    name, _, _, summary = pair_run
+    assert summary["settling_time_s"] == pytest.approx(DURATION_S / 4)
+    assert summary["coordination_error_m"]["settled"] < 1e-3
+    if name.endswith("pose"):
+        assert summary["orientation_error_rad"]["settled"] < 0.01
+
+
+def test_operator_moves_the_master_a_few_centimetres(pair_run):
+    _, scenario, result, _ = pair_run
+    k = len(scenario.master.task.position_rows)
+    x1 = result.log.block("x1")[:, :k]
+    travel = np.linalg.norm(x1 - x1[0], axis=1).max()
+    assert 0.01 < travel < 0.1
+    x2 = result.log.block("x2")[:, :k]
+    assert np.linalg.norm(x2 - x2[0], axis=1).max() > 0.01  # and the slave follows
+
+
+def test_no_joint_or_effort_limit_is_exceeded(pair_run):
+    _, _, _, summary = pair_run
+    assert summary["events"]["saturated_ticks"] == 0
+    assert summary["events"]["joint_limit_excess_rad"] == 0.0
+
+
+def test_energy_balance_closes_with_gravity_on(pair_run):
+    _, scenario, result, summary = pair_run
+    assert scenario.master.has_gravity and scenario.slave.has_gravity
+    assert np.ptp(result.log.column("E_pot")) > 0
+    assert summary["energy"]["balance_residual_rel"] < 2e-3
+
+
+def test_square_pair_gives_the_same_run_in_both_modes():
+    """n2 = n1: the Euclidean and inertia-weighted inverses coincide (NOTES.md 8)."""
+    logs = []
+    for mode in ("paper", "consistent"):
+        config = pair_config(
+            "phantom_omni_3dof", None, "phantom_omni_3dof", None, "xyz", mode=mode, duration_s=3.0
+        )
+        _, result, summary = run(config)
+        assert summary["coordination_error_m"]["settled"] < 1e-3
+        logs.append(result.log)
+    for column in ("x2_0", "x2_1", "x2_2", "tau1_0", "tau2_2", "W_ctrl"):
+        np.testing.assert_allclose(
+            logs[0].column(column), logs[1].column(column), rtol=1e-6, atol=1e-9
+        )
+
+
+def test_clutch_holds_the_slave_and_relatches_without_a_jump():
+    config = pair_config("phantom_omni_3dof", None, "panda", None, "xyz", duration_s=4.0)
+    config.data["operator"]["clutch"] = [[1.5, 2.5]]
+    scenario, result, summary = run(config)
+    log = result.log
+    t, clutch = log.column("t"), log.column("clutch") > 0
+    assert summary["events"]["clutch_s"] == pytest.approx(1.0, abs=2e-3)
+    x1, x2, xE = log.block("x1"), log.block("x2"), log.block("xE")
+    held = clutch & (t > 1.6)
+    assert np.linalg.norm(x1[held] - x1[held][0], axis=1).max() > 5e-3  # master moves
+    assert np.linalg.norm(x2[held] - x2[held][0], axis=1).max() < 1e-3  # slave holds
+    after = np.flatnonzero(~clutch & (t > 2.5))[0]
+    assert np.linalg.norm(xE[after]) < 1e-4  # offset re-latched: no step in the error
+    v2 = np.linalg.norm(np.diff(x2, axis=0), axis=1) / np.diff(t)
+    assert v2[after - 5 : after + 5].max() < 0.05  # no jump in the slave's motion [m/s]
+    assert result.diverged is None
