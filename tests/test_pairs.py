@@ -109,3 +109,22 @@ def test_clutch_holds_the_slave_and_relatches_without_a_jump():
     v2 = np.linalg.norm(np.diff(x2, axis=0), axis=1) / np.diff(t)
     assert v2[after - 5 : after + 5].max() < 0.05  # no jump in the slave's motion [m/s]
     assert result.diverged is None
+
+
+def test_scaled_and_rotated_mapping_moves_the_slave_accordingly():
+    config = pair_config(
+        "phantom_omni_3dof",
+        None,
+        "panda",
+        None,
+        "xyz",
+        duration_s=4.0,
+        mapping={"scale": 2.0, "rotation_rpy": [0.0, 0.0, np.pi / 2]},
+    )
+    _, result, summary = run(config)
+    assert summary["coordination_error_m"]["settled"] < 1e-3
+    x1, x2 = result.log.block("x1"), result.log.block("x2")
+    R = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
+    expected = (2.0 * (x1 - x1[0])) @ R.T
+    np.testing.assert_allclose(x2 - x2[0], expected, atol=1e-3)
+    assert np.abs(expected).max() > 0.02
