@@ -1,8 +1,9 @@
-"""The ``teleop`` command line: ``inspect``, ``list``, ``run``."""
+"""The ``teleop`` command line: ``inspect``, ``list``, ``run``, ``replay``, ``plot``."""
 
 from __future__ import annotations
 
 import argparse
+import signal
 import sys
 from collections.abc import Sequence
 
@@ -11,14 +12,20 @@ from teleop.errors import TeleopError
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser with one sub-command per module under ``teleop.cli``."""
-    from teleop.cli import inspect_command, list_command, run_command
+    from teleop.cli import (
+        inspect_command,
+        list_command,
+        plot_command,
+        replay_command,
+        run_command,
+    )
 
     parser = argparse.ArgumentParser(
         prog="teleop",
         description="Passivity-based bilateral tele-operation of dissimilar robot arms.",
     )
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    for module in (inspect_command, list_command, run_command):
+    for module in (inspect_command, list_command, run_command, replay_command, plot_command):
         module.add_parser(sub)
     return parser
 
@@ -26,6 +33,7 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the CLI; a :class:`TeleopError` becomes one line on stderr and exit code 2."""
     args = build_parser().parse_args(argv)
+    signal.signal(signal.SIGTERM, _terminate)  # so that viewers and files are closed
     try:
         return int(args.handler(args) or 0)
     except TeleopError as err:
@@ -34,6 +42,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print(f"teleop {args.command}: interrupted", file=sys.stderr)
         return 130
+
+
+def _terminate(signum, frame) -> None:
+    raise KeyboardInterrupt
 
 
 if __name__ == "__main__":

@@ -8,6 +8,7 @@ import sys
 import time
 from pathlib import Path
 
+from teleop.cli.plot_command import write_plots
 from teleop.configs.pair_config import PairConfig
 from teleop.errors import ConfigError
 from teleop.simulation.scenario import Scenario
@@ -47,6 +48,13 @@ def add_parser(sub) -> None:
         help="give the controller the true human torque instead of the observer's",
     )
     p.add_argument("--force", action="store_true", help="overwrite an earlier run in --out")
+    p.add_argument(
+        "--view",
+        action="store_true",
+        help="show the run live in a meshcat viewer, paced to real time",
+    )
+    p.add_argument("--open", action="store_true", help="with --view: open a browser")
+    p.add_argument("--no-plots", action="store_true", help="do not write the PNG figures")
     p.set_defaults(handler=run)
 
 
@@ -95,12 +103,20 @@ def run(args: argparse.Namespace) -> int:
     config = config_from_args(args)
     out = _output_folder(args.out, config["name"], args.force)
     scenario = Scenario.from_config(config)
-    result = scenario.run(progress=terminal_progress(f"teleop run {config['name']}"))
+    on_tick = _live_view(scenario, args.open) if args.view else None
+    progress = None if args.view else terminal_progress(f"teleop run {config['name']}")
+    try:
+        result = scenario.run(progress=progress, on_tick=on_tick)
+    finally:
+        if on_tick is not None:
+            on_tick.scene.close()
     summary = scenario.summary(result)
     out.mkdir(parents=True, exist_ok=True)
     result.log.write_csv(out / "log.csv")
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     (out / "config.toml").write_text(scenario.config.to_toml())
+    if not args.no_plots:
+        write_plots(result.log, out / "plots")
     print(headline(summary, out))
     if result.diverged is not None:
         print(
@@ -110,6 +126,18 @@ def run(args: argparse.Namespace) -> int:
         )
         return EXIT_DIVERGED
     return 0
+
+
+def _live_view(scenario: Scenario, open_browser: bool):
+    import webbrowser
+
+    from teleop.viz.replay import LiveView, scene_for
+
+    scene = scene_for(scenario)
+    print(f"viewer: {scene.url}", flush=True)
+    if open_browser:
+        webbrowser.open(scene.url)
+    return LiveView(scene)
 
 
 def _output_folder(out: str | None, name: str, force: bool) -> Path:
@@ -151,6 +179,6 @@ def headline(summary: dict, out: Path) -> str:
             f"{summary['observer_rms_error_Nm']:.2e} N m",
             f"energy balance residual {en['balance_residual_rel']:.2e} of the total work; "
             f"max W_ctrl {en['W_ctrl_max_J']:.3e} J",
-            f"written to {out}/ (log.csv, summary.json, config.toml)",
+            f"written to {out}/ (log.csv, summary.json, config.toml, plots/)",
         ]
     )

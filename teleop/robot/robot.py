@@ -328,6 +328,39 @@ class Robot:
         """The configuration q (nq,) with the given joint coordinates (nv,) [rad]."""
         return pin.integrate(self.model, pin.neutral(self.model), np.asarray(angles, float))
 
+    # ------------------------------------------------------------------ display
+    def display_models(self) -> tuple[pin.Model, pin.GeometryModel]:
+        """The URDF's full model (every joint free) and its visual geometry, for viewers."""
+        if getattr(self, "_display", None) is None:
+            if self.source is None:
+                raise RobotModelError(f"{self.name}: no URDF source to build visuals from")
+            full = build_model(self.source, mimic=False)
+            try:
+                visual = pin.buildGeomFromUrdf(
+                    full,
+                    str(self.source.path),
+                    pin.GeometryType.VISUAL,
+                    package_dirs=list(self.source.package_dirs),
+                )
+            except (RuntimeError, ValueError) as err:
+                raise RobotModelError(
+                    f"cannot load the visual meshes of {self.name}: {err}"
+                ) from None
+            self._display = (full, visual)
+        return self._display
+
+    def display_q(self, q: np.ndarray) -> np.ndarray:
+        """The full model's configuration for q: locked joints at rest, mimics applied."""
+        full, _ = self.display_models()
+        dyn = self._dyn_model
+        qd = q if self._twin is None else self._twin.q(q)
+        out = pin.neutral(full)
+        for jid in range(1, dyn.njoints):
+            src = dyn.joints[jid]
+            dst = full.joints[full.getJointId(dyn.names[jid])]
+            out[dst.idx_q : dst.idx_q + dst.nq] = qd[src.idx_q : src.idx_q + src.nq]
+        return out
+
     # --------------------------------------------------------------- validation
     def check_q(self, q) -> np.ndarray:
         """Return q as a float array, or raise if it is not of length nq."""

@@ -122,10 +122,14 @@ class Scenario:
             limits=(self.master.limits, self.slave.limits),
         )
 
-    def run(self, progress=None) -> RunResult:
+    def run(self, progress=None, on_tick=None) -> RunResult:
         """Simulate the config's duration from the initial configurations."""
         return self.simulator.run(
-            float(self.config["duration_s"]), self.q1_0, self.q2_0, progress=progress
+            float(self.config["duration_s"]),
+            self.q1_0,
+            self.q2_0,
+            progress=progress,
+            on_tick=on_tick,
         )
 
 

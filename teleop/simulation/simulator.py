@@ -140,8 +140,19 @@ class Simulator:
         v1: np.ndarray | None = None,
         v2: np.ndarray | None = None,
         progress: Callable[[float], None] | None = None,
+        on_tick: Callable[[float, RunLog], None] | None = None,
     ) -> RunResult:
-        """Simulate from (q1, v1), (q2, v2) for ``duration_s`` [s]."""
+        """Simulate from (q1, v1), (q2, v2) for ``duration_s`` [s].
+
+        Args:
+            duration_s: Simulated time [s].
+            q1: Master initial configuration.
+            q2: Slave initial configuration.
+            v1: Master initial velocity [rad/s] (default zero).
+            v2: Slave initial velocity [rad/s] (default zero).
+            progress: Called with the completed fraction every 500 ticks.
+            on_tick: Called with (t, log) after every logged tick (a live view).
+        """
         m, s = self.master, self.slave
         q1, q2 = m.check_q(q1).copy(), s.check_q(q2).copy()
         v1 = np.zeros(m.nv) if v1 is None else m.check_v(v1).copy()
@@ -157,6 +168,8 @@ class Simulator:
         for k in range(ticks + 1):
             t = k * self.control_dt
             tau1, tau2, cause = self._tick(t, q1, v1, q2, v2, works, log)
+            if on_tick is not None:
+                on_tick(t, log)
             if cause is None and k < ticks:
                 for _ in range(self.substeps):
                     q1, v1, q2, v2, dW = self._rk4(t, q1, v1, q2, v2, tau1, tau2)

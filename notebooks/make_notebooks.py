@@ -1,0 +1,218 @@
+"""Write the three notebooks (no outputs) from the cells below: python make_notebooks.py."""
+
+from pathlib import Path
+
+import nbformat as nbf
+
+HERE = Path(__file__).resolve().parent
+
+PAPER = [
+    (
+        "md",
+        """# Reproducing Section 5 of the paper
+
+The paper's pair: a 2-dof PHANToM Omni master, a virtual planar 3R slave, the paper's gains,
+observer, wall and null-space gain (`teleop/configs/paper.toml`). Set up, run, look.""",
+    ),
+    (
+        "code",
+        """import tempfile
+from pathlib import Path
+
+import numpy as np
+from IPython.display import Image, display
+
+from teleop.configs import PairConfig
+from teleop.simulation import Scenario
+from teleop.viz.plots import write_figures
+from teleop.viz.replay import scene_for, show_row""",
+    ),
+    ("md", "## Set up and run (30 s of simulated time, mode `paper`)"),
+    (
+        "code",
+        """scenario = Scenario.from_config(PairConfig.load("paper"))
+result = scenario.run()
+summary = scenario.summary(result)
+keys = ("coordination_error_m", "max_abs_tau1_Nm", "max_abs_tau2_Nm", "wall_contact_s")
+{k: summary[k] for k in keys}""",
+    ),
+    ("md", "## The paper's claims"),
+    (
+        "code",
+        """log = result.log
+t, q2 = log.column("t"), log.block("q2")
+after5 = t >= 5
+max_torque = max(summary["max_abs_tau1_Nm"], summary["max_abs_tau2_Nm"])
+claims = {
+    "coordination error after 15 s < 1 mm": summary["coordination_error_m"]["settled"] < 1e-3,
+    "every joint torque < 2.2 N m": max_torque < 2.2,
+    "|theta22 - theta23| < 0.02 rad after 5 s": np.abs(q2[after5, 1] - q2[after5, 2]).max() < 0.02,
+    "the slave touches the wall for > 1 s": summary["wall_contact_s"] > 1.0,
+    "energy balance closes (< 0.2 %)": summary["energy"]["balance_residual_rel"] < 2e-3,
+}
+assert all(claims.values()), claims
+claims""",
+    ),
+    ("md", "## The figures (Figs. 4-9 in kind, and energy)"),
+    (
+        "code",
+        """for png in write_figures(log, Path(tempfile.mkdtemp())):
+    display(Image(filename=str(png), width=640))""",
+    ),
+    ("md", "## The scene: both arms, trails, the wall"),
+    (
+        "code",
+        """scene = scene_for(scenario)
+for k in range(0, log.rows, 250):
+    show_row(scene, log, k)
+scene.jupyter_cell()""",
+    ),
+    ("code", "scene.close()"),
+]
+
+SWAP = [
+    (
+        "md",
+        """# The same controller on another pair
+
+A 3-dof PHANToM Omni master drives a 7-dof Franka Panda (from example-robot-data) in `xyz`.
+Nothing is tuned: gains come from natural frequencies and the inertias at the start, the
+initial configurations are chosen away from singularities, and the offset between the two
+end-effectors is latched at start (relative anchoring).""",
+    ),
+    (
+        "code",
+        """import tempfile
+from pathlib import Path
+
+from IPython.display import Image, display
+
+from teleop.configs import PairConfig
+from teleop.simulation import Scenario
+from teleop.viz.plots import coordination_error, end_effector_positions
+from teleop.viz.replay import scene_for, show_row
+
+config = PairConfig.from_dict({
+    "duration_s": 6.0,
+    "task": {"axes": "xyz"},
+    "master": {"urdf": "phantom_omni_3dof"},
+    "slave": {"urdf": "panda"},
+})
+scenario = Scenario.from_config(config)
+scenario.master, scenario.slave""",
+    ),
+    (
+        "md",
+        """Compared with the paper's config only the two URDF names and the task changed.
+The computed gains are in the resolved config:""",
+    ),
+    ("code", """scenario.config["shape"], scenario.config["null_space"]["gain"]"""),
+    (
+        "code",
+        """result = scenario.run()
+summary = scenario.summary(result)
+assert summary["coordination_error_m"]["settled"] < 1e-3
+assert summary["events"]["saturated_ticks"] == 0
+summary["coordination_error_m"], summary["events"]""",
+    ),
+    (
+        "code",
+        """out = Path(tempfile.mkdtemp())
+for figure in (end_effector_positions, coordination_error):
+    display(Image(filename=str(figure(result.log, out)), width=640))""",
+    ),
+    (
+        "code",
+        """scene = scene_for(scenario)
+show_row(scene, result.log, result.log.rows - 1)
+scene.jupyter_cell()""",
+    ),
+    ("code", "scene.close()"),
+]
+
+INSIDE = [
+    (
+        "md",
+        """# Inside the decomposition
+
+S, Phi, the locked and shape inertias at one state of the paper's pair, and the two variants
+side by side (NOTES.md 6-8).""",
+    ),
+    (
+        "code",
+        """import numpy as np
+
+from teleop import Robot
+from teleop.decomposition import PassiveDecomposition
+
+np.set_printoptions(precision=5, suppress=True)
+master = Robot.from_urdf("phantom_omni_2dof", "ee", "xy", gravity=False)
+slave = Robot.from_urdf("planar_3r", "ee", "xy", gravity=False)
+rng = np.random.default_rng(0)
+s1 = master.update(np.array([0.26, -0.37]), rng.normal(size=2))
+s2 = slave.update(np.full(3, 1.57), rng.normal(size=3))""",
+    ),
+    ("md", "## S = T diag(J1, J2) and its inverse, without any large inverse"),
+    (
+        "code",
+        """d = PassiveDecomposition("paper").decompose(s1, s2)
+print("Phi =\\n", d.Phi)
+print("S =\\n", d.S)
+print("S S_inv =\\n", d.S @ d.S_inv)
+print("S_inv == pinv(S):", np.allclose(d.S_inv, np.linalg.pinv(d.S)))""",
+    ),
+    ("md", "## The inertia of eq. (26) is block-diagonal"),
+    (
+        "code",
+        """M = np.zeros((5, 5))
+M[:2, :2], M[2:, 2:] = s1.M, s2.M
+print(d.S_inv.T @ M @ d.S_inv)
+A, B = d.master.Mb, d.slave.Mb
+shape = np.linalg.inv(np.linalg.inv(A) + np.linalg.inv(B))
+print("M_L = M1b + M2b:", np.allclose(d.M_L, A + B))
+print("M_E = (M1b^-1 + M2b^-1)^-1:", np.allclose(d.M_E, shape))""",
+    ),
+    ("md", "## The two variants side by side: skew-symmetry and Cbar_LE = -Cbar_EL^T"),
+    (
+        "code",
+        """rows = []
+for mode in ("paper", "consistent"):
+    dm = PassiveDecomposition(mode).decompose(s1, s2)
+    K = dm.Mbar_dot - 2 * dm.Cbar
+    rows.append((mode, np.abs(K + K.T).max(), np.abs(dm.C_LE + dm.C_EL.T).max()))
+for mode, skew, coupling in rows:
+    print(f"{mode:>10s}: max|K + K^T| = {skew:.2e}   max|C_LE + C_EL^T| = {coupling:.2e}")
+assert rows[1][1] < 1e-8 and rows[0][1] > 1e-3""",
+    ),
+    (
+        "md",
+        """With the Euclidean inverses of the paper the passivity properties fail for n2 > n1
+(NOTES.md 7); with the inertia-weighted inverses they hold to round-off (NOTES.md 8).""",
+    ),
+]
+
+NOTEBOOKS = {
+    "01_paper_reproduction.ipynb": PAPER,
+    "02_swap_robots.ipynb": SWAP,
+    "03_inside_the_decomposition.ipynb": INSIDE,
+}
+
+
+def main() -> None:
+    """Write every notebook."""
+    for name, cells in NOTEBOOKS.items():
+        nb = nbf.v4.new_notebook()
+        nb.metadata["kernelspec"] = {
+            "name": "python3",
+            "display_name": "Python 3",
+            "language": "python",
+        }
+        nb.cells = [
+            nbf.v4.new_markdown_cell(src) if kind == "md" else nbf.v4.new_code_cell(src)
+            for kind, src in cells
+        ]
+        nbf.write(nb, HERE / name)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,151 @@
+"""The paper's Figs. 4-9 in kind, and an energy figure, drawn from a run's log."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from teleop.simulation.run_log import RunLog  # noqa: E402
+
+AXES = ("x", "y", "z", "rx", "ry", "rz")
+
+
+def _lines(ax, t, block, label, unit_scale=1.0, style="-", labels=None):
+    for k in range(block.shape[1]):
+        name = labels[k] if labels else str(k + 1)
+        ax.plot(t, unit_scale * block[:, k], style, label=f"{label}{name}")
+
+
+def _finish(fig, ax_list, path: Path) -> Path:
+    for ax in ax_list:
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc="best", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def end_effector_positions(log: RunLog, out: Path) -> Path:
+    """Fig. 4: both end-effectors' task coordinates over time, each in its own frame."""
+    t = log.column("t")
+    fig, axes = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    for ax, arm in zip(axes, ("x1", "x2"), strict=True):
+        block = log.block(arm)
+        _lines(ax, t, block[:, : min(3, block.shape[1])], f"{arm} ", labels=AXES)
+        ax.set_ylabel(f"{'master' if arm == 'x1' else 'slave'} position [m]")
+    axes[-1].set_xlabel("time [s]")
+    axes[0].set_title("End-effector positions (Fig. 4)")
+    return _finish(fig, axes, out / "end_effector_positions.png")
+
+
+def paths(log: RunLog, out: Path) -> Path:
+    """Fig. 5: the paths of both end-effectors in their first two position axes."""
+    fig, axes = plt.subplots(1, 2, figsize=(9, 4.5))
+    for ax, arm, color in zip(axes, ("x1", "x2"), ("tab:blue", "tab:orange"), strict=True):
+        block = log.block(arm)
+        k = min(2, block.shape[1])
+        if k == 2:
+            ax.plot(block[:, 0], block[:, 1], color=color, label=arm)
+            ax.set_xlabel("first task axis [m]")
+            ax.set_ylabel("second task axis [m]")
+            ax.axis("equal")
+        else:
+            ax.plot(log.column("t"), block[:, 0], color=color, label=arm)
+            ax.set_xlabel("time [s]")
+            ax.set_ylabel("position [m]")
+        ax.set_title(("master" if arm == "x1" else "slave") + " path (Fig. 5)")
+    return _finish(fig, axes, out / "end_effector_paths.png")
+
+
+def coordination_error(log: RunLog, out: Path) -> Path:
+    """Fig. 6: the shape system, x1 - x2 in mapped coordinates, over time [mm]."""
+    t, xE = log.column("t"), log.block("xE")
+    k = log.block("f_e").shape[1]
+    fig, ax = plt.subplots(figsize=(8, 4))
+    _lines(ax, t, xE[:, :k], "xE ", 1e3, labels=AXES)
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("coordination error [mm]")
+    ax.set_title("Shape system: coordination error (Fig. 6)")
+    ax.set_yscale("symlog", linthresh=1.0)
+    return _finish(fig, [ax], out / "coordination_error.png")
+
+
+def joint_torques(log: RunLog, out: Path) -> Path:
+    """Fig. 7: the joint torques applied to both arms."""
+    t = log.column("t")
+    fig, axes = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    _lines(axes[0], t, log.block("tau1"), "tau1,")
+    _lines(axes[1], t, log.block("tau2"), "tau2,")
+    axes[0].set_ylabel("master torque [N m]")
+    axes[1].set_ylabel("slave torque [N m]")
+    axes[1].set_xlabel("time [s]")
+    axes[0].set_title("Joint control torques (Fig. 7)")
+    return _finish(fig, axes, out / "joint_torques.png")
+
+
+def human_and_environment(log: RunLog, out: Path) -> Path:
+    """Fig. 8: the human torque, true and as the controller used it, and the wall's torque."""
+    t = log.column("t")
+    fig, axes = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    _lines(axes[0], t, log.block("tau_h"), "true tau_h,")
+    _lines(axes[0], t, log.block("tau_h_hat"), "estimate,", style="--")
+    _lines(axes[1], t, log.block("tau_e"), "tau_e,")
+    axes[0].set_ylabel("human torque [N m]")
+    axes[1].set_ylabel("environment torque [N m]")
+    axes[1].set_xlabel("time [s]")
+    axes[0].set_title("Human torque and environment torque (Fig. 8)")
+    return _finish(fig, axes, out / "human_and_environment_torques.png")
+
+
+def slave_joints(log: RunLog, out: Path) -> Path:
+    """Fig. 9: the slave's joint positions (the secondary task shows here)."""
+    t = log.column("t")
+    fig, ax = plt.subplots(figsize=(8, 4))
+    _lines(ax, t, log.block("q2"), "q2,")
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("slave joint position [rad]")
+    ax.set_title("Slave joint positions (Fig. 9)")
+    return _finish(fig, [ax], out / "slave_joint_positions.png")
+
+
+def energy(log: RunLog, out: Path) -> Path:
+    """Energy and passivity: E, the cumulative works and the balance residual [J]."""
+    t = log.column("t")
+    e = log.column("E_kin") + log.column("E_pot")
+    works = {c: log.column(c) for c in ("W_ctrl", "W_human", "W_env")}
+    fig, axes = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    axes[0].plot(t, log.column("E_kin"), label="kinetic energy")
+    if np.any(log.column("E_pot") != log.column("E_pot")[0]):
+        axes[0].plot(t, log.column("E_pot") - log.column("E_pot")[0], label="potential - E_pot(0)")
+    for name, w in works.items():
+        axes[0].plot(t, w, label=f"{name} (cumulative work)")
+    axes[0].set_ylabel("energy [J]")
+    axes[0].set_title("Energy and passivity: max W_ctrl is c^2 of Assumption 4")
+    axes[1].plot(t, e - e[0] - sum(works.values()), color="k", label="E - E(0) - sum W")
+    axes[1].set_ylabel("balance residual [J]")
+    axes[1].set_xlabel("time [s]")
+    return _finish(fig, axes, out / "energy_and_passivity.png")
+
+
+FIGURES = (
+    end_effector_positions,
+    paths,
+    coordination_error,
+    joint_torques,
+    human_and_environment,
+    slave_joints,
+    energy,
+)
+
+
+def write_figures(log: RunLog, out_dir: str | Path) -> list[Path]:
+    """Write every figure of a run's log as PNG files into ``out_dir``; return their paths."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    return [figure(log, out) for figure in FIGURES]

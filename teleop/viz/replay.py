@@ -1,0 +1,111 @@
+"""Scenes from scenarios, live views of a running simulation, and replays of saved runs."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+from teleop.configs.pair_config import PairConfig
+from teleop.errors import ConfigError
+from teleop.simulation.run_log import RunLog
+from teleop.simulation.scenario import Scenario
+from teleop.viz.scene import TeleopScene, _reach, base_transform
+
+
+def scene_for(scenario: Scenario, viewer=None) -> TeleopScene:
+    """The scene of a scenario: bases from the config, side by side when both are at 0."""
+    c = scenario.config
+    bases = [base_transform(c[arm]["base_xyz"], c[arm]["base_rpy"]) for arm in ("master", "slave")]
+    if np.allclose(bases[0], bases[1]):
+        gap = 0.5 * (_reach(scenario.master) + _reach(scenario.slave)) + 0.1
+        bases[0][1, 3] -= gap
+        bases[1][1, 3] += gap
+    env = scenario.simulator.environment
+    walls = [] if env is None else env.parts
+    return TeleopScene(scenario.master, scenario.slave, bases[0], bases[1], walls, viewer)
+
+
+class LiveView:
+    """Shows a running simulation at ``fps`` frames per second, paced to real time.
+
+    Pass it as ``on_tick`` to :meth:`Simulator.run`.
+    """
+
+    def __init__(self, scene: TeleopScene, fps: float = 30.0, speed: float = 1.0):
+        self.scene, self.period, self.speed = scene, 1.0 / fps, speed
+        self._next = 0.0
+        self._start: float | None = None
+
+    def __call__(self, t: float, log: RunLog) -> None:
+        """Draw the latest row when a frame is due; sleep to keep to real time."""
+        if t < self._next:
+            return
+        self._next = t + self.period * self.speed
+        if self._start is None:
+            self._start = time.perf_counter() - t / self.speed
+        show_row(self.scene, log, log.rows - 1)
+        lag = self._start + t / self.speed - time.perf_counter()
+        if lag > 0:
+            time.sleep(lag)
+
+
+def show_row(scene: TeleopScene, log: RunLog, k: int) -> None:
+    """Display row k of a run's log."""
+    row = log.data[k]
+    cols = log._index
+
+    def block(prefix: str) -> np.ndarray:
+        return row[
+            [
+                i
+                for c, i in cols.items()
+                if c.rsplit("_", 1)[0] == prefix and c.rsplit("_", 1)[-1].isdigit()
+            ]
+        ]
+
+    scene.show(block("q1"), block("q2"), block("x1"), block("x2"), block("f_e"))
+
+
+def load_run(run_dir: str | Path) -> tuple[Scenario, RunLog]:
+    """The scenario and the log of a saved run (a folder written by ``teleop run``)."""
+    run_dir = Path(run_dir)
+    for name in ("config.toml", "log.csv"):
+        if not (run_dir / name).is_file():
+            raise ConfigError(
+                f"{str(run_dir)!r} holds no {name}: give a folder written by 'teleop run'"
+            )
+    return Scenario.from_config(PairConfig.load(run_dir / "config.toml")), RunLog.read_csv(
+        run_dir / "log.csv"
+    )
+
+
+def replay(
+    scene: TeleopScene,
+    log: RunLog,
+    speed: float = 1.0,
+    loop: bool = False,
+    fps: float = 30.0,
+    stop: Callable[[], bool] | None = None,
+) -> int:
+    """Play a log back at ``speed`` times real time; return the number of frames shown."""
+    if speed <= 0:
+        raise ConfigError(f"replay speed must be positive, got {speed}")
+    t = log.column("t")
+    frames = 0
+    while True:
+        start = time.perf_counter()
+        for frame_time in np.arange(t[0], t[-1] + 1e-9, speed / fps):
+            k = min(int(np.searchsorted(t, frame_time)), len(t) - 1)
+            show_row(scene, log, k)
+            frames += 1
+            lag = start + (frame_time - t[0]) / speed - time.perf_counter()
+            if lag > 0:
+                time.sleep(lag)
+            if stop is not None and stop():
+                return frames
+        if not loop:
+            return frames
+        scene._trails = {node: [] for node in scene.robots}
