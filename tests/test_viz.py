@@ -113,7 +113,7 @@ def test_browser_shows_the_arms_of_a_replay(short_run, tmp_path):
     assert CHROMIUM is not None, "TELEOP_REQUIRE_BROWSER is set but Chromium is missing"
 
     replay = subprocess.Popen(
-        [sys.executable, "-m", "teleop", "replay", str(short_run), "--loop", "--speed", "4"],
+        [sys.executable, "-m", "teleop", "replay", str(short_run), "--speed", "20", "--hold"],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
@@ -121,14 +121,14 @@ def test_browser_shows_the_arms_of_a_replay(short_run, tmp_path):
     )
     blank = meshcat.Visualizer()
     try:
-        url = None
+        url, held = None, False
         deadline = time.time() + 120
-        while url is None and time.time() < deadline:
+        while not held and time.time() < deadline:
             line = replay.stdout.readline()
             if line.startswith("viewer: "):
                 url = line.split(" ", 1)[1].strip()
-        assert url, "teleop replay printed no viewer URL"
-        time.sleep(3)  # a few frames played
+            held = line.startswith("holding the viewer open")
+        assert url and held, "teleop replay printed no viewer URL or did not finish playing"
         shown = screenshot(url, tmp_path / "replay.png", tmp_path / "profile1")
         empty = screenshot(blank.url(), tmp_path / "blank.png", tmp_path / "profile2")
     finally:

@@ -13,6 +13,7 @@ from teleop.errors import TeleopError
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser with one sub-command per module under ``teleop.cli``."""
     from teleop.cli import (
+        bench_command,
         inspect_command,
         list_command,
         plot_command,
@@ -25,7 +26,14 @@ def build_parser() -> argparse.ArgumentParser:
         description="Passivity-based bilateral tele-operation of dissimilar robot arms.",
     )
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    for module in (inspect_command, list_command, run_command, replay_command, plot_command):
+    for module in (
+        inspect_command,
+        list_command,
+        run_command,
+        replay_command,
+        plot_command,
+        bench_command,
+    ):
         module.add_parser(sub)
     return parser
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import time
 import webbrowser
 
 
@@ -13,6 +14,11 @@ def add_parser(sub) -> None:
     p.add_argument("--speed", type=float, default=1.0, help="speed factor (2: twice real time)")
     p.add_argument("--loop", action="store_true", help="play again and again until Ctrl-C")
     p.add_argument("--open", action="store_true", help="open the viewer in a browser")
+    p.add_argument(
+        "--hold",
+        action="store_true",
+        help="after playing, keep the viewer open on the last frame until Ctrl-C",
+    )
     p.set_defaults(handler=run)
 
 
@@ -27,7 +33,11 @@ def run(args: argparse.Namespace) -> int:
         webbrowser.open(scene.url)
     try:
         frames = replay(scene, log, speed=args.speed, loop=args.loop)
+        print(f"replayed {frames} frames of {log.column('t')[-1]:.2f} s", flush=True)
+        if args.hold:
+            print("holding the viewer open; Ctrl-C to quit", flush=True)
+            while True:
+                time.sleep(1.0)
     finally:
         scene.close()
-    print(f"replayed {frames} frames of {log.column('t')[-1]:.2f} s")
     return 0

@@ -1,0 +1,173 @@
+"""`teleop bench`: the control step against the Pinocchio calls it cannot avoid.
+
+For each pair: run a short simulation, take the states it visited, and time on those states
+
+* the control step, ``TeleopController.step`` (kinematics and dynamics update, mapping,
+  decomposition, controllers, observer);
+* the baseline, the Pinocchio calls that step cannot avoid: for each arm ``crba`` (M),
+  ``computeCoriolisMatrix`` (C, and the joint Jacobians and their time variation),
+  ``updateFramePlacement`` (x), ``getFrameJacobian`` (J), ``getFrameJacobianTimeVariation``
+  (Jdot);
+
+then the simulator's real-time factor at 1 kHz physics and control with logging on, the peak
+memory of that run and the size of its log per simulated second. All in one process, one run.
+"""
+
+from __future__ import annotations
+
+import io
+import time
+import tracemalloc
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from teleop.configs.pair_config import PairConfig
+from teleop.simulation.scenario import Scenario
+
+_LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+
+
+def paper_pair() -> PairConfig:
+    """The paper's config."""
+    return PairConfig.load("paper")
+
+
+def omni3_pair(slave: str = "panda", duration_s: float = 10.0) -> PairConfig:
+    """phantom_omni_3dof -> ``slave`` in xyz with the defaults."""
+    return PairConfig.from_dict(
+        {
+            "name": f"phantom3_{slave}",
+            "duration_s": duration_s,
+            "task": {"axes": "xyz"},
+            "master": {"urdf": "phantom_omni_3dof"},
+            "slave": {"urdf": slave},
+        }
+    )
+
+
+@dataclass(frozen=True)
+class Timing:
+    """Median and 99th percentile of repeated calls [us]."""
+
+    median: float
+    p99: float
+
+    @classmethod
+    def of(cls, seconds: np.ndarray) -> Timing:
+        """From per-call durations [s]."""
+        us = 1e6 * np.asarray(seconds)
+        return cls(float(np.median(us)), float(np.percentile(us, 99)))
+
+
+def _visited_states(scenario: Scenario, seconds: float):
+    """States (q1, v1, q2, v2, tau_e) of a real run of ``seconds``, one per control tick."""
+    sim = scenario.simulator
+    result = sim.run(seconds, scenario.q1_0, scenario.q2_0)
+    log = result.log
+    m, s = scenario.master, scenario.slave
+    q1 = [m.configuration(a) if m.nq != m.nv else a for a in log.block("q1")]
+    q2 = [s.configuration(a) if s.nq != s.nv else a for a in log.block("q2")]
+    return list(zip(q1, log.block("dq1"), q2, log.block("dq2"), log.block("tau_e"), strict=True))
+
+
+def time_control_step(scenario: Scenario, states, steps: int) -> Timing:
+    """Time ``TeleopController.step`` over ``steps`` calls cycling through ``states``."""
+    ctrl = scenario.controller
+    q1, v1, q2, v2, _ = states[0]
+    ctrl.start(q1, v1, q2, v2)
+    dt = scenario.simulator.control_dt
+    durations = np.empty(steps)
+    clock = time.perf_counter
+    for k in range(steps):
+        q1, v1, q2, v2, tau_e = states[k % len(states)]
+        start = clock()
+        ctrl.step(q1, v1, q2, v2, tau_e, dt)
+        durations[k] = clock() - start
+    return Timing.of(durations)
+
+
+def time_baseline(scenario: Scenario, states, steps: int) -> Timing:
+    """Time the unavoidable Pinocchio calls for both arms at the same states."""
+    arms = []
+    for robot in (scenario.master, scenario.slave):
+        tw = robot._twin
+        model = robot._dyn_model
+        arms.append((model, model.createData(), robot._dyn_frame_id, tw))
+    durations = np.empty(steps)
+    clock = time.perf_counter
+    for k in range(steps):
+        q1, v1, q2, v2, _ = states[k % len(states)]
+        start = clock()
+        for (model, data, fid, tw), q, v in zip(arms, (q1, q2), (v1, v2), strict=True):
+            if tw is not None:
+                q, v = tw.q(q), tw.v(v)
+            pin.crba(model, data, q)
+            pin.computeCoriolisMatrix(model, data, q, v)
+            pin.updateFramePlacement(model, data, fid)
+            pin.getFrameJacobian(model, data, fid, _LWA)
+            pin.getFrameJacobianTimeVariation(model, data, fid, _LWA)
+        durations[k] = clock() - start
+    return Timing.of(durations)
+
+
+def simulate(config: PairConfig, seconds: float) -> dict:
+    """Real-time factor, peak memory [MB] and log bytes per simulated second of a run."""
+    scenario = Scenario.from_config(config.with_overrides(duration_s=seconds))
+    tracemalloc.start()
+    start = time.perf_counter()
+    result = scenario.run()
+    wall = time.perf_counter() - start
+    _, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    buffer = io.StringIO()
+    np.savetxt(buffer, result.log.data, delimiter=",", fmt="%.10g")
+    return {
+        "real_time_factor": seconds / wall,
+        "peak_memory_mb": peak / 2**20,
+        "log_bytes_per_s": len(buffer.getvalue()) / seconds,
+    }
+
+
+def bench_pair(config: PairConfig, steps: int = 10_000, sim_seconds: float = 3.0) -> dict:
+    """Every figure of one pair (see the module docstring)."""
+    scenario = Scenario.from_config(config)
+    states = _visited_states(scenario, min(float(config["duration_s"]), 10.0))
+    step = time_control_step(scenario, states, steps)
+    base = time_baseline(scenario, states, steps)
+    figures = simulate(config, sim_seconds)
+    return {
+        "n1": scenario.master.nv,
+        "n2": scenario.slave.nv,
+        "step_us": {"median": step.median, "p99": step.p99},
+        "baseline_us": {"median": base.median, "p99": base.p99},
+        "ratio": step.median / base.median,
+        **figures,
+    }
+
+
+def run_benchmark(
+    steps: int = 10_000,
+    sim_seconds: float = 3.0,
+    scaling_slaves: tuple[str, ...] = ("phantom_omni_3dof", "ur5", "panda"),
+) -> dict:
+    """The whole benchmark: both pairs, then the step cost as the slave grows."""
+    pairs = {
+        "paper": bench_pair(paper_pair(), steps, sim_seconds),
+        "phantom3_panda": bench_pair(omni3_pair("panda"), steps, sim_seconds),
+    }
+    scaling = {}
+    for slave in scaling_slaves:
+        scenario = Scenario.from_config(omni3_pair(slave))
+        states = _visited_states(scenario, 2.0)
+        n = max(steps // 5, 1000)
+        step = time_control_step(scenario, states, n)
+        base = time_baseline(scenario, states, n)
+        scaling[str(scenario.slave.nv)] = {
+            "slave": slave,
+            "step_us": {"median": step.median, "p99": step.p99},
+            "baseline_us": {"median": base.median},
+            "ratio": step.median / base.median,
+        }
+    return {"pairs": pairs, "scaling": scaling}

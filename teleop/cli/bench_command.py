@@ -1,0 +1,55 @@
+"""``teleop bench [--json]``: control-step cost against Pinocchio's, real-time factor."""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+
+def add_parser(sub) -> None:
+    """Register ``bench`` on the sub-command parser."""
+    p = sub.add_parser("bench", help="time the control step against its Pinocchio baseline")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--steps", type=int, default=10_000, help="control steps timed per pair")
+    p.add_argument(
+        "--sim-seconds",
+        type=float,
+        default=3.0,
+        help="simulated time of the real-time-factor run [s]",
+    )
+    p.set_defaults(handler=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the benchmark and print it."""
+    from teleop.benchmark import run_benchmark
+
+    figures = run_benchmark(steps=args.steps, sim_seconds=args.sim_seconds)
+    print(json.dumps(figures, indent=2) if args.json else table(figures))
+    return 0
+
+
+def table(figures: dict) -> str:
+    """A plain-text table of the figures."""
+    lines = [
+        "pair             step median/p99 [us]  baseline [us]  ratio  RTF    peak MB  log B/s",
+        "---------------  --------------------  -------------  -----  -----  -------  -------",
+    ]
+    for name, p in figures["pairs"].items():
+        lines.append(
+            f"{name:15s}  {p['step_us']['median']:8.1f} / {p['step_us']['p99']:8.1f}"
+            f"  {p['baseline_us']['median']:13.1f}  {p['ratio']:5.1f}"
+            f"  {p['real_time_factor']:5.2f}  {p['peak_memory_mb']:7.1f}"
+            f"  {p['log_bytes_per_s']:7.0f}"
+        )
+    lines += [
+        "",
+        "scaling (phantom_omni_3dof -> slave, xyz):",
+        "n2  slave               step median [us]  baseline [us]  ratio",
+    ]
+    for n2, row in figures["scaling"].items():
+        lines.append(
+            f"{n2:>2s}  {row['slave']:18s}  {row['step_us']['median']:16.1f}"
+            f"  {row['baseline_us']['median']:13.1f}  {row['ratio']:5.1f}"
+        )
+    return "\n".join(lines)
