@@ -10,14 +10,15 @@ For each pair: run a short simulation, take the states it visited, and time on t
   (Jdot);
 
 then the simulator's real-time factor at 1 kHz physics and control with logging on, the peak
-memory of that run and the size of its log per simulated second. All in one process, one run.
+resident memory of the process (``ru_maxrss``, so it includes Pinocchio, numpy and the models)
+and the size of the run's log per simulated second. All in one process, one run.
 """
 
 from __future__ import annotations
 
 import io
+import resource
 import time
-import tracemalloc
 from dataclasses import dataclass
 
 import numpy as np
@@ -115,12 +116,10 @@ def time_baseline(scenario: Scenario, states, steps: int) -> Timing:
 def simulate(config: PairConfig, seconds: float) -> dict:
     """Real-time factor, peak memory [MB] and log bytes per simulated second of a run."""
     scenario = Scenario.from_config(config.with_overrides(duration_s=seconds))
-    tracemalloc.start()
     start = time.perf_counter()
     result = scenario.run()
     wall = time.perf_counter() - start
-    _, peak = tracemalloc.get_traced_memory()
-    tracemalloc.stop()
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024  # Linux: kB
     buffer = io.StringIO()
     np.savetxt(buffer, result.log.data, delimiter=",", fmt="%.10g")
     return {
@@ -130,10 +129,19 @@ def simulate(config: PairConfig, seconds: float) -> dict:
     }
 
 
-def bench_pair(config: PairConfig, steps: int = 10_000, sim_seconds: float = 3.0) -> dict:
-    """Every figure of one pair (see the module docstring)."""
+def bench_pair(
+    config: PairConfig, steps: int = 10_000, sim_seconds: float = 3.0, states_seconds: float = 10.0
+) -> dict:
+    """Every figure of one pair (see the module docstring).
+
+    Args:
+        config: The pair.
+        steps: Control steps timed (and as many baseline calls).
+        sim_seconds: Simulated time of the real-time-factor run [s].
+        states_seconds: Length of the run whose states are replayed [s].
+    """
     scenario = Scenario.from_config(config)
-    states = _visited_states(scenario, min(float(config["duration_s"]), 10.0))
+    states = _visited_states(scenario, min(float(config["duration_s"]), states_seconds))
     step = time_control_step(scenario, states, steps)
     base = time_baseline(scenario, states, steps)
     figures = simulate(config, sim_seconds)

@@ -60,12 +60,23 @@ class JacobianInverse(ABC):
     def __init__(self, threshold: float = 1e-2):
         self.threshold = threshold
 
-    def damping(self, J: np.ndarray) -> float:
-        """lambda^2 for this Jacobian: 0 away from singularities."""
+    def damping(self, G: np.ndarray) -> float:
+        """lambda^2 for the Gram matrix G = J J^T: 0 away from singularities.
+
+        The smallest eigenvalue of G is at least det(G) / trace(G)^(m-1); only when that cheap
+        bound falls below threshold^2 is the eigenvalue computed.
+        """
         if self.threshold <= 0:
             return 0.0
-        sigma2 = max(float(np.linalg.eigvalsh(J @ J.T)[0]), 0.0)
         t2 = self.threshold**2
+        m = G.shape[0]
+        trace = float(np.trace(G))
+        if m == 1:
+            sigma2 = trace
+        elif float(np.linalg.det(G)) >= t2 * trace ** (m - 1):
+            return 0.0
+        else:
+            sigma2 = max(float(np.linalg.eigvalsh(G)[0]), 0.0)
         return 0.0 if sigma2 >= t2 else (1.0 - sigma2 / t2) * t2
 
     @abstractmethod
@@ -86,11 +97,14 @@ class EuclideanInverse(JacobianInverse):
         """See the class docstring."""
         J, Jd, M = state.J, state.Jdot, state.M
         n = J.shape[1]
-        lam2 = self.damping(J)
-        G = J @ J.T + lam2 * np.eye(J.shape[0])
-        Jinv = np.linalg.solve(G, J).T
+        G = J @ J.T
+        lam2 = self.damping(G)
+        if lam2 > 0:
+            G = G + lam2 * np.eye(J.shape[0])
+        G_inv = np.linalg.inv(G)
+        Jinv = J.T @ G_inv
         N = np.eye(n) - Jinv @ J
-        Jinv_dot = N @ np.linalg.solve(G, Jd).T - Jinv @ Jd @ Jinv
+        Jinv_dot = N @ Jd.T @ G_inv - Jinv @ Jd @ Jinv
         MJ = M @ Jinv
         Mb = Jinv.T @ MJ
         P = Jinv_dot.T @ MJ
@@ -111,12 +125,12 @@ class InertiaWeightedInverse(JacobianInverse):
         """See the class docstring."""
         J, M = state.J, state.M
         n = J.shape[1]
-        chol = np.linalg.cholesky(M)
-        Y = _cho_solve(chol, J.T)  # M^-1 J^T
-        lam2 = self.damping(J)
+        M_inv = np.linalg.inv(M)
+        Y = M_inv @ J.T
+        lam2 = self.damping(J @ J.T)
         G = J @ Y
         if lam2 > 0:  # damping scaled by the mean inverse inertia, to keep units
-            G = G + lam2 * np.trace(_cho_solve(chol, np.eye(n))) / n * np.eye(J.shape[0])
+            G = G + lam2 * np.trace(M_inv) / n * np.eye(J.shape[0])
         Lam = np.linalg.inv(G)
         Lam = 0.5 * (Lam + Lam.T)
         Jbar = Y @ Lam
@@ -124,11 +138,6 @@ class InertiaWeightedInverse(JacobianInverse):
         Mb_dot = -P - P.T + Jbar.T @ state.Mdot @ Jbar
         N = np.eye(n) - J.T @ Jbar.T
         return TaskInverse(Jinv=Jbar, Mb=Lam, Mb_dot=Mb_dot, N=N, damped=lam2 > 0)
-
-
-def _cho_solve(L: np.ndarray, B: np.ndarray) -> np.ndarray:
-    """Solve (L L^T) X = B for a lower Cholesky factor L."""
-    return np.linalg.solve(L.T, np.linalg.solve(L, B))
 
 
 INVERSES: dict[str, type[JacobianInverse]] = {

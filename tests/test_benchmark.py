@@ -1,0 +1,22 @@
+"""`teleop bench`: the figures it reports are there and sane (timings are not asserted)."""
+
+from __future__ import annotations
+
+from teleop.benchmark.control_step_bench import bench_pair, paper_pair
+
+
+def test_bench_pair_reports_every_figure():
+    figures = bench_pair(paper_pair(), steps=300, sim_seconds=0.2, states_seconds=0.3)
+    for key in (
+        "step_us",
+        "baseline_us",
+        "ratio",
+        "real_time_factor",
+        "peak_memory_mb",
+        "log_bytes_per_s",
+    ):
+        assert key in figures
+    assert 0 < figures["baseline_us"]["median"] < figures["step_us"]["median"]
+    assert figures["step_us"]["median"] <= figures["step_us"]["p99"]
+    assert figures["ratio"] > 1 and figures["real_time_factor"] > 0
+    assert figures["log_bytes_per_s"] > 1000 * 100  # a row of ~40 numbers per millisecond
