@@ -68,14 +68,17 @@ class RunLog:
         """One column by name."""
         return self.data[:, self._index[name]]
 
-    def block(self, prefix: str) -> np.ndarray:
-        """All columns ``prefix_0, prefix_1, ...`` as a (rows, k) array."""
-        cols = [
+    def indices(self, prefix: str) -> list[int]:
+        """Column indices of ``prefix_0, prefix_1, ...``."""
+        return [
             k
             for c, k in self._index.items()
             if c.rsplit("_", 1)[0] == prefix and c.rsplit("_", 1)[-1].isdigit()
         ]
-        return self.data[:, cols]
+
+    def block(self, prefix: str) -> np.ndarray:
+        """All columns ``prefix_0, prefix_1, ...`` as a (rows, k) array."""
+        return self.data[:, self.indices(prefix)]
 
     def write_csv(self, path: str | Path) -> None:
         """Write ``log.csv`` with a header row."""

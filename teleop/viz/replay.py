@@ -55,18 +55,8 @@ class LiveView:
 def show_row(scene: TeleopScene, log: RunLog, k: int) -> None:
     """Display row k of a run's log."""
     row = log.data[k]
-    cols = log._index
-
-    def block(prefix: str) -> np.ndarray:
-        return row[
-            [
-                i
-                for c, i in cols.items()
-                if c.rsplit("_", 1)[0] == prefix and c.rsplit("_", 1)[-1].isdigit()
-            ]
-        ]
-
-    scene.show(block("q1"), block("q2"), block("x1"), block("x2"), block("f_e"))
+    q1, q2, x1, x2, f_e = (row[log.indices(p)] for p in ("q1", "q2", "x1", "x2", "f_e"))
+    scene.show(q1, q2, x1, x2, f_e)
 
 
 def load_run(run_dir: str | Path) -> tuple[Scenario, RunLog]:
