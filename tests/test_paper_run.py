@@ -40,6 +40,11 @@ def test_every_joint_torque_under_the_phantom_limit(paper_run):
     assert summary["events"]["saturated_ticks"] == 0  # the bound is met, not clipped to
 
 
+def test_joints_stay_inside_the_urdf_limits(paper_run):
+    _, summary = paper_run
+    assert summary["events"]["joint_limit_excess_rad"] == 0.0
+
+
 def test_secondary_task_holds_after_5s(paper_run):
     result, _ = paper_run
     t, q2 = result.log.column("t"), result.log.block("q2")

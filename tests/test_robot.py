@@ -117,7 +117,7 @@ def test_task_kinematics_matches_update(arm, rng):
 
 def test_limits_come_from_the_urdf(master, ur5):
     np.testing.assert_allclose(master.limits.effort, [2.2, 2.2])
-    np.testing.assert_allclose(master.limits.lower, [-2.0, -2.0])
+    np.testing.assert_allclose(master.limits.lower, [-2.0, -3.2])
     assert np.all(np.isfinite(ur5.limits.effort))
 
 

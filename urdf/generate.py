@@ -18,6 +18,10 @@ for link 2's centre of mass at (cx, cy) in its frame, so eq. (39) gives cx = -0.
 transmission, NOTES.md 3) cannot come from a serial chain: the residual on M12 is k2.
 The free choice r2 = -cx is the middle of the interval where every inertia is positive.
 
+Joint limits are not in the paper: the master's keep the absolute angles inside the range
+the paper's experiment needs (link 2 folds to about -3 rad to reach the wall region), the
+virtual slave's are +-2 pi.
+
 Slave, virtual planar 3R arm (links of 0.127 m, relative angles, eq. 46). Its inertia is
 
     M11 = A + B + Cc + 2 D c2 + 2 E (c3 + c23),   M12 = B + Cc + D c2 + 2 E c3 + E c23,
@@ -197,7 +201,7 @@ def master_urdf() -> str:
             2.2,
             '    <mimic joint="joint2" multiplier="-1" offset="0"/>\n',
         )
-        + _joint("joint3", "elbow", "link2", "0 0 0", "0 0 -1", -2.0, 2.0, 2.2)
+        + _joint("joint3", "elbow", "link2", "0 0 0", "0 0 -1", -3.2, 2.0, 2.2)
         + _fixed("ee_joint", "link2", "ee", f"{-L12} 0 0")
         + "</robot>\n"
     )
@@ -271,7 +275,7 @@ def slave_urdf() -> str:
             + _visual(f"{L2 / 2} 0 0", "0 1.5707963 0", L2, "orange")
             + "  </link>\n"
         )
-        parts.append(_joint(f"joint{k}", parent, f"link{k}", xyz, "0 0 1", -3.1416, 3.1416, 5.0))
+        parts.append(_joint(f"joint{k}", parent, f"link{k}", xyz, "0 0 1", -6.2832, 6.2832, 5.0))
         parent, xyz = f"link{k}", f"{L2} 0 0"
     parts.append('  <link name="ee"/>\n' + _fixed("ee_joint", parent, "ee", xyz) + "</robot>\n")
     return "".join(parts)

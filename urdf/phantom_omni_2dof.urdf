@@ -57,7 +57,7 @@
     <child link="link2"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 -1"/>
-    <limit lower="-2.0" upper="2.0" effort="2.2" velocity="10"/>
+    <limit lower="-3.2" upper="2.0" effort="2.2" velocity="10"/>
   </joint>
   <joint name="ee_joint" type="fixed">
     <parent link="link2"/>

@@ -28,7 +28,7 @@
     <child link="link1"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-3.1416" upper="3.1416" effort="5.0" velocity="10"/>
+    <limit lower="-6.2832" upper="6.2832" effort="5.0" velocity="10"/>
   </joint>
   <link name="link2">
     <inertial>
@@ -47,7 +47,7 @@
     <child link="link2"/>
     <origin xyz="0.127 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-3.1416" upper="3.1416" effort="5.0" velocity="10"/>
+    <limit lower="-6.2832" upper="6.2832" effort="5.0" velocity="10"/>
   </joint>
   <link name="link3">
     <inertial>
@@ -66,7 +66,7 @@
     <child link="link3"/>
     <origin xyz="0.127 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-3.1416" upper="3.1416" effort="5.0" velocity="10"/>
+    <limit lower="-6.2832" upper="6.2832" effort="5.0" velocity="10"/>
   </joint>
   <link name="ee"/>
   <joint name="ee_joint" type="fixed">
