@@ -156,6 +156,12 @@ def _joint(name, parent, child, xyz, axis, lower, upper, effort, extra="") -> st
     )
 
 
+def _parallelogram(xyz: str, axis: str) -> str:
+    """The massless elbow joint that undoes joint 2, so joint 3 is an absolute angle."""
+    mimic = '    <mimic joint="joint2" multiplier="-1" offset="0"/>\n'
+    return _joint("parallelogram", "link1", "elbow", xyz, axis, -6.3, 6.3, 2.2, mimic)
+
+
 def _fixed(name, parent, child, xyz) -> str:
     return (
         f'  <joint name="{name}" type="fixed">\n    <parent link="{parent}"/>\n'
@@ -190,17 +196,7 @@ def master_urdf() -> str:
         + "  </link>\n"
         + '  <link name="ee"/>\n'
         + _joint("joint2", "base", "link1", f"{L1X} {-L1Y} 0", "0 0 -1", -2.0, 2.0, 2.2)
-        + _joint(
-            "parallelogram",
-            "link1",
-            "elbow",
-            f"0 {L11} 0",
-            "0 0 -1",
-            -6.3,
-            6.3,
-            2.2,
-            '    <mimic joint="joint2" multiplier="-1" offset="0"/>\n',
-        )
+        + _parallelogram(f"0 {L11} 0", "0 0 -1")
         + _joint("joint3", "elbow", "link2", "0 0 0", "0 0 -1", -3.2, 2.0, 2.2)
         + _fixed("ee_joint", "link2", "ee", f"{-L12} 0 0")
         + "</robot>\n"
@@ -242,17 +238,7 @@ def omni3_urdf() -> str:
         + '  <link name="ee"/>\n'
         + _joint("joint1", "base", "turret", "0 0 0", "0 0 1", -0.98, 0.98, 2.2)
         + _joint("joint2", "turret", "link1", "0 0 0", "0 -1 0", -0.2, 1.75, 2.2)
-        + _joint(
-            "parallelogram",
-            "link1",
-            "elbow",
-            f"{L11} 0 0",
-            "0 -1 0",
-            -6.3,
-            6.3,
-            2.2,
-            '    <mimic joint="joint2" multiplier="-1" offset="0"/>\n',
-        )
+        + _parallelogram(f"{L11} 0 0", "0 -1 0")
         + _joint("joint3", "elbow", "link2", "0 0 0", "0 -1 0", -0.8, 1.5, 2.2)
         + _fixed("ee_joint", "link2", "ee", f"0 0 {-L12}")
         + "</robot>\n"
