@@ -40,10 +40,14 @@ class NullSpaceController:
         self.gain = np.asarray(gain, dtype=float)
         self.damping = np.asarray(damping, dtype=float)
 
+    def gradient_torque(self, state: RobotState) -> np.ndarray:
+        """The unprojected gradient term -K_null grad g(q) (n2,) [N m], eq. (38)."""
+        theta = state.q if self.angles is None else self.angles(state.q)
+        return -self.gain * self.task.gradient(theta)
+
     def torque(self, state: RobotState, inverse: TaskInverse) -> np.ndarray:
         """The projected null-space torque N tau_null (n2,) [N m]."""
-        theta = state.q if self.angles is None else self.angles(state.q)
-        tau = -self.gain * self.task.gradient(theta)
+        tau = self.gradient_torque(state)
         if np.any(self.damping):
             tau = tau - self.damping * inverse.null_velocity(state.J, state.v)
         return inverse.N @ tau

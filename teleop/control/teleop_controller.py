@@ -2,14 +2,16 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
+from teleop.control.decomposed_control_law import DecomposedControlLaw
 from teleop.control.locked_controller import LockedController
 from teleop.control.null_space_controller import NullSpaceController
 from teleop.control.shape_controller import ShapeController
 from teleop.decomposition.passive_decomposition import Decomposition, PassiveDecomposition
+from teleop.jit.saturation_kernel import clip_in_place
 from teleop.mapping.workspace_mapping import WorkspaceMapping
 from teleop.observer.human_torque_observer import HumanTorqueObserver
 from teleop.robot.robot import Robot
@@ -17,7 +19,7 @@ from teleop.robot.robot_state import RobotState
 from teleop.robot.task_space import task_error
 
 
-@dataclass(frozen=True)
+@dataclass(eq=False)
 class ControlOutput:
     """What one control step computed.
 
@@ -28,9 +30,10 @@ class ControlOutput:
         tau_E: Shape-system force (m,) [N], eq. (32).
         tau_null: Projected null-space torque (n2,) [N m], eq. (37).
         tau_h_used: Human joint torque the controller used (estimate or true) [N m].
-        decomposition: The decomposition at this state (master in mapped coordinates).
+        xE: Coordination error x1 - x2 (m,) [m] (master mapped), eq. (34).
         master: The master's state (its own coordinates).
         slave: The slave's state.
+        mapped_master: The master's state in the slave's task coordinates.
         saturated: Some torque hit the URDF's effort limit and was clipped.
         damped: Some task inverse was damped near a singularity.
         clutched: The clutch was pressed (slave holding, master free).
@@ -42,12 +45,25 @@ class ControlOutput:
     tau_E: np.ndarray
     tau_null: np.ndarray
     tau_h_used: np.ndarray
-    decomposition: Decomposition
+    xE: np.ndarray
     master: RobotState
     slave: RobotState
+    mapped_master: RobotState
     saturated: bool = False
     damped: bool = False
     clutched: bool = False
+    decomposer: PassiveDecomposition | None = field(default=None, repr=False)
+    _decomposition: Decomposition | None = field(default=None, repr=False)
+
+    @property
+    def decomposition(self) -> Decomposition:
+        """The full decomposition at this state, computed on first access.
+
+        The control step itself forms only what its torques need.
+        """
+        if self._decomposition is None:
+            self._decomposition = self.decomposer.decompose(self.mapped_master, self.slave)
+        return self._decomposition
 
 
 class TeleopController:
@@ -70,6 +86,10 @@ class TeleopController:
         observer: Human-torque observer, or None to use the true human torque.
         mapping: Master-to-slave workspace mapping (default: identity, absolute).
         saturate: Clip torques to the effort limits.
+        compiled: Run the decomposition and the standard controllers as one compiled call
+            (:class:`DecomposedControlLaw`). False, or controllers that subclass the
+            standard ones, run the controllers' ``torque`` methods on the full
+            :class:`Decomposition` instead (the reference path, some 5x slower).
     """
 
     def __init__(
@@ -83,6 +103,7 @@ class TeleopController:
         observer: HumanTorqueObserver | None = None,
         mapping: WorkspaceMapping | None = None,
         saturate: bool = True,
+        compiled: bool = True,
     ):
         self.master, self.slave = master, slave
         self.decomposition = decomposition
@@ -91,7 +112,15 @@ class TeleopController:
         self.null_space = null_space
         self.observer = observer
         self.mapping = mapping or WorkspaceMapping(master.task)
-        self._limits = (master.limits.effort, slave.limits.effort) if saturate else None
+        self._limits = (
+            (_limit_vector(master.limits.effort), _limit_vector(slave.limits.effort))
+            if saturate
+            else None
+        )
+        standard = type(self.shape) is ShapeController and type(self.locked) is LockedController
+        standard &= null_space is None or type(null_space) is NullSpaceController
+        law = DecomposedControlLaw(decomposition, shape, null_space, master.nv, slave.nv)
+        self._law = law if compiled and standard else None
         self._clutch_wanted = self._clutched = False
         self._hold: RobotState | None = None
         self.master_state: RobotState | None = None
@@ -141,25 +170,40 @@ class TeleopController:
         else:
             tau_h = np.zeros(self.master.nv) if tau_h_true is None else tau_h_true
         self._update_clutch(s1, s2)
-        d = self.decomposition.decompose(self.mapping.apply(s1), s2)
-        if self._clutched:
-            tau_L = tau_E = np.zeros(len(d.xE))
-            tau1, tau2 = np.zeros(self.master.nv), self._hold_torque(s2, d)
+        s1m = self.mapping.apply(s1)
+        xE = task_error(s1m.x, s1m.R, s2.x, s2.R)
+        d = None
+        if self._law is not None and not self._clutched:
+            law = self._law.torques(s1m, s2, xE, tau_h, tau_e)
+            tau1, tau2, tau_L, tau_E, tau_null, damped = law
         else:
-            _, tau_fE = d.split_forces(tau_h, tau_e)
-            tau_E = self.shape.torque(d, tau_fE)
-            tau_L = self.locked.torque(d)
-            tau1, tau2 = d.joint_torques(tau_L, tau_E)
-        tau_null = (
-            self.null_space.torque(s2, d.slave) if self.null_space else np.zeros(self.slave.nv)
-        )
-        tau1, tau2, saturated = self._saturate(tau1 + s1.g, tau2 + tau_null + s2.g)
+            d = self.decomposition.decompose(s1m, s2)
+            tau1, tau2, tau_L, tau_E, tau_null = self._reference_torques(d, s2, tau_h, tau_e)
+            damped = d.master.damped or d.slave.damped
+        tau1, tau2 = tau1 + s1.g, tau2 + tau_null + s2.g
+        saturated = self._saturate(tau1, tau2)
         if self.observer is not None:
             self.observer.commit(tau1)
-        damped = d.master.damped or d.slave.damped
         return ControlOutput(
-            tau1, tau2, tau_L, tau_E, tau_null, tau_h, d, s1, s2, saturated, damped, self._clutched
-        )
+            tau1, tau2, tau_L, tau_E, tau_null, tau_h, xE, s1, s2, s1m,
+            saturated, damped, self._clutched, self.decomposition, d,
+        )  # fmt: skip
+
+    def _reference_torques(self, d: Decomposition, s2: RobotState, tau_h, tau_e):
+        """(tau1, tau2, tau_L, tau_E, tau_null) from the full decomposition.
+
+        The path for a pressed clutch and for controllers that subclass the standard ones
+        (their own ``torque`` methods are called); the compiled law serves the rest.
+        """
+        tau_null = self.null_space.torque(s2, d.slave) if self.null_space else np.zeros(len(s2.v))
+        if self._clutched:
+            tau_L = tau_E = np.zeros(len(d.xE))
+            return np.zeros(len(d.master.Jinv)), self._hold_torque(s2, d), tau_L, tau_E, tau_null
+        _, tau_fE = d.split_forces(tau_h, tau_e)
+        tau_E = self.shape.torque(d, tau_fE)
+        tau_L = self.locked.torque(d)
+        tau1, tau2 = d.joint_torques(tau_L, tau_E)
+        return tau1, tau2, tau_L, tau_E, tau_null
 
     def _update_clutch(self, s1: RobotState, s2: RobotState) -> None:
         if self._clutch_wanted and not self._clutched:
@@ -179,10 +223,14 @@ class TeleopController:
         ratio = np.diag(d.slave.Mb) / np.diag(d.M_E)
         return s2.J.T @ (ratio * (self.shape.kp * error - self.shape.kv * s2.xdot))
 
-    def _saturate(self, tau1, tau2):
+    def _saturate(self, tau1: np.ndarray, tau2: np.ndarray) -> bool:
+        """Clip both torques to the effort limits in place; whether any was clipped."""
         if self._limits is None:
-            return tau1, tau2, False
+            return False
         e1, e2 = self._limits
-        c1, c2 = np.clip(tau1, -e1, e1), np.clip(tau2, -e2, e2)
-        saturated = bool(np.any(c1 != tau1) or np.any(c2 != tau2))
-        return c1, c2, saturated
+        return clip_in_place(tau1, e1) | clip_in_place(tau2, e2)
+
+
+def _limit_vector(effort) -> np.ndarray:
+    """Effort limits as a contiguous float vector [N m] (inf where the URDF gives none)."""
+    return np.ascontiguousarray(effort, dtype=float)

@@ -115,12 +115,13 @@ class PassiveDecomposition:
         if mode not in INVERSES:
             raise ConfigError(f"mode {mode!r} is not known; modes: {listing(MODES)}")
         self.mode = mode
-        self._inverse = INVERSES[mode](singular_threshold)
+        self.singular_threshold = singular_threshold
+        self.inverse = INVERSES[mode](singular_threshold)
 
     def decompose(self, s1: RobotState, s2: RobotState) -> Decomposition:
         """Decompose at the master state ``s1`` and the slave state ``s2``."""
-        inv1 = self._inverse.compute(s1)
-        inv2 = self._inverse.compute(s2)
+        inv1 = self.inverse.compute(s1)
+        inv2 = self.inverse.compute(s2)
         return self._assemble(s1, s2, inv1, inv2)
 
     @staticmethod

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from teleop.jit.observer_kernel import observer_acceleration, observer_update
 from teleop.robot.robot_state import RobotState
 
 
@@ -23,8 +24,8 @@ class HumanTorqueObserver:
     """
 
     def __init__(self, kf: np.ndarray, kl: np.ndarray):
-        self.kf = np.asarray(kf, dtype=float)
-        self.kl = np.asarray(kl, dtype=float)
+        self.kf = np.ascontiguousarray(kf, dtype=float)
+        self.kl = np.ascontiguousarray(kl, dtype=float)
         self._vhat: np.ndarray | None = None
 
     def reset(self, v0: np.ndarray) -> None:
@@ -33,6 +34,9 @@ class HumanTorqueObserver:
         self._int_e = np.zeros_like(self._vhat)
         self._int_tanh = np.zeros_like(self._vhat)
         self._accel = np.zeros_like(self._vhat)
+        self._tauF = np.zeros_like(self._vhat)
+        self._kf = np.broadcast_to(self.kf, self._vhat.shape).copy()
+        self._kl = np.broadcast_to(self.kl, self._vhat.shape).copy()
 
     def update(self, state: RobotState, dt: float) -> np.ndarray:
         """Advance one control period dt [s] to ``state``; return tau_h estimate [N m].
@@ -41,15 +45,13 @@ class HumanTorqueObserver:
         """
         if self._vhat is None:
             self.reset(state.v)
-        self._vhat = self._vhat + dt * self._accel
-        e = state.v - self._vhat
-        self._int_e += dt * e
-        self._int_tanh += dt * np.tanh(e)
-        self._tauF = (self.kf + 1.0) * (e + self._int_e) + self.kl * self._int_tanh
         self._state = state
-        return state.M @ self._tauF
+        return observer_update(
+            self._vhat, self._accel, self._int_e, self._int_tanh, self._tauF,
+            state.v, state.M, self._kf, self._kl, dt,
+        )  # fmt: skip
 
     def commit(self, tau1: np.ndarray) -> None:
         """Record the master torque tau1 [N m] held until the next tick, for eq. (48)."""
         s = self._state
-        self._accel = np.linalg.solve(s.M, tau1 - s.C @ s.v - s.g) + self._tauF
+        self._accel = observer_acceleration(s.M, s.C, s.g, s.v, tau1, self._tauF)

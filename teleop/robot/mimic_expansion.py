@@ -16,6 +16,7 @@ import numpy as np
 import pinocchio as pin
 
 from teleop.errors import RobotModelError
+from teleop.jit.mimic_kernel import expand, reduce_dynamics
 from teleop.robot.urdf_loading import Mimic
 
 
@@ -61,6 +62,14 @@ class MimicExpansion:
         self.A[iq, src.idx_q] = mimic.multiplier
         self.b[iq] = mimic.offset
         self.G[iv, src.idx_v] = mimic.multiplier
+
+    def expand(self, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Twin configuration and velocity (A q + b, G v), compiled."""
+        return expand(self.A, self.b, self.G, q, v)
+
+    def reduce(self, M, C, J, Jdot) -> tuple[np.ndarray, ...]:
+        """(M, C, J, Jdot) of the mimic model from the twin's, compiled (see module doc)."""
+        return reduce_dynamics(self.G, M, C, J, Jdot)
 
     def q(self, q: np.ndarray) -> np.ndarray:
         """Twin configuration q_e = A q + b."""

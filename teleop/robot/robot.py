@@ -79,8 +79,9 @@ class Robot:
         self._dyn_data = twin.data if twin is not None else self.data
         self._dyn_frame_id = self._frame_id(self._dyn_model, frame)
         self.limits = JointLimits.from_model(model)
-        self._rows = list(self.task.rows)
-        self._xrows = self.task.position_rows
+        self._rows = _index(self.task.rows)
+        self._xrows = _index(self.task.position_rows)
+        self._nq, self._nv = model.nq, model.nv
         self._pose = self.task.is_pose
         self._plain_q = model.nq == model.nv
         self.reference_q = pin.neutral(model)
@@ -227,9 +228,9 @@ class Robot:
             v: Joint velocity (nv,) [rad/s]; zero when omitted.
         """
         q = self.check_q(q)
-        v = np.zeros(self.nv) if v is None else self.check_v(v)
+        v = np.zeros(self._nv) if v is None else self.check_v(v)
         tw = self._twin
-        qd, vd = (q, v) if tw is None else (tw.q(q), tw.v(v))
+        qd, vd = (q, v) if tw is None else tw.expand(q, v)
         model, data, fid = self._dyn_model, self._dyn_data, self._dyn_frame_id
         M = pin.crba(model, data, qd)
         C = pin.computeCoriolisMatrix(model, data, qd, vd)
@@ -237,13 +238,13 @@ class Robot:
         J = pin.getFrameJacobian(model, data, fid, _LWA)[self._rows]
         Jdot = pin.getFrameJacobianTimeVariation(model, data, fid, _LWA)[self._rows]
         placement = data.oMf[fid]
-        x = placement.translation[self._xrows]
+        x = placement.translation[self._xrows].copy()
         R = placement.rotation.copy() if self._pose else None
         g = pin.computeGeneralizedGravity(model, data, qd) if self._gravity_on else None
         if tw is not None:
-            M, C, J, Jdot = tw.congruent(M), tw.congruent(C), J @ tw.G, Jdot @ tw.G
+            M, C, J, Jdot = tw.reduce(M, C, J, Jdot)
             g = None if g is None else tw.G.T @ g
-        g = np.zeros(self.nv) if g is None else g
+        g = np.zeros(self._nv) if g is None else g
         return RobotState(q=q, v=v, M=M, C=C, g=g, x=x, xdot=J @ v, J=J, Jdot=Jdot, R=R)
 
     def mass_matrix(self, q: np.ndarray) -> np.ndarray:
@@ -365,8 +366,8 @@ class Robot:
     def check_q(self, q) -> np.ndarray:
         """Return q as a float array, or raise if it is not of length nq."""
         q = np.asarray(q, dtype=float)
-        if q.shape != (self.nq,):
-            if q.shape == (self.nv,) and not self._plain_q:
+        if q.shape != (self._nq,):
+            if q.shape == (self._nv,) and not self._plain_q:
                 raise DimensionError(
                     f"{self.name}: q has {q.size} entries, expected nq = {self.nq}; joint angles "
                     f"(nv = {self.nv}) convert with robot.configuration(angles)"
@@ -380,7 +381,7 @@ class Robot:
     def check_v(self, v) -> np.ndarray:
         """Return v as a float array, or raise if it is not of length nv."""
         v = np.asarray(v, dtype=float)
-        if v.shape != (self.nv,):
+        if v.shape != (self._nv,):
             raise DimensionError(f"{self.name}: v has {v.size} entries, expected nv = {self.nv}")
         return v
 
@@ -389,6 +390,14 @@ class Robot:
             f"Robot({self.name!r}, nq={self.nq}, nv={self.nv}, frame={self.frame!r}, "
             f"task={self.task.spec!r})"
         )
+
+
+def _index(rows) -> slice | list[int]:
+    """Rows as a slice when they are consecutive (a view, no copy), else as a list."""
+    rows = list(rows)
+    if rows and rows == list(range(rows[0], rows[-1] + 1)):
+        return slice(rows[0], rows[-1] + 1)
+    return rows
 
 
 def _joints_off_path(model: pin.Model, frame: str) -> list[str]:

@@ -8,7 +8,7 @@ import numpy as np
 import pinocchio as pin
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class RobotState:
     """Joint-space dynamics and task-space kinematics of one arm at (q, v).
 

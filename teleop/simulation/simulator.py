@@ -210,7 +210,7 @@ class Simulator:
             out.tau_h_used,
             tau_e,
             f_e,
-            out.decomposition.xE,
+            out.xE,
             float(out.clutched),
             float(out.saturated),
             float(out.damped),
