@@ -12,7 +12,7 @@ from teleop.cli.plot_command import write_plots
 from teleop.configs.pair_config import PairConfig
 from teleop.errors import ConfigError
 from teleop.simulation.scenario import Scenario
-from teleop.simulation.simulator import terminal_progress
+from teleop.simulation.simulator import INTEGRATORS, terminal_progress
 
 EXIT_DIVERGED = 3
 
@@ -42,6 +42,12 @@ def add_parser(sub) -> None:
     p.add_argument("--out", default=None, help="output folder (default: a new one under runs/)")
     p.add_argument("--control-rate", type=float, default=None, help="control rate [Hz]")
     p.add_argument("--physics-rate", type=float, default=None, help="physics rate [Hz]")
+    p.add_argument(
+        "--integrator",
+        choices=list(INTEGRATORS),
+        default=None,
+        help="rk4 (default: energy balance to ~1e-7) or semi_implicit (real time, ~1e-4)",
+    )
     p.add_argument(
         "--true-human-torque",
         action="store_true",
@@ -90,6 +96,7 @@ def config_from_args(args: argparse.Namespace) -> PairConfig:
         mode=args.mode,
         control_rate_hz=args.control_rate,
         physics_rate_hz=args.physics_rate,
+        integrator=args.integrator,
     )
     if args.true_human_torque:
         config.data["observer"]["enabled"] = False

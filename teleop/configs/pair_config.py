@@ -33,6 +33,7 @@ SCHEMA: dict[str, Any] = {
     "settling_time_s": None,  # default: a quarter of the duration
     "control_rate_hz": 1000.0,
     "physics_rate_hz": 1000.0,
+    "integrator": "rk4",  # or "semi_implicit" (real-time; see Simulator)
     "energy_limit_J": 1e3,
     "saturate_torques": True,
     "singular_threshold": 1e-2,  # [m/rad] smallest singular value before damping

@@ -19,11 +19,10 @@ clutch release latches them again.
 
 from __future__ import annotations
 
-from dataclasses import replace
-
 import numpy as np
 
 from teleop.errors import ConfigError, listing
+from teleop.jit.mapping_kernel import map_task_state
 from teleop.robot.robot_state import RobotState
 from teleop.robot.task_space import TaskSpace
 
@@ -71,7 +70,7 @@ class WorkspaceMapping:
                 f"mapping rotation must map the task axes {task.spec!r} onto themselves"
             )
         self._Rm = R
-        self.offset = np.zeros(len(rows)) if offset is None else np.asarray(offset, float)
+        self.offset = np.zeros(len(rows)) if offset is None else np.array(offset, float)
         if self.offset.shape != (len(rows),):
             raise ConfigError(f"mapping offset needs {len(rows)} entries for task {task.spec!r}")
         self._Ro = np.eye(3)
@@ -105,7 +104,8 @@ class WorkspaceMapping:
         """The master state in the slave's task coordinates (x, R, J, Jdot, xdot)."""
         if self._identity:
             return s
-        L = self._left
-        x = self.offset + self.scale * self._Rp @ s.x
+        x, xdot, J, Jdot = map_task_state(
+            self._left, self._Rp, self.scale, self.offset, s.x, s.xdot, s.J, s.Jdot
+        )
         R = None if s.R is None else self._Ro @ self._Rm @ s.R
-        return replace(s, x=x, R=R, J=L @ s.J, Jdot=L @ s.Jdot, xdot=L @ s.xdot)
+        return RobotState(s.q, s.v, s.M, s.C, s.g, x, xdot, J, Jdot, R)

@@ -10,6 +10,8 @@ import numpy as np
 import pinocchio as pin
 
 from teleop.errors import DimensionError, FrameNotFoundError, RobotModelError, listing
+from teleop.jit.dynamics_kernel import joint_acceleration
+from teleop.jit.small_matrix import spd_solve
 from teleop.robot.joint_limits import JointLimits
 from teleop.robot.mimic_expansion import MimicExpansion
 from teleop.robot.robot_state import RobotState
@@ -277,7 +279,7 @@ class Robot:
         One joint-Jacobian pass, cheaper than :meth:`update`; used by the simulator.
         """
         tw = self._twin
-        qd, vd = (q, v) if tw is None else (tw.q(q), tw.v(v))
+        qd, vd = (q, v) if tw is None else tw.expand(q, v)
         model, data, fid = self._dyn_model, self._dyn_data, self._dyn_frame_id
         pin.computeJointJacobians(model, data, qd)
         pin.updateFramePlacement(model, data, fid)
@@ -296,10 +298,18 @@ class Robot:
         if self._twin is None:
             return pin.aba(self.model, self.data, q, v, tau)
         tw = self._twin
-        qd, vd = tw.q(q), tw.v(v)
+        qd, vd = tw.expand(q, v)
         M = tw.congruent(pin.crba(tw.model, tw.data, qd))
         nle = tw.G.T @ pin.nonLinearEffects(tw.model, tw.data, qd, vd)
-        return np.linalg.solve(M, tau - nle)
+        return spd_solve(M, tau - nle)
+
+    @staticmethod
+    def acceleration(state: RobotState, tau: np.ndarray) -> np.ndarray:
+        """Joint acceleration [rad/s^2] at an updated state: M^-1 (tau - C v - g), eq. (1).
+
+        Same as :meth:`forward_dynamics` at (state.q, state.v), without a new dynamics pass.
+        """
+        return joint_acceleration(state.M, state.C, state.g, state.v, tau)
 
     def potential_energy(self, q: np.ndarray) -> float:
         """Gravitational potential energy [J], -m g^T c(q); zero without gravity."""

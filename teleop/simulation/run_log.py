@@ -54,9 +54,9 @@ class RunLog:
         self._table = np.full((capacity, len(columns)), np.nan)
         self.rows = 0
 
-    def append(self, *parts) -> None:
-        """Write one row from scalars and vectors, in column order."""
-        self._table[self.rows] = np.concatenate([np.atleast_1d(p) for p in parts])
+    def append(self, *parts: np.ndarray) -> None:
+        """Write one row from 1-D arrays, in column order (wrap scalars: ``np.array([t])``)."""
+        np.concatenate(parts, out=self._table[self.rows])
         self.rows += 1
 
     @property

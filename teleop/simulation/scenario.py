@@ -102,6 +102,7 @@ class Scenario:
             physics_rate_hz=float(c["physics_rate_hz"]),
             use_true_human_torque=not c["observer"]["enabled"],
             energy_limit_J=float(c["energy_limit_J"]),
+            integrator=str(c["integrator"]),
         )
         settling = c["settling_time_s"]
         settling = 0.25 * float(c["duration_s"]) if settling is None else float(settling)
@@ -120,6 +121,7 @@ class Scenario:
             settling_time_s=self.settling_time_s,
             secondary_cost=None if null is None else null.task.cost,
             limits=(self.master.limits, self.slave.limits),
+            integrator=c["integrator"],
         )
 
     def run(self, progress=None, on_tick=None) -> RunResult:

@@ -6,15 +6,21 @@ import sys
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
 from teleop.control.teleop_controller import TeleopController
 from teleop.environment.environment import Environment
-from teleop.errors import ConfigError
+from teleop.errors import ConfigError, listing
+from teleop.jit.semi_implicit_kernel import all_finite, semi_implicit_velocities
 from teleop.operator.impedance_operator import ImpedanceOperator
 from teleop.robot.robot import Robot
+from teleop.robot.robot_state import RobotState
 from teleop.simulation.run_log import RunLog, log_columns
+
+#: Integrators of the joint dynamics (see :class:`Simulator`).
+INTEGRATORS = ("rk4", "semi_implicit")
 
 
 @dataclass(frozen=True)
@@ -23,6 +29,18 @@ class Divergence:
 
     time_s: float
     cause: str
+
+
+class Tick(NamedTuple):
+    """What a control tick leaves for the physics step that follows it."""
+
+    tau1: np.ndarray
+    tau2: np.ndarray
+    cause: str | None
+    master: RobotState
+    slave: RobotState
+    tau_h: np.ndarray
+    tau_e: np.ndarray
 
 
 @dataclass(frozen=True)
@@ -43,11 +61,19 @@ class RunResult:
 class Simulator:
     """Integrates master and slave at the physics rate; the controller runs at the control rate.
 
-    Torques are held between control ticks (zero-order hold). Each physics step is a
-    classical Runge-Kutta 4 step of the joint dynamics, with the human and wall forces
-    evaluated at every stage and the cumulative works ``W = int tau^T v dt`` integrated
-    as extra states of the same step, so that the energy balance
-    ``E(t) - E(0) = W_ctrl + W_human + W_env`` closes to the integrator's accuracy.
+    Torques are held between control ticks (zero-order hold). The cumulative works
+    ``W = int tau^T v dt`` are integrated with the joint states by the same scheme, so that
+    the energy balance ``E(t) - E(0) = W_ctrl + W_human + W_env`` closes to the
+    integrator's accuracy. Integrators:
+
+    * ``rk4`` (default): classical Runge-Kutta 4, human and wall forces at every stage,
+      the works as extra states: the balance closes to about 1e-7 of the total work.
+      Four dynamics and contact passes per arm and physics step.
+    * ``semi_implicit``: v+ = v + h qdd(q, v), q+ = q (+) h v+, forces held over the step,
+      works with the mean velocity (v + v+)/2 (exact for a constant inertia). Its first
+      step after a control tick reuses the tick's M, C, g and contact kinematics, so at
+      equal rates the physics costs no Pinocchio pass of its own: the real-time choice.
+      First order; the balance closes to about 1e-4 on the shipped pairs.
 
     Args:
         master, slave: The arms.
@@ -58,6 +84,7 @@ class Simulator:
         physics_rate_hz: Integration rate [Hz], a multiple of the control rate.
         use_true_human_torque: Give the controller the true human torque (no observer).
         energy_limit_J: Kinetic energy [J] above which the run counts as diverged.
+        integrator: ``"rk4"`` or ``"semi_implicit"``.
     """
 
     def __init__(
@@ -71,7 +98,12 @@ class Simulator:
         physics_rate_hz: float = 1000.0,
         use_true_human_torque: bool = False,
         energy_limit_J: float = 1e3,
+        integrator: str = "rk4",
     ):
+        if integrator not in INTEGRATORS:
+            raise ConfigError(
+                f"integrator {integrator!r} is not known; integrators: {listing(INTEGRATORS)}"
+            )
         ratio = physics_rate_hz / control_rate_hz
         if control_rate_hz <= 0 or ratio < 1 or abs(ratio - round(ratio)) > 1e-9:
             raise ConfigError(
@@ -87,6 +119,7 @@ class Simulator:
         self.physics_dt = self.control_dt / self.substeps
         self.use_true_human_torque = use_true_human_torque
         self.energy_limit_J = energy_limit_J
+        self.integrator = integrator
 
     # ------------------------------------------------------------------ forces
     def _human(self, t: float, x1, xd1, J1, R1=None) -> np.ndarray:
@@ -102,13 +135,36 @@ class Simulator:
         f = self.environment.force(x2, xd2[:k])
         return J2[:k].T @ f, f
 
-    def _accelerations(self, t, q1, v1, q2, v2, tau1, tau2):
+    def _forces(self, t, q1, v1, q2, v2) -> tuple[np.ndarray, np.ndarray]:
+        """Human and wall joint torques (tau_h, tau_e) at a state [N m]."""
         tau_h = self._human(t, *self.master.task_kinematics(q1, v1))
         tau_e, _ = self._wall(*self.slave.task_kinematics(q2, v2)[:3])
+        return tau_h, tau_e
+
+    def _accelerations(self, t, q1, v1, q2, v2, tau1, tau2):
+        tau_h, tau_e = self._forces(t, q1, v1, q2, v2)
         a1 = self.master.forward_dynamics(q1, v1, tau1 + tau_h)
         a2 = self.slave.forward_dynamics(q2, v2, tau2 + tau_e)
         power = np.array([tau1 @ v1 + tau2 @ v2, tau_h @ v1, tau_e @ v2])
         return a1, a2, power
+
+    def _semi_implicit(self, t, q1, v1, q2, v2, tau1, tau2, works, tick: Tick | None = None):
+        """One semi-implicit Euler step; ``tick`` supplies the dynamics at (q, v) if given.
+
+        Adds the step's works to ``works`` in place.
+        """
+        h = self.physics_dt
+        m, s = self.master, self.slave
+        if tick is None:
+            s1, s2 = m.update(q1, v1), s.update(q2, v2)
+            tau_h = self._human(t, s1.x, s1.xdot, s1.J, s1.R)
+            tau_e, _ = self._wall(s2.x, s2.xdot, s2.J)
+        else:
+            s1, s2, tau_h, tau_e = tick.master, tick.slave, tick.tau_h, tick.tau_e
+        w1, w2 = semi_implicit_velocities(
+            s1.M, s1.C, s1.g, v1, tau1, tau_h, s2.M, s2.C, s2.g, v2, tau2, tau_e, h, works
+        )
+        return m.integrate(q1, w1, h), w1, s.integrate(q2, w2, h), w2
 
     def _rk4(self, t, q1, v1, q2, v2, tau1, tau2):
         """One classical RK4 step; stage c starts from q integrated along the last stage's v."""
@@ -167,15 +223,15 @@ class Simulator:
         start = time.perf_counter()
         for k in range(ticks + 1):
             t = k * self.control_dt
-            tau1, tau2, cause = self._tick(t, q1, v1, q2, v2, works, log)
+            tick = self._tick(t, q1, v1, q2, v2, works, log)
+            cause = tick.cause
             if on_tick is not None:
                 on_tick(t, log)
             if cause is None and k < ticks:
-                for _ in range(self.substeps):
-                    q1, v1, q2, v2, dW = self._rk4(t, q1, v1, q2, v2, tau1, tau2)
-                    works = works + dW
+                for j in range(self.substeps):
+                    q1, v1, q2, v2 = self._physics_step(t, q1, v1, q2, v2, tick, j, works)
                     t += self.physics_dt
-                if not all(np.all(np.isfinite(a)) for a in (q1, v1, q2, v2)):
+                if not (all_finite(q1, v1) and all_finite(q2, v2)):
                     cause = "non-finite joint state"
                     t = (k + 1) * self.control_dt
             if cause is not None:
@@ -185,7 +241,16 @@ class Simulator:
                 progress(t / max(duration_s, 1e-12))
         return RunResult(log, diverged, time.perf_counter() - start)
 
-    def _tick(self, t, q1, v1, q2, v2, works, log):
+    def _physics_step(self, t, q1, v1, q2, v2, tick: Tick, substep: int, works: np.ndarray):
+        """Advance one physics step from (q, v); the step's works are added to ``works``."""
+        if self.integrator == "rk4":
+            q1, v1, q2, v2, dW = self._rk4(t, q1, v1, q2, v2, tick.tau1, tick.tau2)
+            works += dW
+            return q1, v1, q2, v2
+        reuse = tick if substep == 0 else None
+        return self._semi_implicit(t, q1, v1, q2, v2, tick.tau1, tick.tau2, works, reuse)
+
+    def _tick(self, t, q1, v1, q2, v2, works, log) -> Tick:
         s1, s2 = self.master.update(q1, v1), self.slave.update(q2, v2)
         tau_h = self._human(t, s1.x, s1.xdot, s1.J, s1.R)
         tau_e, f_e = self._wall(s2.x, s2.xdot, s2.J)
@@ -196,8 +261,11 @@ class Simulator:
         e_kin = s1.kinetic_energy + s2.kinetic_energy
         e_pot = self.master.potential_energy(q1) + self.slave.potential_energy(q2)
         m, s = self.master, self.slave
+        flags_and_energies = np.array(
+            [out.clutched, out.saturated, out.damped, e_kin, e_pot], dtype=float
+        )
         log.append(
-            t,
+            np.array([t]),
             m.angles(q1),
             v1,
             s.angles(q2),
@@ -211,19 +279,15 @@ class Simulator:
             tau_e,
             f_e,
             out.xE,
-            float(out.clutched),
-            float(out.saturated),
-            float(out.damped),
-            e_kin,
-            e_pot,
+            flags_and_energies,
             works,
         )
         cause = None
-        if not (np.all(np.isfinite(out.tau1)) and np.all(np.isfinite(out.tau2))):
+        if not all_finite(out.tau1, out.tau2):
             cause = "non-finite control torque (singular Jacobian?)"
         elif e_kin > self.energy_limit_J:
             cause = f"runaway kinetic energy {e_kin:.3g} J > limit {self.energy_limit_J:.3g} J"
-        return out.tau1, out.tau2, cause
+        return Tick(out.tau1, out.tau2, cause, s1, s2, tau_h, tau_e)
 
 
 def terminal_progress(label: str = "simulating") -> Callable[[float], None] | None:

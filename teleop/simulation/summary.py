@@ -25,6 +25,7 @@ def summarize(
     settling_time_s: float,
     secondary_cost=None,
     limits=None,
+    integrator: str = "rk4",
 ) -> dict:
     """Summary figures of a run (SI units, names carry the unit).
 
@@ -36,6 +37,7 @@ def summarize(
         settling_time_s: Start of the ``settled`` window [s].
         secondary_cost: q2 -> g(q2), the secondary task's cost, if any.
         limits: (master, slave) :class:`JointLimits`, to report limit excursions.
+        integrator: The simulator's integrator.
     """
     log = result.log
     t = log.column("t")
@@ -61,6 +63,7 @@ def summarize(
         "duration_s": duration,
         "control_rate_hz": control_rate_hz,
         "physics_rate_hz": physics_rate_hz,
+        "integrator": integrator,
         "settling_time_s": settling_time_s,
         "coordination_error_m": {
             "max": float(err.max()),

@@ -1,0 +1,43 @@
+"""Compiled semi-implicit Euler velocity update of both arms, with the works of the step."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from teleop.jit.compile import njit
+from teleop.jit.dynamics_kernel import joint_acceleration
+
+
+@njit
+def _dot(a, b) -> float:
+    s = 0.0
+    for i in range(a.shape[0]):
+        s += a[i] * b[i]
+    return s
+
+
+@njit
+def semi_implicit_velocities(M1, C1, g1, v1, tau1, tau_h, M2, C2, g2, v2, tau2, tau_e, h, works):
+    """New velocities v+ = v + h M^-1 (tau + tau_ext - C v - g) of both arms [rad/s].
+
+    Adds to ``works`` (W_ctrl, W_human, W_env) [J] the step's works h tau^T (v + v+)/2.
+    """
+    w1 = v1 + h * joint_acceleration(M1, C1, g1, v1, tau1 + tau_h)
+    w2 = v2 + h * joint_acceleration(M2, C2, g2, v2, tau2 + tau_e)
+    mean1, mean2 = 0.5 * (v1 + w1), 0.5 * (v2 + w2)
+    works[0] += h * (_dot(tau1, mean1) + _dot(tau2, mean2))
+    works[1] += h * _dot(tau_h, mean1)
+    works[2] += h * _dot(tau_e, mean2)
+    return w1, w2
+
+
+@njit
+def all_finite(a, b) -> bool:
+    """Whether two vectors hold only finite numbers."""
+    for i in range(a.shape[0]):
+        if not np.isfinite(a[i]):
+            return False
+    for i in range(b.shape[0]):
+        if not np.isfinite(b[i]):
+            return False
+    return True
