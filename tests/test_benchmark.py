@@ -20,3 +20,6 @@ def test_bench_pair_reports_every_figure():
     assert figures["step_us"]["median"] <= figures["step_us"]["p99"]
     assert figures["ratio"] > 1 and figures["real_time_factor"] > 0
     assert figures["log_bytes_per_s"] > 1000 * 100  # a row of ~40 numbers per millisecond
+    for integrator in ("semi_implicit", "rk4"):
+        run = figures["integrators"][integrator]
+        assert run["real_time_factor"] > 0 and 0 <= run["balance_residual_rel"] < 2e-3

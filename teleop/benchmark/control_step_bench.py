@@ -9,9 +9,11 @@ For each pair: run a short simulation, take the states it visited, and time on t
   ``updateFramePlacement`` (x), ``getFrameJacobian`` (J), ``getFrameJacobianTimeVariation``
   (Jdot);
 
-then the simulator's real-time factor at 1 kHz physics and control with logging on, the peak
-resident memory of the process (``ru_maxrss``, so it includes Pinocchio, numpy and the models)
-and the size of the run's log per simulated second. All in one process, one run.
+then the simulator's real-time factor at 1 kHz physics and control with logging on, with each
+integrator (``real_time_factor`` is the real-time one's, ``semi_implicit``; ``integrators``
+gives both with the energy balance each closes to), the peak resident memory of the process
+(``ru_maxrss``, so it includes Pinocchio, numpy, numba's compiler and the models) and the size
+of the run's log per simulated second. All in one process, one run.
 """
 
 from __future__ import annotations
@@ -26,8 +28,11 @@ import pinocchio as pin
 
 from teleop.configs.pair_config import PairConfig
 from teleop.simulation.scenario import Scenario
+from teleop.simulation.simulator import INTEGRATORS
+from teleop.simulation.summary import energy_figures
 
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+_RUN_FIGURES = ("real_time_factor", "real_time_factor_mean", "tick_us", "balance_residual_rel")
 
 
 def paper_pair() -> PairConfig:
@@ -113,24 +118,40 @@ def time_baseline(scenario: Scenario, states, steps: int) -> Timing:
     return Timing.of(durations)
 
 
-def simulate(config: PairConfig, seconds: float) -> dict:
-    """Real-time factor, peak memory [MB] and log bytes per simulated second of a run."""
-    scenario = Scenario.from_config(config.with_overrides(duration_s=seconds))
-    start = time.perf_counter()
-    result = scenario.run()
-    wall = time.perf_counter() - start
+def simulate(config: PairConfig, seconds: float, integrator: str) -> dict:
+    """Real-time factor and energy balance of a run with ``integrator``; memory and log size.
+
+    Every control tick (the control step, the log row and the physics steps up to the next
+    tick) is timed. Returns real_time_factor (control period / median tick time: robust to
+    the pauses of a shared machine), real_time_factor_mean (simulated / wall-clock time of
+    the whole run), tick_us (median, p99), balance_residual_rel (the run's energy balance
+    residual over its total absolute work), peak_memory_mb (process peak RSS) and
+    log_bytes_per_s (the CSV log per simulated second).
+    """
+    config = config.with_overrides(duration_s=seconds, integrator=integrator)
+    Scenario.from_config(config.with_overrides(duration_s=0.05)).run()  # kernels loaded
+    scenario = Scenario.from_config(config)
+    stamps: list[float] = []
+    clock = time.perf_counter
+    start = clock()
+    result = scenario.run(on_tick=lambda t, log: stamps.append(clock()))
+    wall = clock() - start
+    tick = Timing.of(np.diff(stamps))
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024  # Linux: kB
     buffer = io.StringIO()
     np.savetxt(buffer, result.log.data, delimiter=",", fmt="%.10g")
     return {
-        "real_time_factor": seconds / wall,
+        "real_time_factor": 1e6 * scenario.simulator.control_dt / tick.median,
+        "real_time_factor_mean": seconds / wall,
+        "tick_us": {"median": tick.median, "p99": tick.p99},
+        "balance_residual_rel": energy_figures(result.log)["balance_residual_rel"],
         "peak_memory_mb": peak / 2**20,
         "log_bytes_per_s": len(buffer.getvalue()) / seconds,
     }
 
 
 def bench_pair(
-    config: PairConfig, steps: int = 10_000, sim_seconds: float = 3.0, states_seconds: float = 10.0
+    config: PairConfig, steps: int = 10_000, sim_seconds: float = 5.0, states_seconds: float = 10.0
 ) -> dict:
     """Every figure of one pair (see the module docstring).
 
@@ -144,20 +165,24 @@ def bench_pair(
     states = _visited_states(scenario, min(float(config["duration_s"]), states_seconds))
     step = time_control_step(scenario, states, steps)
     base = time_baseline(scenario, states, steps)
-    figures = simulate(config, sim_seconds)
+    runs = {name: simulate(config, sim_seconds, name) for name in INTEGRATORS}
+    fast = runs["semi_implicit"]
     return {
         "n1": scenario.master.nv,
         "n2": scenario.slave.nv,
         "step_us": {"median": step.median, "p99": step.p99},
         "baseline_us": {"median": base.median, "p99": base.p99},
         "ratio": step.median / base.median,
-        **figures,
+        "real_time_factor": fast["real_time_factor"],
+        "peak_memory_mb": max(r["peak_memory_mb"] for r in runs.values()),
+        "log_bytes_per_s": fast["log_bytes_per_s"],
+        "integrators": {name: {k: r[k] for k in _RUN_FIGURES} for name, r in runs.items()},
     }
 
 
 def run_benchmark(
     steps: int = 10_000,
-    sim_seconds: float = 3.0,
+    sim_seconds: float = 5.0,
     scaling_slaves: tuple[str, ...] = ("phantom_omni_3dof", "ur5", "panda"),
 ) -> dict:
     """The whole benchmark: both pairs, then the step cost as the slave grows."""

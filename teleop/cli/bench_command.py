@@ -14,7 +14,7 @@ def add_parser(sub) -> None:
     p.add_argument(
         "--sim-seconds",
         type=float,
-        default=3.0,
+        default=5.0,
         help="simulated time of the real-time-factor run [s]",
     )
     p.set_defaults(handler=run)
@@ -32,15 +32,19 @@ def run(args: argparse.Namespace) -> int:
 def table(figures: dict) -> str:
     """A plain-text table of the figures."""
     lines = [
-        "pair             step median/p99 [us]  baseline [us]  ratio  RTF    peak MB  log B/s",
-        "---------------  --------------------  -------------  -----  -----  -------  -------",
+        "pair             step median/p99 [us]  baseline [us]  ratio  RTF semi / rk4"
+        "  balance semi / rk4  peak MB  log B/s",
+        "---------------  --------------------  -------------  -----  --------------"
+        "  ------------------  -------  -------",
     ]
     for name, p in figures["pairs"].items():
+        semi, rk4 = p["integrators"]["semi_implicit"], p["integrators"]["rk4"]
         lines.append(
             f"{name:15s}  {p['step_us']['median']:8.1f} / {p['step_us']['p99']:8.1f}"
             f"  {p['baseline_us']['median']:13.1f}  {p['ratio']:5.1f}"
-            f"  {p['real_time_factor']:5.2f}  {p['peak_memory_mb']:7.1f}"
-            f"  {p['log_bytes_per_s']:7.0f}"
+            f"  {semi['real_time_factor']:6.2f} / {rk4['real_time_factor']:5.2f}"
+            f"  {semi['balance_residual_rel']:8.1e} / {rk4['balance_residual_rel']:7.1e}"
+            f"  {p['peak_memory_mb']:7.1f}  {p['log_bytes_per_s']:7.0f}"
         )
     lines += [
         "",

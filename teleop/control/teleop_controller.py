@@ -180,7 +180,8 @@ class TeleopController:
             d = self.decomposition.decompose(s1m, s2)
             tau1, tau2, tau_L, tau_E, tau_null = self._reference_torques(d, s2, tau_h, tau_e)
             damped = d.master.damped or d.slave.damped
-        tau1, tau2 = tau1 + s1.g, tau2 + tau_null + s2.g
+        tau1 = tau1 + s1.g if self.master.has_gravity else tau1
+        tau2 = tau2 + tau_null + s2.g if self.slave.has_gravity else tau2 + tau_null
         saturated = self._saturate(tau1, tau2)
         if self.observer is not None:
             self.observer.commit(tau1)

@@ -30,7 +30,10 @@ class CompositeEnvironment(Environment):
 
     def force(self, x: np.ndarray, xdot: np.ndarray) -> np.ndarray:
         """Sum of the parts' forces [N]."""
-        total = np.zeros_like(x)
-        for part in self.parts:
+        if not self.parts:
+            return np.zeros_like(x)
+        first, *rest = self.parts
+        total = first.force(x, xdot)
+        for part in rest:
             total = total + part.force(x, xdot)
         return total

@@ -58,7 +58,7 @@ class Wall(Environment):
     def depth(self, x: np.ndarray) -> tuple[float, int]:
         """Penetration depth [m] (<= 0 outside) and the index of the nearest face."""
         depths = self._offsets - self.normals @ x
-        k = int(np.argmin(depths))
+        k = int(depths.argmin())
         return float(depths[k]), k
 
     def force(self, x: np.ndarray, xdot: np.ndarray) -> np.ndarray:

@@ -13,6 +13,7 @@ def expand(A, b, G, q, v):
 
 
 @njit
-def reduce_dynamics(G, M, C, J, Jd):
-    """Constrained (G^T M G, G^T C G, J G, Jd G) from the twin's M, C, J, Jdot."""
-    return matmul_tn(G, matmul(M, G)), matmul_tn(G, matmul(C, G)), matmul(J, G), matmul(Jd, G)
+def reduce_dynamics(G, M, C, J, Jd, v_e):
+    """Constrained (G^T M G, G^T C G, J G, Jd G, J v_e) from the twin's M, C, J, Jdot."""
+    MG, CG = matmul(M, G), matmul(C, G)
+    return matmul_tn(G, MG), matmul_tn(G, CG), matmul(J, G), matmul(Jd, G), matvec(J, v_e)

@@ -81,6 +81,17 @@ def matvec_t(A: np.ndarray, x: np.ndarray) -> np.ndarray:
 
 
 @njit
+def quadratic_form(A: np.ndarray, x: np.ndarray) -> float:
+    """x^T A x."""
+    n = x.shape[0]
+    s = 0.0
+    for i in range(n):
+        for j in range(n):
+            s += x[i] * A[i, j] * x[j]
+    return s
+
+
+@njit
 def symmetrize(A: np.ndarray) -> np.ndarray:
     """(A + A^T) / 2."""
     n = A.shape[0]

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import bisect
 from pathlib import Path
 
 import numpy as np
@@ -35,6 +36,8 @@ class ReferencePath:
                 f"interpolation {interpolation!r} is not known; use 'minjerk' or 'linear'"
             )
         self.interpolation = interpolation
+        self._time_list = self.times.tolist()  # bisect on a list: no numpy call per tick
+        self._deltas = np.diff(self.points, axis=0)
 
     @classmethod
     def from_csv(cls, path: str | Path, interpolation: str = "linear") -> ReferencePath:
@@ -59,12 +62,12 @@ class ReferencePath:
 
     def __call__(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         """Reference position [m] and velocity [m/s] at time t [s]."""
-        ts, ps = self.times, self.points
+        ts, ps = self._time_list, self.points
         if t <= ts[0] or len(ts) == 1:
             return ps[0].copy(), np.zeros(self.dim)
         if t >= ts[-1]:
             return ps[-1].copy(), np.zeros(self.dim)
-        k = int(np.searchsorted(ts, t, side="right")) - 1
+        k = bisect.bisect_right(ts, t) - 1
         span = ts[k + 1] - ts[k]
         s = (t - ts[k]) / span
         if self.interpolation == "linear":
@@ -72,5 +75,5 @@ class ReferencePath:
         else:
             blend = s**3 * (10 - 15 * s + 6 * s**2)
             rate = 30 * s**2 * (1 - s) ** 2 / span
-        delta = ps[k + 1] - ps[k]
+        delta = self._deltas[k]
         return ps[k] + blend * delta, rate * delta

@@ -67,9 +67,9 @@ class MimicExpansion:
         """Twin configuration and velocity (A q + b, G v), compiled."""
         return expand(self.A, self.b, self.G, q, v)
 
-    def reduce(self, M, C, J, Jdot) -> tuple[np.ndarray, ...]:
-        """(M, C, J, Jdot) of the mimic model from the twin's, compiled (see module doc)."""
-        return reduce_dynamics(self.G, M, C, J, Jdot)
+    def reduce(self, M, C, J, Jdot, v_e) -> tuple[np.ndarray, ...]:
+        """(M, C, J, Jdot, xdot) of the mimic model from the twin's and v_e, compiled."""
+        return reduce_dynamics(self.G, M, C, J, Jdot, v_e)
 
     def q(self, q: np.ndarray) -> np.ndarray:
         """Twin configuration q_e = A q + b."""

@@ -236,18 +236,19 @@ class Robot:
         model, data, fid = self._dyn_model, self._dyn_data, self._dyn_frame_id
         M = pin.crba(model, data, qd)
         C = pin.computeCoriolisMatrix(model, data, qd, vd)
-        pin.updateFramePlacement(model, data, fid)
+        placement = pin.updateFramePlacement(model, data, fid)
         J = pin.getFrameJacobian(model, data, fid, _LWA)[self._rows]
         Jdot = pin.getFrameJacobianTimeVariation(model, data, fid, _LWA)[self._rows]
-        placement = data.oMf[fid]
-        x = placement.translation[self._xrows].copy()
-        R = placement.rotation.copy() if self._pose else None
+        x = placement.translation[self._xrows]  # the binding returns copies
+        R = placement.rotation if self._pose else None
         g = pin.computeGeneralizedGravity(model, data, qd) if self._gravity_on else None
-        if tw is not None:
-            M, C, J, Jdot = tw.reduce(M, C, J, Jdot)
+        if tw is None:
+            xdot = J @ v
+        else:
+            M, C, J, Jdot, xdot = tw.reduce(M, C, J, Jdot, vd)
             g = None if g is None else tw.G.T @ g
         g = np.zeros(self._nv) if g is None else g
-        return RobotState(q=q, v=v, M=M, C=C, g=g, x=x, xdot=J @ v, J=J, Jdot=Jdot, R=R)
+        return RobotState(q=q, v=v, M=M, C=C, g=g, x=x, xdot=xdot, J=J, Jdot=Jdot, R=R)
 
     def mass_matrix(self, q: np.ndarray) -> np.ndarray:
         """Joint-space inertia M(q) [kg m^2], full symmetric (CRBA)."""
@@ -282,13 +283,12 @@ class Robot:
         qd, vd = (q, v) if tw is None else tw.expand(q, v)
         model, data, fid = self._dyn_model, self._dyn_data, self._dyn_frame_id
         pin.computeJointJacobians(model, data, qd)
-        pin.updateFramePlacement(model, data, fid)
+        placement = pin.updateFramePlacement(model, data, fid)
         J = pin.getFrameJacobian(model, data, fid, _LWA)[self._rows]
         if tw is not None:
             J = J @ tw.G
-        placement = data.oMf[fid]
-        R = placement.rotation.copy() if self._pose else None
-        return TaskKinematics(placement.translation[self._xrows].copy(), J @ v, J, R)
+        R = placement.rotation if self._pose else None
+        return TaskKinematics(placement.translation[self._xrows], J @ v, J, R)
 
     def forward_dynamics(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
         """Joint acceleration qdd [rad/s^2] solving M qdd + C v + g = tau (ABA).

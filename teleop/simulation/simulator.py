@@ -166,11 +166,20 @@ class Simulator:
         )
         return m.integrate(q1, w1, h), w1, s.integrate(q2, w2, h), w2
 
-    def _rk4(self, t, q1, v1, q2, v2, tau1, tau2):
-        """One classical RK4 step; stage c starts from q integrated along the last stage's v."""
+    def _rk4(self, t, q1, v1, q2, v2, tau1, tau2, tick: Tick | None = None):
+        """One classical RK4 step; stage c starts from q integrated along the last stage's v.
+
+        ``tick``, when given, supplies the first stage's dynamics and forces at (q, v).
+        """
         h = self.physics_dt
         m, s = self.master, self.slave
-        a1, a2, power = self._accelerations(t, q1, v1, q2, v2, tau1, tau2)
+        if tick is None:
+            a1, a2, power = self._accelerations(t, q1, v1, q2, v2, tau1, tau2)
+        else:
+            tau_h, tau_e = tick.tau_h, tick.tau_e
+            a1 = m.acceleration(tick.master, tau1 + tau_h)
+            a2 = s.acceleration(tick.slave, tau2 + tau_e)
+            power = np.array([tau1 @ v1 + tau2 @ v2, tau_h @ v1, tau_e @ v2])
         w1, w2 = v1, v2  # velocities of the latest stage
         sums = [v1, v2, a1, a2, power]  # RK4 weighted sums (weights 1, 2, 2, 1)
         for c, weight in ((0.5, 2.0), (0.5, 2.0), (1.0, 1.0)):
@@ -243,11 +252,11 @@ class Simulator:
 
     def _physics_step(self, t, q1, v1, q2, v2, tick: Tick, substep: int, works: np.ndarray):
         """Advance one physics step from (q, v); the step's works are added to ``works``."""
+        reuse = tick if substep == 0 else None
         if self.integrator == "rk4":
-            q1, v1, q2, v2, dW = self._rk4(t, q1, v1, q2, v2, tick.tau1, tick.tau2)
+            q1, v1, q2, v2, dW = self._rk4(t, q1, v1, q2, v2, tick.tau1, tick.tau2, reuse)
             works += dW
             return q1, v1, q2, v2
-        reuse = tick if substep == 0 else None
         return self._semi_implicit(t, q1, v1, q2, v2, tick.tau1, tick.tau2, works, reuse)
 
     def _tick(self, t, q1, v1, q2, v2, works, log) -> Tick:

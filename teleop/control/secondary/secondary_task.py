@@ -50,4 +50,8 @@ class WeightedSum(SecondaryTask):
 
     def gradient(self, q: np.ndarray) -> np.ndarray:
         """Weighted sum of the gradients."""
-        return sum(w * t.gradient(q) for w, t in self.terms)
+        (w, task), *rest = self.terms
+        grad = task.gradient(q) if w == 1.0 else w * task.gradient(q)
+        for w, task in rest:
+            grad = grad + w * task.gradient(q)
+        return grad
