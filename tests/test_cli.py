@@ -78,6 +78,17 @@ def test_run_writes_log_summary_and_config_and_refuses_to_overwrite(tmp_path):
     assert (tmp_path / "rerun" / "log.csv").read_text() == before
 
 
+def test_run_with_the_real_time_integrator_records_it(tmp_path):
+    out = tmp_path / "semi"
+    args = ("run", "paper", "--duration", "0.5", "--integrator", "semi_implicit", "--no-plots")
+    proc = teleop(*args, "--out", str(out), cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["integrator"] == "semi_implicit"
+    assert 'integrator = "semi_implicit"' in (out / "config.toml").read_text()
+    assert summary["energy"]["balance_residual_rel"] < 1e-3
+
+
 def test_diverging_run_exits_non_zero_and_keeps_its_log(tmp_path):
     out = tmp_path / "run100"
     proc = teleop(

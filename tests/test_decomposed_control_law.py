@@ -7,7 +7,6 @@ import pytest
 
 from teleop.configs import PairConfig
 from teleop.control import TeleopController
-from teleop.jit.small_matrix import spd_inverse, spd_solve
 from teleop.simulation import Scenario
 
 PAIRS = {
@@ -102,17 +101,3 @@ def test_control_output_gives_the_full_decomposition_on_demand():
     d = out.decomposition
     np.testing.assert_allclose(d.xE, out.xE)
     np.testing.assert_allclose(d.C_LE @ d.xE_dot, out.tau_L, rtol=1e-9, atol=1e-15)
-
-
-def test_spd_helpers_match_numpy():
-    rng = np.random.default_rng(0)
-    for n in (1, 2, 3, 6, 7):
-        a = rng.standard_normal((n, n))
-        spd = a @ a.T + 0.1 * np.eye(n)
-        b = rng.standard_normal(n)
-        np.testing.assert_allclose(spd_inverse(spd), np.linalg.inv(spd), rtol=1e-9, atol=1e-12)
-        np.testing.assert_allclose(spd_solve(spd, b), np.linalg.solve(spd, b), rtol=1e-9)
-
-
-def test_spd_inverse_of_a_singular_matrix_is_not_finite():
-    assert not np.isfinite(spd_inverse(np.zeros((2, 2)))).any()

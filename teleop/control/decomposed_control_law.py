@@ -16,7 +16,8 @@ from teleop.control.null_space_controller import NullSpaceController
 from teleop.control.shape_controller import ShapeController
 from teleop.decomposition.passive_decomposition import PassiveDecomposition
 from teleop.jit.decomposed_control_kernel import decomposed_control
-from teleop.jit.task_inverse_kernel import CONSISTENT, INCONCLUSIVE, PAPER, gram_damping
+from teleop.jit.task_inverse import CONSISTENT, PAPER
+from teleop.jit.task_inverse_kernel import INCONCLUSIVE, gram_damping
 from teleop.robot.robot_state import RobotState
 
 

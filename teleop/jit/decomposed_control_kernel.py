@@ -21,7 +21,7 @@ import numpy as np
 
 from teleop.jit.compile import njit
 from teleop.jit.small_matrix import matmul, matvec, matvec_t, spd_inverse, symmetrize
-from teleop.jit.task_inverse_kernel import task_inverse
+from teleop.jit.task_inverse import task_inverse
 
 
 @njit

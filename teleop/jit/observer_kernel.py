@@ -5,8 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from teleop.jit.compile import njit
-from teleop.jit.dynamics_kernel import joint_acceleration
-from teleop.jit.small_matrix import matvec
+from teleop.jit.small_matrix import matvec, spd_solve
 
 
 @njit
@@ -28,4 +27,4 @@ def observer_update(vhat, accel, int_e, int_tanh, tauF, v, M, kf, kl, dt):
 @njit
 def observer_acceleration(M, C, g, v, tau1, tauF):
     """The model's acceleration (48): M^-1 (tau1 - C v - g) + tauF [rad/s^2]."""
-    return joint_acceleration(M, C, g, v, tau1) + tauF
+    return spd_solve(M, tau1 - matvec(C, v) - g) + tauF

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from teleop.jit.compile import njit
-from teleop.jit.dynamics_kernel import joint_acceleration
+from teleop.jit.small_matrix import matvec, spd_solve
 
 
 @njit
@@ -22,8 +22,8 @@ def semi_implicit_velocities(M1, C1, g1, v1, tau1, tau_h, M2, C2, g2, v2, tau2, 
 
     Adds to ``works`` (W_ctrl, W_human, W_env) [J] the step's works h tau^T (v + v+)/2.
     """
-    w1 = v1 + h * joint_acceleration(M1, C1, g1, v1, tau1 + tau_h)
-    w2 = v2 + h * joint_acceleration(M2, C2, g2, v2, tau2 + tau_e)
+    w1 = v1 + h * spd_solve(M1, tau1 + tau_h - matvec(C1, v1) - g1)
+    w2 = v2 + h * spd_solve(M2, tau2 + tau_e - matvec(C2, v2) - g2)
     mean1, mean2 = 0.5 * (v1 + w1), 0.5 * (v2 + w2)
     works[0] += h * (_dot(tau1, mean1) + _dot(tau2, mean2))
     works[1] += h * _dot(tau_h, mean1)

@@ -10,8 +10,7 @@ import numpy as np
 import pinocchio as pin
 
 from teleop.errors import DimensionError, FrameNotFoundError, RobotModelError, listing
-from teleop.jit.dynamics_kernel import joint_acceleration
-from teleop.jit.small_matrix import spd_solve
+from teleop.jit.dynamics_kernel import inertia_solve, joint_acceleration
 from teleop.robot.joint_limits import JointLimits
 from teleop.robot.mimic_expansion import MimicExpansion
 from teleop.robot.robot_state import RobotState
@@ -301,7 +300,7 @@ class Robot:
         qd, vd = tw.expand(q, v)
         M = tw.congruent(pin.crba(tw.model, tw.data, qd))
         nle = tw.G.T @ pin.nonLinearEffects(tw.model, tw.data, qd, vd)
-        return spd_solve(M, tau - nle)
+        return inertia_solve(M, tau - nle)
 
     @staticmethod
     def acceleration(state: RobotState, tau: np.ndarray) -> np.ndarray:

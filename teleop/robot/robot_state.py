@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from teleop.jit.small_matrix import quadratic_form
+from teleop.jit.dynamics_kernel import kinetic_energy
 
 
 @dataclass(slots=True)
@@ -53,4 +53,4 @@ class RobotState:
     @property
     def kinetic_energy(self) -> float:
         """Kinetic energy 1/2 v^T M v [J], eq. (16)."""
-        return 0.5 * quadratic_form(self.M, self.v)
+        return kinetic_energy(self.M, self.v)
