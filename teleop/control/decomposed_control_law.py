@@ -17,7 +17,6 @@ from teleop.control.shape_controller import ShapeController
 from teleop.decomposition.passive_decomposition import PassiveDecomposition
 from teleop.jit.decomposed_control_kernel import decomposed_control
 from teleop.jit.task_inverse import CONSISTENT, PAPER
-from teleop.jit.task_inverse_kernel import INCONCLUSIVE, gram_damping
 from teleop.robot.robot_state import RobotState
 
 
@@ -73,13 +72,6 @@ class DecomposedControlLaw:
         self._splits = (n1, n1 + n2, n1 + n2 + m, n1 + n2 + 2 * m)
         self._out_size = n1 + 2 * n2 + 2 * m
 
-    def damping(self, J: np.ndarray) -> float:
-        """lambda^2 of the task inverse at J (0 away from singularities)."""
-        lam2 = gram_damping(J, self._threshold)
-        if lam2 == INCONCLUSIVE:  # close to singular: the eigenvalue decides
-            lam2 = self.decomposition.inverse.damping(J @ J.T)
-        return lam2
-
     def torques(
         self,
         master: RobotState,
@@ -97,14 +89,20 @@ class DecomposedControlLaw:
             tau_h: Human joint torque the controller uses (n1,) [N m].
             tau_e: Environment joint torque on the slave (n2,) [N m].
         """
-        lam1, lam2 = self.damping(master.J), self.damping(slave.J)
         null = self.null_space
         tau_n = self._zeros if null is None else null.gradient_torque(slave)
         out = np.empty(self._out_size)
-        decomposed_control(
-            master.J, master.Jdot, master.M, master.C, master.xdot, lam1,
-            slave.J, slave.Jdot, slave.M, slave.C, slave.xdot, slave.v, lam2,
-            xE, tau_h, tau_e, self._kp, self._kv, tau_n, self._null_damping, self._mode, out,
+        args = (
+            master.J, master.Jdot, master.M, master.C, master.xdot,
+            slave.J, slave.Jdot, slave.M, slave.C, slave.xdot, slave.v,
+            xE, tau_h, tau_e, self._kp, self._kv, tau_n, self._null_damping,
+            self._mode, self._threshold,
         )  # fmt: skip
+        status = decomposed_control(*args, -1.0, -1.0, out)
+        if status < 0:  # close to a singularity: the smallest eigenvalue decides the damping
+            damping = self.decomposition.inverse.damping
+            lam1 = damping(master.J @ master.J.T) if status in (-1, -3) else -1.0
+            lam2 = damping(slave.J @ slave.J.T) if status in (-2, -3) else -1.0
+            status = decomposed_control(*args, lam1, lam2, out)
         a, b, c, d = self._splits
-        return LawTorques(out[:a], out[a:b], out[b:c], out[c:d], out[d:], lam1 > 0 or lam2 > 0)
+        return LawTorques(out[:a], out[a:b], out[b:c], out[c:d], out[d:], status == 1)

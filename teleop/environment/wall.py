@@ -8,6 +8,7 @@ import numpy as np
 
 from teleop.environment.environment import Environment
 from teleop.errors import ConfigError
+from teleop.jit.wall_kernel import wall_force
 
 
 class Wall(Environment):
@@ -44,6 +45,9 @@ class Wall(Environment):
         self.stiffness = np.asarray(stiffness, dtype=float)
         self.damping = np.asarray(damping, dtype=float)
         self._offsets = np.einsum("ij,ij->i", self.normals, self.points)
+        dim = self.points.shape[1]
+        self._ks = np.broadcast_to(self.stiffness, (dim,)).astype(float)
+        self._kd = np.broadcast_to(self.damping, (dim,)).astype(float)
 
     @classmethod
     def half_space(cls, point, normal, stiffness, damping=0.0) -> Wall:
@@ -62,10 +66,5 @@ class Wall(Environment):
         return float(depths[k]), k
 
     def force(self, x: np.ndarray, xdot: np.ndarray) -> np.ndarray:
-        """Wall force f (m,) [N] on the end-effector."""
-        d, k = self.depth(x)
-        if d <= 0.0:
-            return np.zeros_like(x)
-        n = self.normals[k]
-        f = self.stiffness * (d * n) + self.damping * (-(n @ xdot) * n)
-        return f if n @ f > 0.0 else np.zeros_like(x)
+        """Wall force f (m,) [N] on the end-effector (compiled, :func:`wall_force`)."""
+        return wall_force(self._offsets, self.normals, self._ks, self._kd, x, xdot)

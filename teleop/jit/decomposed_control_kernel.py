@@ -21,7 +21,7 @@ import numpy as np
 
 from teleop.jit.compile import njit
 from teleop.jit.small_matrix import matmul, matvec, matvec_t, spd_inverse, symmetrize
-from teleop.jit.task_inverse import task_inverse
+from teleop.jit.task_inverse import INCONCLUSIVE, gram_damping, task_inverse
 
 
 @njit
@@ -46,10 +46,10 @@ def _shape_coupling(xL_dot, Jinv1, Jinv2, C1, C2, J1d, J2d, Phi, Psi, ME):
 
 @njit
 def decomposed_control(
-    J1, J1d, M1, C1, xd1, lam1,
-    J2, J2d, M2, C2, xd2, v2, lam2,
-    xE, tau_h, tau_e, kp, kv, tau_n, null_damping, mode, out,
-):  # fmt: skip
+    J1, J1d, M1, C1, xd1,
+    J2, J2d, M2, C2, xd2, v2,
+    xE, tau_h, tau_e, kp, kv, tau_n, null_damping, mode, threshold, lam1, lam2, out,
+) -> int:  # fmt: skip
     """Torques of one control tick (before gravity compensation and saturation).
 
     Args:
@@ -58,14 +58,12 @@ def decomposed_control(
         M1: Master joint inertia (n1, n1) [kg m^2].
         C1: Master Coriolis matrix (n1, n1).
         xd1: Master task velocity (m,), mapped [m/s].
-        lam1: Master damping lambda^2 (0 away from singularities).
         J2: Slave task Jacobian (m, n2).
         J2d: Its time derivative.
         M2: Slave joint inertia (n2, n2) [kg m^2].
         C2: Slave Coriolis matrix (n2, n2).
         xd2: Slave task velocity (m,) [m/s].
         v2: Slave joint velocity (n2,) [rad/s].
-        lam2: Slave damping lambda^2.
         xE: Coordination error (m,) [m].
         tau_h: Human joint torque the controller uses (n1,) [N m].
         tau_e: Environment joint torque on the slave (n2,) [N m].
@@ -74,12 +72,25 @@ def decomposed_control(
         tau_n: Null-space torque before projection, -K_null grad g (n2,) [N m].
         null_damping: Diagonal of D_null (n2,) [N m s/rad].
         mode: PAPER or CONSISTENT.
+        threshold: Singular value [m/rad] below which an inverse is damped.
+        lam1: Master damping lambda^2, or negative to decide it here (:func:`gram_damping`).
+        lam2: The same for the slave.
         out: Filled with [tau1 (n1), tau2 (n2), tau_L (m), tau_E (m), tau_null (n2)]:
             tau1 = J1^T (Psi^T tau_L + tau_E) and tau2 = J2^T (Phi^T tau_L - tau_E), which is
             S^T [tau_L; tau_E]; tau_L (35); tau_E (32); tau_null = N (tau_n - D v_N) (37).
+
+    Returns:
+        1 if an inverse was damped, 0 if not; -1 (master), -2 (slave) or -3 (both) when the
+        cheap singularity test was inconclusive and ``out`` was left alone: call again with
+        that arm's lambda^2 from its smallest eigenvalue.
     """
     m, n1 = J1.shape
     n2 = J2.shape[1]
+    lam1 = gram_damping(J1, threshold) if lam1 < 0.0 else lam1
+    lam2 = gram_damping(J2, threshold) if lam2 < 0.0 else lam2
+    status = -int(lam1 == INCONCLUSIVE) - 2 * int(lam2 == INCONCLUSIVE)
+    if status < 0:
+        return status
     Jinv1, A, Ad, _ = task_inverse(J1, J1d, M1, C1, mode, lam1)
     Jinv2, B, Bd, N2 = task_inverse(J2, J2d, M2, C2, mode, lam2)
     ML_inv = spd_inverse(A + B)
@@ -99,3 +110,4 @@ def decomposed_control(
     out[n1 + n2 : n1 + n2 + m] = tau_L
     out[n1 + n2 + m : n1 + n2 + 2 * m] = tau_E
     out[n1 + n2 + 2 * m :] = matvec(N2, tau_n - null_damping * v_null)
+    return int(lam1 > 0.0 or lam2 > 0.0)
