@@ -23,3 +23,4 @@ def test_bench_pair_reports_every_figure():
     for integrator in ("semi_implicit", "rk4"):
         run = figures["integrators"][integrator]
         assert run["real_time_factor"] > 0 and 0 <= run["balance_residual_rel"] < 2e-3
+        assert run["tick_ratio"] > 1  # a tick holds a control step, which holds the baseline

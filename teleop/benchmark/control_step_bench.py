@@ -11,9 +11,10 @@ For each pair: run a short simulation, take the states it visited, and time on t
 
 then the simulator's real-time factor at 1 kHz physics and control with logging on, with each
 integrator (``real_time_factor`` is the real-time one's, ``semi_implicit``; ``integrators``
-gives both with the energy balance each closes to), the peak resident memory of the process
-(``ru_maxrss``, so it includes Pinocchio, numpy, numba's compiler and the models) and the size
-of the run's log per simulated second. All in one process, one run.
+gives both, with the tick's ratio to the baseline and the energy balance each closes to), the
+peak resident memory of the process (``ru_maxrss``, so it includes Pinocchio, numpy, numba's
+compiler and the models) and the size of the run's log per simulated second. All in one
+process, one run.
 """
 
 from __future__ import annotations
@@ -32,7 +33,13 @@ from teleop.simulation.simulator import INTEGRATORS
 from teleop.simulation.summary import energy_figures
 
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
-_RUN_FIGURES = ("real_time_factor", "real_time_factor_mean", "tick_us", "balance_residual_rel")
+_RUN_FIGURES = (
+    "real_time_factor",
+    "real_time_factor_mean",
+    "tick_us",
+    "tick_ratio",
+    "balance_residual_rel",
+)
 
 
 def paper_pair() -> PairConfig:
@@ -166,6 +173,8 @@ def bench_pair(
     step = time_control_step(scenario, states, steps)
     base = time_baseline(scenario, states, steps)
     runs = {name: simulate(config, sim_seconds, name) for name in INTEGRATORS}
+    for run in runs.values():  # the tick against the same run's baseline: steadier than RTF
+        run["tick_ratio"] = run["tick_us"]["median"] / base.median
     fast = runs["semi_implicit"]
     return {
         "n1": scenario.master.nv,

@@ -33,9 +33,9 @@ def table(figures: dict) -> str:
     """A plain-text table of the figures."""
     lines = [
         "pair             step median/p99 [us]  baseline [us]  ratio  RTF semi / rk4"
-        "  balance semi / rk4  peak MB  log B/s",
+        "  tick ratio semi / rk4  balance semi / rk4  peak MB  log B/s",
         "---------------  --------------------  -------------  -----  --------------"
-        "  ------------------  -------  -------",
+        "  ---------------------  ------------------  -------  -------",
     ]
     for name, p in figures["pairs"].items():
         semi, rk4 = p["integrators"]["semi_implicit"], p["integrators"]["rk4"]
@@ -43,6 +43,7 @@ def table(figures: dict) -> str:
             f"{name:15s}  {p['step_us']['median']:8.1f} / {p['step_us']['p99']:8.1f}"
             f"  {p['baseline_us']['median']:13.1f}  {p['ratio']:5.1f}"
             f"  {semi['real_time_factor']:6.2f} / {rk4['real_time_factor']:5.2f}"
+            f"  {semi['tick_ratio']:10.1f} / {rk4['tick_ratio']:8.1f}"
             f"  {semi['balance_residual_rel']:8.1e} / {rk4['balance_residual_rel']:7.1e}"
             f"  {p['peak_memory_mb']:7.1f}  {p['log_bytes_per_s']:7.0f}"
         )
