@@ -101,6 +101,11 @@ def test_gravity_is_the_gradient_of_potential_energy(panda, rng):
     np.testing.assert_allclose(panda.gravity(q), grad, atol=1e-6)
 
 
+def test_update_gives_the_potential_energy_of_the_centre_of_mass(arm, rng):
+    q, v = random_state(arm, rng)
+    assert np.isclose(arm.update(q, v).potential_energy, arm.potential_energy(q), atol=1e-12)
+
+
 def test_panda_fingers_are_locked_by_default(panda):
     assert panda.nv == 7
     assert not any("finger" in n for n in panda.joint_names)

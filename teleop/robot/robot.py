@@ -222,7 +222,8 @@ class Robot:
 
         One ``crba`` (M) and one ``computeCoriolisMatrix`` pass, which also leaves the
         joint Jacobians and their time variation in ``data``; the frame placement,
-        J and Jdot are read from there. g needs a pass only when gravity is on.
+        J and Jdot are read from there. g needs a pass only when gravity is on; the potential
+        energy then comes from the joint placements already there.
 
         Args:
             q: Joint configuration (nq,).
@@ -240,14 +241,17 @@ class Robot:
         Jdot = pin.getFrameJacobianTimeVariation(model, data, fid, _LWA)[self._rows]
         x = placement.translation[self._xrows]  # the binding returns copies
         R = placement.rotation if self._pose else None
-        g = pin.computeGeneralizedGravity(model, data, qd) if self._gravity_on else None
+        g = U = None
+        if self._gravity_on:
+            g = pin.computeGeneralizedGravity(model, data, qd)
+            U = pin.computePotentialEnergy(model, data)  # from the placements of this pass
         if tw is None:
             xdot = J @ v
         else:
             M, C, J, Jdot, xdot = tw.reduce(M, C, J, Jdot, vd)
             g = None if g is None else tw.G.T @ g
         g = np.zeros(self._nv) if g is None else g
-        return RobotState(q=q, v=v, M=M, C=C, g=g, x=x, xdot=xdot, J=J, Jdot=Jdot, R=R)
+        return RobotState(q, v, M, C, g, x, xdot, J, Jdot, R, 0.0 if U is None else U)
 
     def mass_matrix(self, q: np.ndarray) -> np.ndarray:
         """Joint-space inertia M(q) [kg m^2], full symmetric (CRBA)."""

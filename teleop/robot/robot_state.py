@@ -27,6 +27,7 @@ class RobotState:
         J: Task Jacobian (m, nv) [m/rad].
         Jdot: Time derivative of J along v (m, nv) [m/(rad s)].
         R: Frame orientation (3, 3) for a pose task, else None.
+        potential_energy: Gravitational potential energy [J] (0 without gravity).
     """
 
     q: np.ndarray
@@ -39,6 +40,7 @@ class RobotState:
     J: np.ndarray
     Jdot: np.ndarray
     R: np.ndarray | None = None
+    potential_energy: float = 0.0
 
     @property
     def task_coordinates(self) -> np.ndarray:

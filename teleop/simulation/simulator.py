@@ -268,7 +268,7 @@ class Simulator:
             self.controller.set_clutch(self.operator.clutch_pressed(t))
         out = self.controller.control(s1, s2, tau_e, self.control_dt, true_h)
         e_kin = s1.kinetic_energy + s2.kinetic_energy
-        e_pot = self.master.potential_energy(q1) + self.slave.potential_energy(q2)
+        e_pot = s1.potential_energy + s2.potential_energy
         m, s = self.master, self.slave
         flags_and_energies = np.array(
             [out.clutched, out.saturated, out.damped, e_kin, e_pot], dtype=float
