@@ -101,3 +101,17 @@ def test_control_output_gives_the_full_decomposition_on_demand():
     d = out.decomposition
     np.testing.assert_allclose(d.xE, out.xE)
     np.testing.assert_allclose(d.C_LE @ d.xE_dot, out.tau_L, rtol=1e-9, atol=1e-15)
+
+
+def test_gains_changed_after_construction_take_effect():
+    scenario = _scenario("omni3_panda_mapped", "consistent")
+    fast, ref = _controllers(scenario)  # they share the shape and null-space controllers
+    rng = np.random.default_rng(5)
+    q1, v1, q2, v2, tau_e = next(_random_states(scenario, rng, 1))
+    before = fast.step(q1, v1, q2, v2, tau_e, 1e-3, v1.copy())
+    fast.shape.kp = 3.0 * fast.shape.kp
+    fast.null_space.damping = 2.0 * np.asarray(fast.null_space.damping) + 0.5
+    after = fast.step(q1, v1, q2, v2, tau_e, 1e-3, v1.copy())
+    assert np.abs(after.tau_E - before.tau_E).max() > 1e-6
+    assert np.abs(after.tau_null - before.tau_null).max() > 1e-9
+    _assert_same(after, ref.step(q1, v1, q2, v2, tau_e, 1e-3, v1.copy()))

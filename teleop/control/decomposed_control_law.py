@@ -45,7 +45,7 @@ class DecomposedControlLaw:
 
     Args:
         decomposition: Gives the mode (inverses) and the singular-value threshold.
-        shape: Shape gains Kp, Kv.
+        shape: Shape gains Kp, Kv (read at every call: changing them takes effect).
         null_space: Null-space controller (its task gradient is evaluated in Python), or None.
         n1: Master's number of joints (velocity dimension).
         n2: Slave's number of joints.
@@ -62,15 +62,22 @@ class DecomposedControlLaw:
         self.decomposition = decomposition
         self._mode = CONSISTENT if decomposition.mode == "consistent" else PAPER
         self._threshold = float(decomposition.singular_threshold)
-        self._kp = np.ascontiguousarray(shape.kp, dtype=float)
-        self._kv = np.ascontiguousarray(shape.kv, dtype=float)
+        self.shape = shape
         self.null_space = null_space
         self._zeros = np.zeros(n2)
-        damping = 0.0 if null_space is None else null_space.damping
-        self._null_damping = np.broadcast_to(np.asarray(damping, float), (n2,)).copy()
-        m = len(self._kp)
+        self._damping_source = self._null_damping = None
+        m = len(shape.kp)
         self._splits = (n1, n1 + n2, n1 + n2 + m, n1 + n2 + 2 * m)
         self._out_size = n1 + 2 * n2 + 2 * m
+
+    def _damping(self) -> np.ndarray:
+        """D_null as a vector (n2,) [N m s/rad], rebuilt when the controller's changes."""
+        source = 0.0 if self.null_space is None else self.null_space.damping
+        if source is not self._damping_source:
+            self._damping_source = source
+            self._null_damping = np.broadcast_to(np.asarray(source, float), self._zeros.shape)
+            self._null_damping = np.ascontiguousarray(self._null_damping)
+        return self._null_damping
 
     def torques(
         self,
@@ -95,7 +102,7 @@ class DecomposedControlLaw:
         args = (
             master.J, master.Jdot, master.M, master.C, master.xdot,
             slave.J, slave.Jdot, slave.M, slave.C, slave.xdot, slave.v,
-            xE, tau_h, tau_e, self._kp, self._kv, tau_n, self._null_damping,
+            xE, tau_h, tau_e, self.shape.kp, self.shape.kv, tau_n, self._damping(),
             self._mode, self._threshold,
         )  # fmt: skip
         status = decomposed_control(*args, -1.0, -1.0, out)

@@ -18,8 +18,8 @@ class ShapeController:
     """
 
     def __init__(self, kp: np.ndarray, kv: np.ndarray):
-        self.kp = np.asarray(kp, dtype=float)
-        self.kv = np.asarray(kv, dtype=float)
+        self.kp = np.ascontiguousarray(kp, dtype=float)
+        self.kv = np.ascontiguousarray(kv, dtype=float)
 
     def torque(self, d: Decomposition, tau_fE: np.ndarray) -> np.ndarray:
         """Shape force tau_E (m,) [N] given the external shape force tau_fE [N]."""

@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from teleop.control.decomposed_control_law import DecomposedControlLaw
+from teleop.control.decomposed_control_law import DecomposedControlLaw, LawTorques
 from teleop.control.locked_controller import LockedController
 from teleop.control.null_space_controller import NullSpaceController
 from teleop.control.shape_controller import ShapeController
@@ -175,11 +175,10 @@ class TeleopController:
         d = None
         if self._law is not None and not self._clutched:
             law = self._law.torques(s1m, s2, xE, tau_h, tau_e)
-            tau1, tau2, tau_L, tau_E, tau_null, damped = law
         else:
             d = self.decomposition.decompose(s1m, s2)
-            tau1, tau2, tau_L, tau_E, tau_null = self._reference_torques(d, s2, tau_h, tau_e)
-            damped = d.master.damped or d.slave.damped
+            law = self._reference_torques(d, s2, tau_h, tau_e)
+        tau1, tau2, tau_L, tau_E, tau_null, damped = law
         tau1 = tau1 + s1.g if self.master.has_gravity else tau1
         tau2 = tau2 + tau_null + s2.g if self.slave.has_gravity else tau2 + tau_null
         saturated = self._saturate(tau1, tau2)
@@ -190,21 +189,23 @@ class TeleopController:
             saturated, damped, self._clutched, self.decomposition, d,
         )  # fmt: skip
 
-    def _reference_torques(self, d: Decomposition, s2: RobotState, tau_h, tau_e):
-        """(tau1, tau2, tau_L, tau_E, tau_null) from the full decomposition.
+    def _reference_torques(self, d: Decomposition, s2: RobotState, tau_h, tau_e) -> LawTorques:
+        """The torques from the full decomposition.
 
         The path for a pressed clutch and for controllers that subclass the standard ones
         (their own ``torque`` methods are called); the compiled law serves the rest.
         """
         tau_null = self.null_space.torque(s2, d.slave) if self.null_space else np.zeros(len(s2.v))
+        damped = d.master.damped or d.slave.damped
         if self._clutched:
             tau_L = tau_E = np.zeros(len(d.xE))
-            return np.zeros(len(d.master.Jinv)), self._hold_torque(s2, d), tau_L, tau_E, tau_null
+            tau1, tau2 = np.zeros(len(d.master.Jinv)), self._hold_torque(s2, d)
+            return LawTorques(tau1, tau2, tau_L, tau_E, tau_null, damped)
         _, tau_fE = d.split_forces(tau_h, tau_e)
         tau_E = self.shape.torque(d, tau_fE)
         tau_L = self.locked.torque(d)
         tau1, tau2 = d.joint_torques(tau_L, tau_E)
-        return tau1, tau2, tau_L, tau_E, tau_null
+        return LawTorques(tau1, tau2, tau_L, tau_E, tau_null, damped)
 
     def _update_clutch(self, s1: RobotState, s2: RobotState) -> None:
         if self._clutch_wanted and not self._clutched:
