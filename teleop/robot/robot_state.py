@@ -15,6 +15,7 @@ class RobotState:
     """Joint-space dynamics and task-space kinematics of one arm at (q, v).
 
     The dynamics are those of eq. (1): ``M(q) qdd + C(q, v) v + g(q) = tau + tau_f``.
+    A plain slotted dataclass (cheap to build at 1 kHz): treat it as read-only.
 
     Attributes:
         q: Joint configuration (nq,) [rad or m].
