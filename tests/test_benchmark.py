@@ -24,3 +24,25 @@ def test_bench_pair_reports_every_figure():
         run = figures["integrators"][integrator]
         assert run["real_time_factor"] > 0 and 0 <= run["balance_residual_rel"] < 2e-3
         assert run["tick_ratio"] > 1  # a tick holds a control step, which holds the baseline
+
+
+def test_bench_json_is_one_object_with_both_pairs_and_the_scaling(tmp_path):
+    import json
+    import subprocess
+    import sys
+
+    args = ["bench", "--json", "--steps", "200", "--sim-seconds", "0.2"]
+    proc = subprocess.run(
+        [sys.executable, "-m", "teleop", *args],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        timeout=300,
+    )
+    assert proc.returncode == 0, proc.stderr
+    figures = json.loads(proc.stdout)
+    assert set(figures["pairs"]) == {"paper", "phantom3_panda"}
+    assert set(figures["scaling"]) == {"3", "6", "7"}
+    for pair in figures["pairs"].values():
+        assert {"median", "p99"} <= set(pair["step_us"]) and "median" in pair["baseline_us"]
+        assert pair["ratio"] > 1 and pair["peak_memory_mb"] > 0

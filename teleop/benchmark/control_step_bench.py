@@ -9,7 +9,7 @@ For each pair: run a short simulation, take the states it visited, and time on t
   ``updateFramePlacement`` (x), ``getFrameJacobian`` (J), ``getFrameJacobianTimeVariation``
   (Jdot);
 
-then the simulator's real-time factor at 1 kHz physics and control with logging on, with each
+in alternating blocks of 200 calls, so that both see the same load; then the simulator's real-time factor at 1 kHz physics and control with logging on, with each
 integrator (``real_time_factor`` is the real-time one's, ``semi_implicit``; ``integrators``
 gives both, with the tick's ratio to the baseline and the energy balance each closes to), the
 peak resident memory of the process (``ru_maxrss``, so it includes Pinocchio, numpy, numba's
@@ -85,44 +85,64 @@ def _visited_states(scenario: Scenario, seconds: float):
     return list(zip(q1, log.block("dq1"), q2, log.block("dq2"), log.block("tau_e"), strict=True))
 
 
-def time_control_step(scenario: Scenario, states, steps: int) -> Timing:
-    """Time ``TeleopController.step`` over ``steps`` calls cycling through ``states``."""
+def _step_timer(scenario: Scenario, states):
+    """A function timing ``TeleopController.step`` at the states of given indices."""
     ctrl = scenario.controller
     q1, v1, q2, v2, _ = states[0]
     ctrl.start(q1, v1, q2, v2)
     dt = scenario.simulator.control_dt
-    durations = np.empty(steps)
     clock = time.perf_counter
-    for k in range(steps):
-        q1, v1, q2, v2, tau_e = states[k % len(states)]
-        start = clock()
-        ctrl.step(q1, v1, q2, v2, tau_e, dt)
-        durations[k] = clock() - start
-    return Timing.of(durations)
+
+    def run(indices: range, durations: np.ndarray) -> None:
+        for k in indices:
+            q1, v1, q2, v2, tau_e = states[k % len(states)]
+            start = clock()
+            ctrl.step(q1, v1, q2, v2, tau_e, dt)
+            durations[k] = clock() - start
+
+    return run
 
 
-def time_baseline(scenario: Scenario, states, steps: int) -> Timing:
-    """Time the unavoidable Pinocchio calls for both arms at the same states."""
+def _baseline_timer(scenario: Scenario, states):
+    """A function timing the unavoidable Pinocchio calls for both arms at the same states."""
     arms = []
     for robot in (scenario.master, scenario.slave):
-        tw = robot._twin
         model = robot._dyn_model
-        arms.append((model, model.createData(), robot._dyn_frame_id, tw))
-    durations = np.empty(steps)
+        arms.append((model, model.createData(), robot._dyn_frame_id, robot._twin))
     clock = time.perf_counter
-    for k in range(steps):
-        q1, v1, q2, v2, _ = states[k % len(states)]
-        start = clock()
-        for (model, data, fid, tw), q, v in zip(arms, (q1, q2), (v1, v2), strict=True):
-            if tw is not None:
-                q, v = tw.q(q), tw.v(v)
-            pin.crba(model, data, q)
-            pin.computeCoriolisMatrix(model, data, q, v)
-            pin.updateFramePlacement(model, data, fid)
-            pin.getFrameJacobian(model, data, fid, _LWA)
-            pin.getFrameJacobianTimeVariation(model, data, fid, _LWA)
-        durations[k] = clock() - start
-    return Timing.of(durations)
+
+    def run(indices: range, durations: np.ndarray) -> None:
+        for k in indices:
+            q1, v1, q2, v2, _ = states[k % len(states)]
+            start = clock()
+            for (model, data, fid, tw), q, v in zip(arms, (q1, q2), (v1, v2), strict=True):
+                if tw is not None:
+                    q, v = tw.q(q), tw.v(v)
+                pin.crba(model, data, q)
+                pin.computeCoriolisMatrix(model, data, q, v)
+                pin.updateFramePlacement(model, data, fid)
+                pin.getFrameJacobian(model, data, fid, _LWA)
+                pin.getFrameJacobianTimeVariation(model, data, fid, _LWA)
+            durations[k] = clock() - start
+
+    return run
+
+
+def time_step_and_baseline(
+    scenario: Scenario, states, steps: int, block: int = 200
+) -> tuple[Timing, Timing]:
+    """Time the control step and its baseline ``steps`` times each, in alternating blocks.
+
+    Interleaving puts both under the same load of a shared machine, so their ratio holds
+    even when the machine's speed drifts during the measurement.
+    """
+    step, baseline = _step_timer(scenario, states), _baseline_timer(scenario, states)
+    step_s, baseline_s = np.empty(steps), np.empty(steps)
+    for first in range(0, steps, block):
+        indices = range(first, min(first + block, steps))
+        step(indices, step_s)
+        baseline(indices, baseline_s)
+    return Timing.of(step_s), Timing.of(baseline_s)
 
 
 def simulate(config: PairConfig, seconds: float, integrator: str) -> dict:
@@ -170,8 +190,7 @@ def bench_pair(
     """
     scenario = Scenario.from_config(config)
     states = _visited_states(scenario, min(float(config["duration_s"]), states_seconds))
-    step = time_control_step(scenario, states, steps)
-    base = time_baseline(scenario, states, steps)
+    step, base = time_step_and_baseline(scenario, states, steps)
     runs = {name: simulate(config, sim_seconds, name) for name in INTEGRATORS}
     for run in runs.values():  # the tick against the same run's baseline: steadier than RTF
         run["tick_ratio"] = run["tick_us"]["median"] / base.median
@@ -203,9 +222,7 @@ def run_benchmark(
     for slave in scaling_slaves:
         scenario = Scenario.from_config(omni3_pair(slave))
         states = _visited_states(scenario, 2.0)
-        n = max(steps // 5, 1000)
-        step = time_control_step(scenario, states, n)
-        base = time_baseline(scenario, states, n)
+        step, base = time_step_and_baseline(scenario, states, max(steps // 5, 1000))
         scaling[str(scenario.slave.nv)] = {
             "slave": slave,
             "step_us": {"median": step.median, "p99": step.p99},
