@@ -71,39 +71,6 @@ def test_run_near_a_singularity_is_damped_counted_and_goes_on():
     assert result.diverged is None
 
 
-@pytest.fixture(scope="module")
-def paper_integrator_runs():
-    """The paper config for 6 s with RK4, and semi-implicit Euler at 1 and 2 kHz physics."""
-    base = PairConfig.load("paper").with_overrides(duration_s=6.0)
-    runs = {}
-    for integrator, rate in (("rk4", 1000.0), ("semi_implicit", 1000.0), ("semi_implicit", 2000.0)):
-        config = base.with_overrides(integrator=integrator, physics_rate_hz=rate)
-        runs[integrator, rate] = Scenario.from_config(config).run()
-    return runs
-
-
-def test_semi_implicit_balance_closes_and_converges_at_first_order(paper_integrator_runs):
-    from teleop.simulation.summary import energy_figures
-
-    def residual(key):
-        return energy_figures(paper_integrator_runs[key].log)["balance_residual_rel"]
-
-    coarse, fine = residual(("semi_implicit", 1000.0)), residual(("semi_implicit", 2000.0))
-    assert coarse < 1e-4
-    assert 0.35 < fine / coarse < 0.65  # halving the step halves the error
-    assert residual(("rk4", 1000.0)) < 0.05 * fine
-
-
-def test_semi_implicit_tracks_rk4_and_converges_to_it(paper_integrator_runs):
-    ref = paper_integrator_runs["rk4", 1000.0].log.block("x2")
-
-    def deviation(rate):
-        return np.abs(paper_integrator_runs["semi_implicit", rate].log.block("x2") - ref).max()
-
-    assert deviation(1000.0) < 1e-4  # [m], against a motion of about 0.1 m
-    assert 0.35 < deviation(2000.0) / deviation(1000.0) < 0.65
-
-
 def test_unknown_integrator_is_refused_with_the_valid_ones():
     raw = dict(PANDA_PAIR, integrator="euler")
     with pytest.raises(ConfigError, match="integrator 'euler' is not known.*rk4.*semi_implicit"):

@@ -9,10 +9,11 @@ For each pair: run a short simulation, take the states it visited, and time on t
   ``updateFramePlacement`` (x), ``getFrameJacobian`` (J), ``getFrameJacobianTimeVariation``
   (Jdot);
 
-in alternating blocks of 200 calls, so that both see the same load; then the simulator's real-time factor at 1 kHz physics and control with logging on, with each
-integrator (``real_time_factor`` is the real-time one's, ``semi_implicit``; ``integrators``
-gives both, with the tick's ratio to the baseline and the energy balance each closes to), the
-peak resident memory of the process (``ru_maxrss``, so it includes Pinocchio, numpy, numba's
+in alternating blocks of 200 calls, so that both see the same load; then the simulator's
+real-time factor at 1 kHz physics and control with logging on, with each integrator
+(``real_time_factor`` is the real-time one's, ``semi_implicit``; ``integrators`` gives both,
+with the tick's ratio to the baseline and the energy balance each closes to), the peak
+resident memory of the process (``ru_maxrss``, so it includes Pinocchio, numpy, numba's
 compiler and the models) and the size of the run's log per simulated second. All in one
 process, one run.
 """
@@ -28,8 +29,8 @@ import numpy as np
 import pinocchio as pin
 
 from teleop.configs.pair_config import PairConfig
+from teleop.simulation.integrators import INTEGRATORS
 from teleop.simulation.scenario import Scenario
-from teleop.simulation.simulator import INTEGRATORS
 from teleop.simulation.summary import energy_figures
 
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED

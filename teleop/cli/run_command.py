@@ -11,8 +11,9 @@ from pathlib import Path
 from teleop.cli.plot_command import write_plots
 from teleop.configs.pair_config import PairConfig
 from teleop.errors import ConfigError
+from teleop.simulation.integrators import INTEGRATORS
 from teleop.simulation.scenario import Scenario
-from teleop.simulation.simulator import INTEGRATORS, terminal_progress
+from teleop.simulation.simulator import terminal_progress
 
 EXIT_DIVERGED = 3
 

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import numpy as np
-
 from teleop.jit.compile import njit
 from teleop.jit.small_matrix import matvec, spd_solve
 
@@ -29,15 +27,3 @@ def semi_implicit_velocities(M1, C1, g1, v1, tau1, tau_h, M2, C2, g2, v2, tau2, 
     works[1] += h * _dot(tau_h, mean1)
     works[2] += h * _dot(tau_e, mean2)
     return w1, w2
-
-
-@njit
-def all_finite(a, b) -> bool:
-    """Whether two vectors hold only finite numbers."""
-    for i in range(a.shape[0]):
-        if not np.isfinite(a[i]):
-            return False
-    for i in range(b.shape[0]):
-        if not np.isfinite(b[i]):
-            return False
-    return True

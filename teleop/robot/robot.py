@@ -10,7 +10,7 @@ import numpy as np
 import pinocchio as pin
 
 from teleop.errors import DimensionError, FrameNotFoundError, RobotModelError, listing
-from teleop.jit.dynamics_kernel import inertia_solve, joint_acceleration
+from teleop.jit.dynamics_kernel import inertia_solve
 from teleop.robot.joint_limits import JointLimits
 from teleop.robot.mimic_expansion import MimicExpansion
 from teleop.robot.robot_state import RobotState
@@ -305,14 +305,6 @@ class Robot:
         M = tw.congruent(pin.crba(tw.model, tw.data, qd))
         nle = tw.G.T @ pin.nonLinearEffects(tw.model, tw.data, qd, vd)
         return inertia_solve(M, tau - nle)
-
-    @staticmethod
-    def acceleration(state: RobotState, tau: np.ndarray) -> np.ndarray:
-        """Joint acceleration [rad/s^2] at an updated state: M^-1 (tau - C v - g), eq. (1).
-
-        Same as :meth:`forward_dynamics` at (state.q, state.v), without a new dynamics pass.
-        """
-        return joint_acceleration(state.M, state.C, state.g, state.v, tau)
 
     def potential_energy(self, q: np.ndarray) -> float:
         """Gravitational potential energy [J], -m g^T c(q); zero without gravity."""

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from teleop.jit.dynamics_kernel import kinetic_energy
+from teleop.jit.dynamics_kernel import joint_acceleration, kinetic_energy
 
 
 @dataclass(slots=True)
@@ -52,6 +52,10 @@ class RobotState:
     def Mdot(self) -> np.ndarray:
         """Time derivative of M along v [kg m^2/s]: Mdot = C + C^T (NOTES.md 9)."""
         return self.C + self.C.T
+
+    def acceleration(self, tau: np.ndarray) -> np.ndarray:
+        """Joint acceleration [rad/s^2] under the joint torque tau: M^-1 (tau - C v - g), (1)."""
+        return joint_acceleration(self.M, self.C, self.g, self.v, tau)
 
     @property
     def kinetic_energy(self) -> float:

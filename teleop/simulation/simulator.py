@@ -13,14 +13,12 @@ import numpy as np
 from teleop.control.teleop_controller import TeleopController
 from teleop.environment.environment import Environment
 from teleop.errors import ConfigError, listing
-from teleop.jit.semi_implicit_kernel import all_finite, semi_implicit_velocities
+from teleop.jit.checks_kernel import all_finite
 from teleop.operator.impedance_operator import ImpedanceOperator
 from teleop.robot.robot import Robot
-from teleop.robot.robot_state import RobotState
+from teleop.simulation.integrators import INTEGRATORS, PairState, TickDynamics
+from teleop.simulation.pair_dynamics import PairDynamics
 from teleop.simulation.run_log import RunLog, log_columns
-
-#: Integrators of the joint dynamics (see :class:`Simulator`).
-INTEGRATORS = ("rk4", "semi_implicit")
 
 
 @dataclass(frozen=True)
@@ -32,15 +30,12 @@ class Divergence:
 
 
 class Tick(NamedTuple):
-    """What a control tick leaves for the physics step that follows it."""
+    """What a control tick leaves for the physics steps that follow it."""
 
     tau1: np.ndarray
     tau2: np.ndarray
     cause: str | None
-    master: RobotState
-    slave: RobotState
-    tau_h: np.ndarray
-    tau_e: np.ndarray
+    dynamics: TickDynamics
 
 
 @dataclass(frozen=True)
@@ -66,14 +61,12 @@ class Simulator:
     the energy balance ``E(t) - E(0) = W_ctrl + W_human + W_env`` closes to the
     integrator's accuracy. Integrators:
 
-    * ``rk4`` (default): classical Runge-Kutta 4, human and wall forces at every stage,
-      the works as extra states: the balance closes to about 1e-7 of the total work.
-      Four dynamics and contact passes per arm and physics step.
-    * ``semi_implicit``: v+ = v + h qdd(q, v), q+ = q (+) h v+, forces held over the step,
-      works with the mean velocity (v + v+)/2 (exact for a constant inertia). Its first
-      step after a control tick reuses the tick's M, C, g and contact kinematics, so at
-      equal rates the physics costs no Pinocchio pass of its own: the real-time choice.
-      First order; the balance closes to about 1e-4 on the shipped pairs.
+    * ``rk4`` (default, :class:`~teleop.simulation.integrators.RK4`): human and wall
+      forces at every stage; the balance closes to about 1e-7 of the total work.
+    * ``semi_implicit`` (:class:`~teleop.simulation.integrators.SemiImplicitEuler`): the
+      step after a control tick reuses the tick's dynamics, so at equal rates the physics
+      costs no Pinocchio pass of its own: the real-time choice; first order, the balance
+      closes to about 1e-5 - 1e-4.
 
     Args:
         master, slave: The arms.
@@ -84,7 +77,7 @@ class Simulator:
         physics_rate_hz: Integration rate [Hz], a multiple of the control rate.
         use_true_human_torque: Give the controller the true human torque (no observer).
         energy_limit_J: Kinetic energy [J] above which the run counts as diverged.
-        integrator: ``"rk4"`` or ``"semi_implicit"``.
+        integrator: ``"rk4"`` or ``"semi_implicit"`` (see above).
     """
 
     def __init__(
@@ -114,87 +107,13 @@ class Simulator:
         self.controller = controller
         self.environment = environment
         self.operator = operator
+        self.dynamics = PairDynamics(master, slave, environment, operator)
         self.control_dt = 1.0 / control_rate_hz
         self.substeps = int(round(ratio))
         self.physics_dt = self.control_dt / self.substeps
         self.use_true_human_torque = use_true_human_torque
         self.energy_limit_J = energy_limit_J
-        self.integrator = integrator
-
-    # ------------------------------------------------------------------ forces
-    def _human(self, t: float, x1, xd1, J1, R1=None) -> np.ndarray:
-        if self.operator is None:
-            return np.zeros(self.master.nv)
-        return self.operator.joint_torque(t, x1, xd1, J1, R1)
-
-    def _wall(self, x2, xd2, J2) -> tuple[np.ndarray, np.ndarray]:
-        """Wall force on the position coordinates (the first len(x2) task rows)."""
-        k = len(x2)
-        if self.environment is None:
-            return np.zeros(self.slave.nv), np.zeros(k)
-        f = self.environment.force(x2, xd2[:k])
-        return J2[:k].T @ f, f
-
-    def _forces(self, t, q1, v1, q2, v2) -> tuple[np.ndarray, np.ndarray]:
-        """Human and wall joint torques (tau_h, tau_e) at a state [N m]."""
-        tau_h = self._human(t, *self.master.task_kinematics(q1, v1))
-        tau_e, _ = self._wall(*self.slave.task_kinematics(q2, v2)[:3])
-        return tau_h, tau_e
-
-    def _accelerations(self, t, q1, v1, q2, v2, tau1, tau2):
-        tau_h, tau_e = self._forces(t, q1, v1, q2, v2)
-        a1 = self.master.forward_dynamics(q1, v1, tau1 + tau_h)
-        a2 = self.slave.forward_dynamics(q2, v2, tau2 + tau_e)
-        power = np.array([tau1 @ v1 + tau2 @ v2, tau_h @ v1, tau_e @ v2])
-        return a1, a2, power
-
-    def _semi_implicit(self, t, q1, v1, q2, v2, tau1, tau2, works, tick: Tick | None = None):
-        """One semi-implicit Euler step; ``tick`` supplies the dynamics at (q, v) if given.
-
-        Adds the step's works to ``works`` in place.
-        """
-        h = self.physics_dt
-        m, s = self.master, self.slave
-        if tick is None:
-            s1, s2 = m.update(q1, v1), s.update(q2, v2)
-            tau_h = self._human(t, s1.x, s1.xdot, s1.J, s1.R)
-            tau_e, _ = self._wall(s2.x, s2.xdot, s2.J)
-        else:
-            s1, s2, tau_h, tau_e = tick.master, tick.slave, tick.tau_h, tick.tau_e
-        w1, w2 = semi_implicit_velocities(
-            s1.M, s1.C, s1.g, v1, tau1, tau_h, s2.M, s2.C, s2.g, v2, tau2, tau_e, h, works
-        )
-        return m.integrate(q1, w1, h), w1, s.integrate(q2, w2, h), w2
-
-    def _rk4(self, t, q1, v1, q2, v2, tau1, tau2, tick: Tick | None = None):
-        """One classical RK4 step; stage c starts from q integrated along the last stage's v.
-
-        ``tick``, when given, supplies the first stage's dynamics and forces at (q, v).
-        """
-        h = self.physics_dt
-        m, s = self.master, self.slave
-        if tick is None:
-            a1, a2, power = self._accelerations(t, q1, v1, q2, v2, tau1, tau2)
-        else:
-            tau_h, tau_e = tick.tau_h, tick.tau_e
-            a1 = m.acceleration(tick.master, tau1 + tau_h)
-            a2 = s.acceleration(tick.slave, tau2 + tau_e)
-            power = np.array([tau1 @ v1 + tau2 @ v2, tau_h @ v1, tau_e @ v2])
-        w1, w2 = v1, v2  # velocities of the latest stage
-        sums = [v1, v2, a1, a2, power]  # RK4 weighted sums (weights 1, 2, 2, 1)
-        for c, weight in ((0.5, 2.0), (0.5, 2.0), (1.0, 1.0)):
-            qa, qb = m.integrate(q1, w1, c * h), s.integrate(q2, w2, c * h)
-            w1, w2 = v1 + c * h * a1, v2 + c * h * a2
-            a1, a2, power = self._accelerations(t + c * h, qa, w1, qb, w2, tau1, tau2)
-            sums = [acc + weight * x for acc, x in zip(sums, (w1, w2, a1, a2, power), strict=True)]
-        vel1, vel2, acc1, acc2, work_rate = (x / 6.0 for x in sums)
-        return (
-            m.integrate(q1, vel1, h),
-            v1 + h * acc1,
-            s.integrate(q2, vel2, h),
-            v2 + h * acc2,
-            h * work_rate,
-        )
+        self.integrator = INTEGRATORS[integrator](self.dynamics)
 
     # --------------------------------------------------------------------- run
     def run(
@@ -237,9 +156,14 @@ class Simulator:
             if on_tick is not None:
                 on_tick(t, log)
             if cause is None and k < ticks:
+                state = PairState(q1, v1, q2, v2)
                 for j in range(self.substeps):
-                    q1, v1, q2, v2 = self._physics_step(t, q1, v1, q2, v2, tick, j, works)
+                    start_dynamics = tick.dynamics if j == 0 else None
+                    state = self.integrator.step(
+                        t, state, tick.tau1, tick.tau2, self.physics_dt, works, start_dynamics
+                    )
                     t += self.physics_dt
+                q1, v1, q2, v2 = state
                 if not (all_finite(q1, v1) and all_finite(q2, v2)):
                     cause = "non-finite joint state"
                     t = (k + 1) * self.control_dt
@@ -250,19 +174,10 @@ class Simulator:
                 progress(t / max(duration_s, 1e-12))
         return RunResult(log, diverged, time.perf_counter() - start)
 
-    def _physics_step(self, t, q1, v1, q2, v2, tick: Tick, substep: int, works: np.ndarray):
-        """Advance one physics step from (q, v); the step's works are added to ``works``."""
-        reuse = tick if substep == 0 else None
-        if self.integrator == "rk4":
-            q1, v1, q2, v2, dW = self._rk4(t, q1, v1, q2, v2, tick.tau1, tick.tau2, reuse)
-            works += dW
-            return q1, v1, q2, v2
-        return self._semi_implicit(t, q1, v1, q2, v2, tick.tau1, tick.tau2, works, reuse)
-
     def _tick(self, t, q1, v1, q2, v2, works, log) -> Tick:
         s1, s2 = self.master.update(q1, v1), self.slave.update(q2, v2)
-        tau_h = self._human(t, s1.x, s1.xdot, s1.J, s1.R)
-        tau_e, f_e = self._wall(s2.x, s2.xdot, s2.J)
+        tau_h = self.dynamics.human(t, s1.x, s1.xdot, s1.J, s1.R)
+        tau_e, f_e = self.dynamics.wall(s2.x, s2.xdot, s2.J)
         true_h = tau_h if self.use_true_human_torque else None
         if self.operator is not None:
             self.controller.set_clutch(self.operator.clutch_pressed(t))
@@ -296,7 +211,7 @@ class Simulator:
             cause = "non-finite control torque (singular Jacobian?)"
         elif e_kin > self.energy_limit_J:
             cause = f"runaway kinetic energy {e_kin:.3g} J > limit {self.energy_limit_J:.3g} J"
-        return Tick(out.tau1, out.tau2, cause, s1, s2, tau_h, tau_e)
+        return Tick(out.tau1, out.tau2, cause, TickDynamics(s1, s2, tau_h, tau_e))
 
 
 def terminal_progress(label: str = "simulating") -> Callable[[float], None] | None:
