@@ -109,7 +109,7 @@ def test_gains_changed_after_construction_take_effect():
     rng = np.random.default_rng(5)
     q1, v1, q2, v2, tau_e = next(_random_states(scenario, rng, 1))
     before = fast.step(q1, v1, q2, v2, tau_e, 1e-3, v1.copy())
-    fast.shape.kp = 3.0 * fast.shape.kp
+    fast.shape.kp = list(3.0 * fast.shape.kp)  # any sequence will do
     fast.null_space.damping = 2.0 * np.asarray(fast.null_space.damping) + 0.5
     after = fast.step(q1, v1, q2, v2, tau_e, 1e-3, v1.copy())
     assert np.abs(after.tau_E - before.tau_E).max() > 1e-6

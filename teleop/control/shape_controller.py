@@ -18,8 +18,25 @@ class ShapeController:
     """
 
     def __init__(self, kp: np.ndarray, kv: np.ndarray):
-        self.kp = np.ascontiguousarray(kp, dtype=float)
-        self.kv = np.ascontiguousarray(kv, dtype=float)
+        self.kp, self.kv = kp, kv
+
+    @property
+    def kp(self) -> np.ndarray:
+        """Diagonal of Kp (m,) [N/m]; may be set at any time (the next tick uses it)."""
+        return self._kp
+
+    @kp.setter
+    def kp(self, value) -> None:
+        self._kp = np.ascontiguousarray(value, dtype=float)
+
+    @property
+    def kv(self) -> np.ndarray:
+        """Diagonal of Kv (m,) [N s/m]; may be set at any time."""
+        return self._kv
+
+    @kv.setter
+    def kv(self, value) -> None:
+        self._kv = np.ascontiguousarray(value, dtype=float)
 
     def torque(self, d: Decomposition, tau_fE: np.ndarray) -> np.ndarray:
         """Shape force tau_E (m,) [N] given the external shape force tau_fE [N]."""

@@ -165,10 +165,13 @@ class TeleopController:
     ) -> ControlOutput:
         """One control tick from already updated states (see :meth:`step`)."""
         self.master_state = s1
+        tau_e = np.asarray(tau_e, dtype=float)
         if self.observer is not None:
             tau_h = self.observer.update(s1, dt)
+        elif tau_h_true is None:
+            tau_h = np.zeros(self.master.nv)
         else:
-            tau_h = np.zeros(self.master.nv) if tau_h_true is None else tau_h_true
+            tau_h = np.asarray(tau_h_true, dtype=float)
         self._update_clutch(s1, s2)
         s1m = self.mapping.apply(s1)
         xE = task_error(s1m.x, s1m.R, s2.x, s2.R)

@@ -108,4 +108,4 @@ class WorkspaceMapping:
             self._left, self._Rp, self.scale, self.offset, s.x, s.xdot, s.J, s.Jdot
         )
         R = None if s.R is None else self._Ro @ self._Rm @ s.R
-        return RobotState(s.q, s.v, s.M, s.C, s.g, x, xdot, J, Jdot, R)
+        return RobotState(s.q, s.v, s.M, s.C, s.g, x, xdot, J, Jdot, R, s.potential_energy)
