@@ -75,7 +75,7 @@ class Timing:
         return cls(float(np.median(us)), float(np.percentile(us, 99)))
 
 
-def _visited_states(scenario: Scenario, seconds: float):
+def visited_states(scenario: Scenario, seconds: float):
     """States (q1, v1, q2, v2, tau_e) of a real run of ``seconds``, one per control tick."""
     sim = scenario.simulator
     result = sim.run(seconds, scenario.q1_0, scenario.q2_0)
@@ -86,7 +86,7 @@ def _visited_states(scenario: Scenario, seconds: float):
     return list(zip(q1, log.block("dq1"), q2, log.block("dq2"), log.block("tau_e"), strict=True))
 
 
-def _step_timer(scenario: Scenario, states):
+def step_timer(scenario: Scenario, states):
     """A function timing ``TeleopController.step`` at the states of given indices."""
     ctrl = scenario.controller
     q1, v1, q2, v2, _ = states[0]
@@ -104,7 +104,7 @@ def _step_timer(scenario: Scenario, states):
     return run
 
 
-def _baseline_timer(scenario: Scenario, states):
+def baseline_timer(scenario: Scenario, states):
     """A function timing the unavoidable Pinocchio calls for both arms at the same states."""
     arms = []
     for robot in (scenario.master, scenario.slave):
@@ -137,7 +137,7 @@ def time_step_and_baseline(
     Interleaving puts both under the same load of a shared machine, so their ratio holds
     even when the machine's speed drifts during the measurement.
     """
-    step, baseline = _step_timer(scenario, states), _baseline_timer(scenario, states)
+    step, baseline = step_timer(scenario, states), baseline_timer(scenario, states)
     step_s, baseline_s = np.empty(steps), np.empty(steps)
     for first in range(0, steps, block):
         indices = range(first, min(first + block, steps))
@@ -190,7 +190,7 @@ def bench_pair(
         states_seconds: Length of the run whose states are replayed [s].
     """
     scenario = Scenario.from_config(config)
-    states = _visited_states(scenario, min(float(config["duration_s"]), states_seconds))
+    states = visited_states(scenario, min(float(config["duration_s"]), states_seconds))
     step, base = time_step_and_baseline(scenario, states, steps)
     runs = {name: simulate(config, sim_seconds, name) for name in INTEGRATORS}
     for run in runs.values():  # the tick against the same run's baseline: steadier than RTF
@@ -222,7 +222,7 @@ def run_benchmark(
     scaling = {}
     for slave in scaling_slaves:
         scenario = Scenario.from_config(omni3_pair(slave))
-        states = _visited_states(scenario, 2.0)
+        states = visited_states(scenario, 2.0)
         step, base = time_step_and_baseline(scenario, states, max(steps // 5, 1000))
         scaling[str(scenario.slave.nv)] = {
             "slave": slave,

@@ -17,13 +17,22 @@ def add_parser(sub) -> None:
         default=5.0,
         help="simulated time of the real-time-factor run [s]",
     )
+    p.add_argument(
+        "--profile",
+        choices=["paper", "phantom3_panda"],
+        default=None,
+        help="instead: profile the control step of this pair by function (cProfile)",
+    )
     p.set_defaults(handler=run)
 
 
 def run(args: argparse.Namespace) -> int:
     """Run the benchmark and print it."""
-    from teleop.benchmark import run_benchmark
+    from teleop.benchmark import profile_step, run_benchmark
 
+    if args.profile is not None:
+        print(profile_step(args.profile, steps=min(args.steps, 5000)))
+        return 0
     figures = run_benchmark(steps=args.steps, sim_seconds=args.sim_seconds)
     print(json.dumps(figures, indent=2) if args.json else table(figures))
     return 0

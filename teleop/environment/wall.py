@@ -67,4 +67,6 @@ class Wall(Environment):
 
     def force(self, x: np.ndarray, xdot: np.ndarray) -> np.ndarray:
         """Wall force f (m,) [N] on the end-effector (compiled, :func:`wall_force`)."""
-        return wall_force(self._offsets, self.normals, self._ks, self._kd, x, xdot)
+        f = np.empty(len(x))
+        wall_force(self._offsets, self.normals, self._ks, self._kd, x, xdot, f)
+        return f

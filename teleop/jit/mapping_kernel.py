@@ -7,6 +7,9 @@ from teleop.jit.small_matrix import matmul, matvec
 
 
 @njit
-def map_task_state(L, Rp, scale, offset, x, xdot, J, Jdot):
-    """(o + s Rp x, L xdot, L J, L Jdot) with L = diag(s Rp, R_o R_m)."""
-    return offset + scale * matvec(Rp, x), matvec(L, xdot), matmul(L, J), matmul(L, Jdot)
+def map_task_state(L, Rp, scale, offset, x, xdot, J, Jdot, x_out, xdot_out, J_out, Jd_out):
+    """Mapped task state into the outputs: o + s Rp x, L xdot, L J, L Jdot, L = diag(s Rp, R)."""
+    x_out[:] = offset + scale * matvec(Rp, x)
+    xdot_out[:] = matvec(L, xdot)
+    J_out[:, :] = matmul(L, J)
+    Jd_out[:, :] = matmul(L, Jdot)

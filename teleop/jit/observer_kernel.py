@@ -9,8 +9,8 @@ from teleop.jit.small_matrix import matvec, spd_solve
 
 
 @njit
-def observer_update(vhat, accel, int_e, int_tanh, tauF, v, M, kf, kl, dt):
-    """Advance the observer one period dt [s] to the measured velocity v; return M tauF.
+def observer_update(vhat, accel, int_e, int_tanh, tauF, v, M, kf, kl, dt, tau_h) -> None:
+    """Advance the observer one period dt [s] to the measured velocity v; tau_h = M tauF.
 
     vhat += dt accel; e = v - vhat (49); the integrals of e and tanh(e) advance by dt e;
     tauF = (Kf + I)(e + int e) + Kl int tanh(e) (50), written into ``tauF``.
@@ -21,10 +21,10 @@ def observer_update(vhat, accel, int_e, int_tanh, tauF, v, M, kf, kl, dt):
         int_e[i] += dt * e
         int_tanh[i] += dt * np.tanh(e)
         tauF[i] = (kf[i] + 1.0) * (e + int_e[i]) + kl[i] * int_tanh[i]
-    return matvec(M, tauF)
+    tau_h[:] = matvec(M, tauF)
 
 
 @njit
-def observer_acceleration(M, C, g, v, tau1, tauF):
-    """The model's acceleration (48): M^-1 (tau1 - C v - g) + tauF [rad/s^2]."""
-    return spd_solve(M, tau1 - matvec(C, v) - g) + tauF
+def observer_acceleration(M, C, g, v, tau1, tauF, accel) -> None:
+    """The model's acceleration (48), M^-1 (tau1 - C v - g) + tauF [rad/s^2], into accel."""
+    accel[:] = spd_solve(M, tau1 - matvec(C, v) - g) + tauF

@@ -8,8 +8,8 @@ from teleop.jit.compile import njit
 
 
 @njit
-def wall_force(offsets, normals, stiffness, damping, x, xdot):
-    """Force [N] of a convex solid {x : n_i^T x <= offset_i} on a point at x, xdot.
+def wall_force(offsets, normals, stiffness, damping, x, xdot, f) -> None:
+    """Force f [N] of a convex solid {x : n_i^T x <= offset_i} on a point at x, xdot.
 
     Pushes out through the face of smallest depth d_i = offset_i - n_i^T x,
     f = Ks (d n) + Kd (-(n^T xdot) n), and is zero outside or when it would pull.
@@ -22,9 +22,9 @@ def wall_force(offsets, normals, stiffness, damping, x, xdot):
             d -= normals[i, j] * x[j]
         if d < best:
             best, k = d, i
-    f = np.zeros(dim)
+    f[:] = 0.0
     if best <= 0.0:
-        return f
+        return
     rate = 0.0
     for j in range(dim):
         rate -= normals[k, j] * xdot[j]
@@ -34,4 +34,3 @@ def wall_force(offsets, normals, stiffness, damping, x, xdot):
         push += normals[k, j] * f[j]
     if push <= 0.0:
         f[:] = 0.0
-    return f

@@ -104,8 +104,9 @@ class WorkspaceMapping:
         """The master state in the slave's task coordinates (x, R, J, Jdot, xdot)."""
         if self._identity:
             return s
-        x, xdot, J, Jdot = map_task_state(
-            self._left, self._Rp, self.scale, self.offset, s.x, s.xdot, s.J, s.Jdot
-        )
+        x, xdot = np.empty(len(s.x)), np.empty(len(s.xdot))
+        J, Jdot = np.empty(s.J.shape), np.empty(s.Jdot.shape)
+        L, Rp = self._left, self._Rp
+        map_task_state(L, Rp, self.scale, self.offset, s.x, s.xdot, s.J, s.Jdot, x, xdot, J, Jdot)
         R = None if s.R is None else self._Ro @ self._Rm @ s.R
         return RobotState(s.q, s.v, s.M, s.C, s.g, x, xdot, J, Jdot, R, s.potential_energy)

@@ -46,12 +46,14 @@ class HumanTorqueObserver:
         if self._vhat is None:
             self.reset(state.v)
         self._state = state
-        return observer_update(
+        tau_h = np.empty(len(self._vhat))
+        observer_update(
             self._vhat, self._accel, self._int_e, self._int_tanh, self._tauF,
-            state.v, state.M, self._kf, self._kl, dt,
+            state.v, state.M, self._kf, self._kl, dt, tau_h,
         )  # fmt: skip
+        return tau_h
 
     def commit(self, tau1: np.ndarray) -> None:
         """Record the master torque tau1 [N m] held until the next tick, for eq. (48)."""
         s = self._state
-        self._accel = observer_acceleration(s.M, s.C, s.g, s.v, tau1, self._tauF)
+        observer_acceleration(s.M, s.C, s.g, s.v, tau1, self._tauF, self._accel)

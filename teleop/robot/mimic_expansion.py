@@ -48,6 +48,7 @@ class MimicExpansion:
             src = mimic_model.joints[mimic_model.getJointId(name)]
             self.A[iq : iq + joint.nq, src.idx_q : src.idx_q + joint.nq] = np.eye(joint.nq)
             self.G[iv : iv + joint.nv, src.idx_v : src.idx_v + joint.nv] = np.eye(joint.nv)
+        self._q_e, self._v_e = np.empty(twin.nq), np.empty(twin.nv)
 
     def _add_mimic(self, mimic_model: pin.Model, mimic: Mimic, iq: int, iv: int, joint) -> None:
         if not mimic_model.existJointName(mimic.mimicked):
@@ -64,12 +65,21 @@ class MimicExpansion:
         self.G[iv, src.idx_v] = mimic.multiplier
 
     def expand(self, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Twin configuration and velocity (A q + b, G v), compiled."""
-        return expand(self.A, self.b, self.G, q, v)
+        """Twin configuration and velocity (A q + b, G v), compiled.
+
+        The two arrays are this object's buffers, overwritten by the next call: pass them
+        on to Pinocchio, do not keep them.
+        """
+        expand(self.A, self.b, self.G, q, v, self._q_e, self._v_e)
+        return self._q_e, self._v_e
 
     def reduce(self, M, C, J, Jdot, v_e) -> tuple[np.ndarray, ...]:
         """(M, C, J, Jdot, xdot) of the mimic model from the twin's and v_e, compiled."""
-        return reduce_dynamics(self.G, M, C, J, Jdot, v_e)
+        n, m = self.G.shape[1], J.shape[0]
+        out = (np.empty((n, n)), np.empty((n, n)), np.empty((m, n)), np.empty((m, n)))
+        xdot = np.empty(m)
+        reduce_dynamics(self.G, M, C, J, Jdot, v_e, *out, xdot)
+        return (*out, xdot)
 
     def q(self, q: np.ndarray) -> np.ndarray:
         """Twin configuration q_e = A q + b."""

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import numpy as np
+
 from teleop.jit.semi_implicit_kernel import semi_implicit_velocities
 from teleop.simulation.integrators.integrator import Integrator, PairState, TickDynamics
 
@@ -28,7 +30,8 @@ class SemiImplicitEuler(Integrator):
             tau_e, _ = dyn.wall(s2.x, s2.xdot, s2.J)
         else:
             s1, s2, tau_h, tau_e = tick
-        w1, w2 = semi_implicit_velocities(
-            s1.M, s1.C, s1.g, v1, tau1, tau_h, s2.M, s2.C, s2.g, v2, tau2, tau_e, h, works
+        w1, w2 = np.empty(len(v1)), np.empty(len(v2))
+        semi_implicit_velocities(
+            s1.M, s1.C, s1.g, v1, tau1, tau_h, s2.M, s2.C, s2.g, v2, tau2, tau_e, h, works, w1, w2
         )
         return PairState(m.integrate(q1, w1, h), w1, s.integrate(q2, w2, h), w2)
