@@ -19,7 +19,7 @@ from teleop.robot.robot_state import RobotState
 from teleop.robot.task_space import task_error
 
 
-@dataclass(eq=False)
+@dataclass(eq=False, slots=True)
 class ControlOutput:
     """What one control step computed.
 
