@@ -1,4 +1,4 @@
-"""Write the three notebooks (no outputs) from the cells below: python make_notebooks.py."""
+"""Write the notebooks (no outputs) from the cells below: python make_notebooks.py."""
 
 from pathlib import Path
 
@@ -92,12 +92,14 @@ from teleop.simulation import Scenario
 from teleop.viz.plots import coordination_error, end_effector_positions
 from teleop.viz.replay import scene_for, show_row
 
-config = PairConfig.from_dict({
-    "duration_s": 6.0,
-    "task": {"axes": "xyz"},
-    "master": {"urdf": "phantom_omni_3dof"},
-    "slave": {"urdf": "panda"},
-})
+config = PairConfig.from_dict(
+    {
+        "duration_s": 6.0,
+        "task": {"axes": "xyz"},
+        "master": {"urdf": "phantom_omni_3dof"},
+        "slave": {"urdf": "panda"},
+    }
+)
 scenario = Scenario.from_config(config)
 scenario.master, scenario.slave""",
     ),
@@ -191,10 +193,79 @@ assert rows[1][1] < 1e-8 and rows[0][1] > 1e-3""",
     ),
 ]
 
+REAL_TIME = [
+    (
+        "md",
+        """# A 1 kHz loop: what a control step costs, and the real-time integrator
+
+The control step against the Pinocchio calls it cannot avoid, the compiled law against the
+full decomposition it replaces, and the two integrators side by side on the paper's pair.""",
+    ),
+    (
+        "code",
+        """import time
+
+import numpy as np
+
+from teleop.benchmark.control_step_bench import time_step_and_baseline, visited_states
+from teleop.configs import PairConfig
+from teleop.control import TeleopController
+from teleop.simulation import Scenario
+from teleop.simulation.summary import energy_figures""",
+    ),
+    ("md", "## The control step against its Pinocchio baseline (same states, same load)"),
+    (
+        "code",
+        """scenario = Scenario.from_config(PairConfig.load("paper"))
+states = visited_states(scenario, 2.0)
+step, baseline = time_step_and_baseline(scenario, states, 3000)
+print(
+    f"step {step.median:.1f} us (p99 {step.p99:.1f}), baseline {baseline.median:.1f} us,"
+    f" ratio {step.median / baseline.median:.1f}"
+)""",
+    ),
+    ("md", "## The compiled law gives the torques of the full decomposition"),
+    (
+        "code",
+        """c = scenario.controller
+parts = (c.master, c.slave, c.decomposition, c.shape, c.locked, c.null_space, None, c.mapping)
+reference = TeleopController(*parts, saturate=False, compiled=False)
+compiled = TeleopController(*parts, saturate=False)
+q1, v1, q2, v2, tau_e = states[1500]
+a = compiled.step(q1, v1, q2, v2, tau_e, 1e-3, np.zeros(2))
+b = reference.step(q1, v1, q2, v2, tau_e, 1e-3, np.zeros(2))
+print("tau1", a.tau1, b.tau1)
+print("tau2", a.tau2, b.tau2)
+assert np.allclose(a.tau2, b.tau2, rtol=1e-9, atol=1e-15)""",
+    ),
+    ("md", "## RK4 and semi-implicit Euler on 10 s of the paper's run"),
+    (
+        "code",
+        """runs = {}
+for integrator in ("rk4", "semi_implicit"):
+    config = PairConfig.load("paper").with_overrides(duration_s=10.0, integrator=integrator)
+    start = time.perf_counter()
+    runs[integrator] = Scenario.from_config(config).run()
+    wall = time.perf_counter() - start
+    residual = energy_figures(runs[integrator].log)["balance_residual_rel"]
+    print(f"{integrator:>13s}: {10.0 / wall:5.1f} x real time, energy balance {residual:.1e}")
+gap = np.abs(runs["rk4"].log.block("x2") - runs["semi_implicit"].log.block("x2")).max()
+print(f"largest gap between the slave paths: {1e3 * gap:.3f} mm")""",
+    ),
+    (
+        "md",
+        """RK4 (the default) closes the energy balance to round-off level and costs four dynamics
+passes per arm and step; semi-implicit Euler reuses the control tick's dynamics, is first
+order, and is the one to use when the simulation has to keep up with a device or a viewer
+(`integrator = "semi_implicit"` in a config, `--integrator semi_implicit` on the command line).""",
+    ),
+]
+
 NOTEBOOKS = {
     "01_paper_reproduction.ipynb": PAPER,
     "02_swap_robots.ipynb": SWAP,
     "03_inside_the_decomposition.ipynb": INSIDE,
+    "04_real_time.ipynb": REAL_TIME,
 }
 
 
@@ -211,6 +282,8 @@ def main() -> None:
             nbf.v4.new_markdown_cell(src) if kind == "md" else nbf.v4.new_code_cell(src)
             for kind, src in cells
         ]
+        for k, cell in enumerate(nb.cells):  # stable ids: regenerating changes nothing
+            cell.id = f"cell-{k:02d}"
         nbf.write(nb, HERE / name)
 
 
