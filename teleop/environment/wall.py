@@ -59,12 +59,6 @@ class Wall(Environment):
         """Dimension of the space the wall lives in."""
         return self.points.shape[1]
 
-    def depth(self, x: np.ndarray) -> tuple[float, int]:
-        """Penetration depth [m] (<= 0 outside) and the index of the nearest face."""
-        depths = self._offsets - self.normals @ x
-        k = int(depths.argmin())
-        return float(depths[k]), k
-
     def force(self, x: np.ndarray, xdot: np.ndarray) -> np.ndarray:
         """Wall force f (m,) [N] on the end-effector (compiled, :func:`wall_force`)."""
         f = np.empty(len(x))

@@ -5,13 +5,14 @@ from __future__ import annotations
 import numpy as np
 
 from teleop.jit.compile import njit
-from teleop.jit.small_matrix import matvec, quadratic_form, spd_solve
+from teleop.jit.joint_dynamics import acceleration
+from teleop.jit.small_matrix import quadratic_form, spd_solve
 
 
 @njit
 def joint_acceleration(M, C, g, v, tau):
     """Joint acceleration M^-1 (tau - C v - g) [rad/s^2], eq. (1) solved by Cholesky."""
-    return spd_solve(M, tau - matvec(C, v) - g)
+    return acceleration(M, C, g, v, tau)
 
 
 @njit

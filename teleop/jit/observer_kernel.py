@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 from teleop.jit.compile import njit
-from teleop.jit.small_matrix import matvec, spd_solve
+from teleop.jit.joint_dynamics import acceleration
+from teleop.jit.small_matrix import matvec
 
 
 @njit
@@ -27,4 +28,4 @@ def observer_update(vhat, accel, int_e, int_tanh, tauF, v, M, kf, kl, dt, tau_h)
 @njit
 def observer_acceleration(M, C, g, v, tau1, tauF, accel) -> None:
     """The model's acceleration (48), M^-1 (tau1 - C v - g) + tauF [rad/s^2], into accel."""
-    accel[:] = spd_solve(M, tau1 - matvec(C, v) - g) + tauF
+    accel[:] = acceleration(M, C, g, v, tau1) + tauF

@@ -3,15 +3,8 @@
 from __future__ import annotations
 
 from teleop.jit.compile import njit
-from teleop.jit.small_matrix import matvec, spd_solve
-
-
-@njit
-def _dot(a, b) -> float:
-    s = 0.0
-    for i in range(a.shape[0]):
-        s += a[i] * b[i]
-    return s
+from teleop.jit.joint_dynamics import acceleration
+from teleop.jit.small_matrix import dot
 
 
 @njit
@@ -22,9 +15,9 @@ def semi_implicit_velocities(
 
     Adds to ``works`` (W_ctrl, W_human, W_env) [J] the step's works h tau^T (v + v+)/2.
     """
-    w1[:] = v1 + h * spd_solve(M1, tau1 + tau_h - matvec(C1, v1) - g1)
-    w2[:] = v2 + h * spd_solve(M2, tau2 + tau_e - matvec(C2, v2) - g2)
+    w1[:] = v1 + h * acceleration(M1, C1, g1, v1, tau1 + tau_h)
+    w2[:] = v2 + h * acceleration(M2, C2, g2, v2, tau2 + tau_e)
     mean1, mean2 = 0.5 * (v1 + w1), 0.5 * (v2 + w2)
-    works[0] += h * (_dot(tau1, mean1) + _dot(tau2, mean2))
-    works[1] += h * _dot(tau_h, mean1)
-    works[2] += h * _dot(tau_e, mean2)
+    works[0] += h * (dot(tau1, mean1) + dot(tau2, mean2))
+    works[1] += h * dot(tau_h, mean1)
+    works[2] += h * dot(tau_e, mean2)

@@ -81,6 +81,15 @@ def matvec_t(A: np.ndarray, x: np.ndarray) -> np.ndarray:
 
 
 @njit
+def dot(a: np.ndarray, b: np.ndarray) -> float:
+    """a^T b."""
+    s = 0.0
+    for i in range(a.shape[0]):
+        s += a[i] * b[i]
+    return s
+
+
+@njit
 def quadratic_form(A: np.ndarray, x: np.ndarray) -> float:
     """x^T A x."""
     n = x.shape[0]
