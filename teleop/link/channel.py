@@ -1,0 +1,102 @@
+"""One-way channels: the interface shared by the simulated and a real link, and its receiver.
+
+A :class:`Channel` takes packets at one end (``send``) and hands out the newest packet that
+has arrived at the other (``receive``). The receiver keeps the packet with the highest
+sequence number seen so far and holds it until a newer one arrives; an older packet that
+arrives late (reordered by jitter) is dropped and counted. Subclasses only say when packets
+arrive: :class:`~teleop.link.simulated_channel.SimulatedChannel` from a delay, jitter and
+loss model, a UDP channel from a socket.
+"""
+
+from __future__ import annotations
+
+import math
+from abc import ABC, abstractmethod
+from typing import NamedTuple
+
+from teleop.errors import ConfigError
+from teleop.link.packet import Packet
+
+
+class ChannelStats(NamedTuple):
+    """Packet counters of one channel.
+
+    Attributes:
+        sent: Packets the sender put on the channel.
+        lost: Packets the channel lost (never arrive).
+        late_dropped: Packets that arrived after a newer one and were dropped.
+        delivered: Packets that became the receiver's newest.
+    """
+
+    sent: int
+    lost: int
+    late_dropped: int
+    delivered: int
+
+
+class Channel(ABC):
+    """A one-way packet channel at a packet rate.
+
+    Args:
+        rate_hz: Packets per second the sender puts on the channel [Hz], or None to send
+            at every ``send`` call. Below the control rate the sender sends only at the
+            ticks where a new packet period has begun (every k-th tick).
+    """
+
+    def __init__(self, rate_hz: float | None = None):
+        if rate_hz is not None and not (math.isfinite(rate_hz) and rate_hz > 0):
+            raise ConfigError(f"link rate_hz = {rate_hz!r} must be a positive number of Hz")
+        self.rate_hz = rate_hz
+        self._next_slot = 0
+        self._newest: Packet | None = None
+        self.sent = self.lost = self.late_dropped = self.delivered = 0
+
+    def ready(self, t: float) -> bool:
+        """Whether a packet sent at time t [s] would go out (its packet period has begun)."""
+        if self.rate_hz is None:
+            return True
+        return math.floor(t * self.rate_hz + 1e-6) >= self._next_slot
+
+    def send(self, t: float, packet: Packet) -> bool:
+        """Offer a packet at the sender's time t [s]; whether it went out (see :meth:`ready`)."""
+        if not self.ready(t):
+            return False
+        if self.rate_hz is not None:
+            self._next_slot = math.floor(t * self.rate_hz + 1e-6) + 1
+        self.sent += 1
+        self._transmit(t, packet)
+        return True
+
+    def receive(self, t: float) -> Packet | None:
+        """The newest packet that has arrived by time t [s] (None before the first)."""
+        for packet in self._arrivals(t):
+            if self._newest is None or packet.seq > self._newest.seq:
+                self._newest = packet
+                self.delivered += 1
+            else:
+                self.late_dropped += 1
+        return self._newest
+
+    def stats(self) -> ChannelStats:
+        """The packet counters so far."""
+        return ChannelStats(self.sent, self.lost, self.late_dropped, self.delivered)
+
+    @abstractmethod
+    def _transmit(self, t: float, packet: Packet) -> None:
+        """Put one packet on the wire at time t [s] (count losses in ``self.lost``)."""
+
+    @abstractmethod
+    def _arrivals(self, t: float) -> list[Packet]:
+        """The packets that arrived by time t [s] since the last call, in arrival order."""
+
+
+class Link(NamedTuple):
+    """The two one-way channels between the master site and the slave site.
+
+    Attributes:
+        master_to_slave: Carries the master's state to the slave site.
+        slave_to_master: Carries the task force back to the master site.
+    """
+
+    master_to_slave: Channel
+    slave_to_master: Channel

@@ -1,0 +1,133 @@
+"""Packets that cross the link, and their one fixed binary layout (docs/delay.md).
+
+A packet carries a sequence number, the sender's time stamp and a flat payload of
+float64 values. A :class:`PacketLayout` names the payload's vectors and their sizes, and
+packs a packet into bytes (the same layout for the simulated link and a real socket):
+
+    offset  size  type      field
+    0       4     bytes     magic b"TLNK"
+    4       1     uint8     version (1)
+    5       1     uint8     kind (which layout: master state, slave force, ...)
+    6       2     uint16    count: number of float64 values in the payload
+    8       8     uint64    sequence number
+    16      8     float64   sender's time stamp [s]
+    24      8 n   float64   payload, the layout's vectors in order
+
+All little-endian, no padding: ``struct`` format ``"<4sBBHQd"`` then ``"<{n}d"``.
+"""
+
+from __future__ import annotations
+
+import struct
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+
+from teleop.errors import TeleopError, listing
+
+MAGIC = b"TLNK"
+VERSION = 1
+HEADER = struct.Struct("<4sBBHQd")
+
+
+class PacketError(TeleopError):
+    """Bytes that are not a packet of the expected layout (magic, version, kind, size)."""
+
+
+class Packet(NamedTuple):
+    """One packet.
+
+    Attributes:
+        seq: Sequence number (the sender counts up from 0).
+        stamp: Sender's clock when it sent the packet [s].
+        payload: The layout's vectors, concatenated (n,) float64.
+    """
+
+    seq: int
+    stamp: float
+    payload: np.ndarray
+
+
+@dataclass(frozen=True)
+class PacketLayout:
+    """Names and sizes of a packet's payload vectors, and their binary form.
+
+    Args:
+        kind: Layout identifier written in the header (0 .. 255).
+        fields: ``(name, size)`` pairs in payload order.
+    """
+
+    kind: int
+    fields: tuple[tuple[str, int], ...]
+
+    def __post_init__(self):
+        if not 0 <= self.kind <= 255:
+            raise PacketError(f"packet kind {self.kind} is out of range; use 0 .. 255")
+        names = [name for name, _ in self.fields]
+        if len(set(names)) != len(names) or any(size < 0 for _, size in self.fields):
+            raise PacketError(f"packet fields {self.fields!r} need unique names, sizes >= 0")
+        if self.size > 0xFFFF:
+            raise PacketError(f"packet payload of {self.size} values is over 65535")
+
+    @property
+    def size(self) -> int:
+        """Number of float64 values in the payload."""
+        return sum(size for _, size in self.fields)
+
+    @property
+    def nbytes(self) -> int:
+        """Size of a packed packet [bytes]."""
+        return HEADER.size + 8 * self.size
+
+    def slices(self) -> dict[str, slice]:
+        """Where each named vector sits in the payload."""
+        out, start = {}, 0
+        for name, size in self.fields:
+            out[name] = slice(start, start + size)
+            start += size
+        return out
+
+    def compose(self, seq: int, stamp: float, **vectors) -> Packet:
+        """A packet from named vectors (every field given, each of its size)."""
+        missing = [name for name, _ in self.fields if name not in vectors]
+        extra = sorted(set(vectors) - {name for name, _ in self.fields})
+        if missing or extra:
+            valid = listing(name for name, _ in self.fields)
+            raise PacketError(f"packet fields missing {missing}, unknown {extra}; fields: {valid}")
+        parts = [np.atleast_1d(np.asarray(vectors[name], dtype=float)) for name, _ in self.fields]
+        for (name, size), part in zip(self.fields, parts, strict=True):
+            if part.shape != (size,):
+                raise PacketError(f"packet field {name!r} has shape {part.shape}, needs ({size},)")
+        payload = np.concatenate(parts) if parts else np.zeros(0)
+        return Packet(int(seq), float(stamp), payload)
+
+    def field(self, packet: Packet, name: str) -> np.ndarray:
+        """The named vector of a packet (a view into its payload)."""
+        return packet.payload[self.slices()[name]]
+
+    def pack(self, packet: Packet) -> bytes:
+        """The packet as bytes (layout in the module docstring)."""
+        if packet.payload.shape != (self.size,):
+            raise PacketError(f"payload of {packet.payload.shape} does not fit ({self.size},)")
+        header = HEADER.pack(MAGIC, VERSION, self.kind, self.size, packet.seq, packet.stamp)
+        return header + np.ascontiguousarray(packet.payload, dtype="<f8").tobytes()
+
+    def unpack(self, data: bytes) -> Packet:
+        """A packet from bytes; :class:`PacketError` names what does not match."""
+        if len(data) < HEADER.size:
+            raise PacketError(f"packet of {len(data)} bytes is shorter than its header")
+        magic, version, kind, count, seq, stamp = HEADER.unpack_from(data)
+        if magic != MAGIC:
+            raise PacketError(f"packet magic {magic!r} is not {MAGIC!r}")
+        if version != VERSION:
+            raise PacketError(f"packet version {version} is not supported; supported: {VERSION}")
+        if kind != self.kind or count != self.size:
+            raise PacketError(
+                f"packet kind {kind} with {count} values does not match the layout "
+                f"(kind {self.kind}, {self.size} values)"
+            )
+        if len(data) != self.nbytes:
+            raise PacketError(f"packet of {len(data)} bytes, layout needs {self.nbytes}")
+        payload = np.frombuffer(data, dtype="<f8", count=count, offset=HEADER.size)
+        return Packet(seq, stamp, payload.astype(float))

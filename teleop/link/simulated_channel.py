@@ -1,0 +1,130 @@
+"""A simulated one-way channel: delay, jitter, independent and burst loss (docs/delay.md).
+
+Each packet that goes out draws, from the channel's own seeded generator and in a fixed
+order, two uniforms (independent loss, Gilbert-Elliott state) and one jitter sample, so the
+same seed gives the same run bit for bit whatever the parameters.
+
+- Delay: a packet sent at t arrives at ``t + max(0, delay + e)``, with e of mean 0 and
+  standard deviation ``jitter`` [s]: ``uniform`` on [-sqrt(3) j, sqrt(3) j], ``normal``
+  N(0, j^2), ``exponential`` Exp(mean j) - j (long tail of late packets). The clip at 0
+  (no packet arrives before it is sent) only matters when jitter is comparable to delay.
+- Loss: independently with probability ``loss``; and while the Gilbert-Elliott chain is in
+  its bad state. The chain steps once per packet: good -> bad with probability
+  ``burst_enter``, bad -> good with ``burst_leave``. Bursts then last 1 / burst_leave
+  packets on average and the chain's stationary loss rate is enter / (enter + leave).
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from teleop.errors import ConfigError, listing
+from teleop.link.channel import Channel, Link
+from teleop.link.packet import Packet
+
+JITTERS = ("uniform", "normal", "exponential")
+ARRIVAL_TOLERANCE_S = 1e-9  # a packet due at t arrives at the tick t despite round-off [s]
+
+
+@dataclass(frozen=True)
+class ChannelParams:
+    """Parameters of one direction of the link.
+
+    Attributes:
+        delay_s: Mean one-way delay [s].
+        jitter_s: Standard deviation of the delay [s].
+        jitter: Jitter distribution: ``"uniform"``, ``"normal"`` or ``"exponential"``.
+        loss: Probability that a packet is lost independently of the others.
+        burst_enter: Gilbert-Elliott probability good -> bad per packet (0: no bursts).
+        burst_leave: Gilbert-Elliott probability bad -> good per packet.
+        rate_hz: Packet rate [Hz], or None to send at every control tick.
+    """
+
+    delay_s: float = 0.0
+    jitter_s: float = 0.0
+    jitter: str = "uniform"
+    loss: float = 0.0
+    burst_enter: float = 0.0
+    burst_leave: float = 1.0
+    rate_hz: float | None = None
+
+    def __post_init__(self):
+        for key in ("delay_s", "jitter_s"):
+            value = getattr(self, key)
+            if not (math.isfinite(value) and value >= 0):
+                raise ConfigError(f"link {key} = {value!r} must be a finite number >= 0")
+        if self.jitter not in JITTERS:
+            raise ConfigError(f"link jitter = {self.jitter!r} is not known; use {listing(JITTERS)}")
+        for key in ("loss", "burst_enter"):
+            value = getattr(self, key)
+            if not 0 <= value < 1:
+                raise ConfigError(f"link {key} = {value!r} must be a probability in [0, 1)")
+        if not 0 < self.burst_leave <= 1:
+            raise ConfigError(f"link burst_leave = {self.burst_leave!r} must be in (0, 1]")
+
+    @property
+    def ideal(self) -> bool:
+        """No delay, no jitter, no loss: every packet arrives at the tick it was sent."""
+        return self.delay_s == self.jitter_s == self.loss == self.burst_enter == 0
+
+
+class SimulatedChannel(Channel):
+    """One direction of a simulated link.
+
+    Args:
+        params: Delay, jitter, loss and rate.
+        rng: The channel's own random generator (seeded by the caller).
+    """
+
+    def __init__(self, params: ChannelParams, rng: np.random.Generator):
+        super().__init__(params.rate_hz)
+        self.params = params
+        self._rng = rng
+        self._bad = False
+        self._in_flight: list[tuple[float, int, Packet]] = []
+        self._order = 0
+
+    def _transmit(self, t: float, packet: Packet) -> None:
+        p = self.params
+        u_loss, u_state = self._rng.random(2)
+        e = self._jitter_sample()
+        self._bad = (u_state >= p.burst_leave) if self._bad else (u_state < p.burst_enter)
+        if self._bad or u_loss < p.loss:
+            self.lost += 1
+            return
+        arrival = t + max(0.0, p.delay_s + e)
+        heapq.heappush(self._in_flight, (arrival, self._order, packet))
+        self._order += 1
+
+    def _jitter_sample(self) -> float:
+        """One zero-mean delay deviation of standard deviation ``jitter_s`` [s]."""
+        j = self.params.jitter_s
+        kind = self.params.jitter
+        if kind == "uniform":
+            return math.sqrt(3.0) * j * (2.0 * self._rng.random() - 1.0)
+        if kind == "normal":
+            return j * self._rng.standard_normal()
+        return j * (self._rng.standard_exponential() - 1.0)
+
+    def _arrivals(self, t: float) -> list[Packet]:
+        out = []
+        while self._in_flight and self._in_flight[0][0] <= t + ARRIVAL_TOLERANCE_S:
+            out.append(heapq.heappop(self._in_flight)[2])
+        return out
+
+    def next_arrival(self) -> float | None:
+        """When the next packet on the wire arrives [s] (None if none is in flight)."""
+        return self._in_flight[0][0] if self._in_flight else None
+
+def simulated_link(
+    master_to_slave: ChannelParams, slave_to_master: ChannelParams, seed: int = 0
+) -> Link:
+    """A link of two simulated channels, each with its own generator spawned from ``seed``."""
+    rng_ms, rng_sm = (np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(2))
+    return Link(
+        SimulatedChannel(master_to_slave, rng_ms), SimulatedChannel(slave_to_master, rng_sm)
+    )
