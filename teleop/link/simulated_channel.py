@@ -120,6 +120,7 @@ class SimulatedChannel(Channel):
         """When the next packet on the wire arrives [s] (None if none is in flight)."""
         return self._in_flight[0][0] if self._in_flight else None
 
+
 def simulated_link(
     master_to_slave: ChannelParams, slave_to_master: ChannelParams, seed: int = 0
 ) -> Link:
