@@ -1,9 +1,11 @@
-"""Shared fixtures: the paper's robots and two example-robot-data arms, loaded once."""
+"""Shared fixtures: the paper's robots and example-robot-data arms, loaded once, and the runs
+of ``tests/pinned/runs.py``, simulated once per session."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
+from pinned import runs as pinned_runs_spec
 
 from teleop import Robot
 
@@ -46,3 +48,22 @@ def kinova() -> Robot:
 @pytest.fixture(scope="session")
 def panda_pose() -> Robot:
     return Robot.from_example_robot_data("panda", frame="panda_hand_tcp", task="pose")
+
+
+class PinnedRuns:
+    """The runs of ``tests/pinned/runs.py``, each simulated once per session on first use."""
+
+    def __init__(self) -> None:
+        self._runs: dict[str, tuple] = {}
+
+    def get(self, name: str) -> tuple:
+        """``(scenario, result, summary)`` of the run ``name``."""
+        if name not in self._runs:
+            self._runs[name] = pinned_runs_spec.run(pinned_runs_spec.RUNS[name])
+        return self._runs[name]
+
+
+@pytest.fixture(scope="session")
+def pinned_runs() -> PinnedRuns:
+    """Shared by the pinned-figures test, the paper-run and the pair tests (one run each)."""
+    return PinnedRuns()

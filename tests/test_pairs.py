@@ -4,29 +4,15 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from pinned.runs import PAIR_DURATION_S as DURATION_S
+from pinned.runs import PAIRS, pair_raw
 
 from teleop.configs import PairConfig
 from teleop.simulation import Scenario
 
-DURATION_S = 6.0
-PAIRS = {
-    "omni3_panda_xyz": ("phantom_omni_3dof", None, "panda", None, "xyz"),
-    "omni3_ur5_xyz": ("phantom_omni_3dof", None, "ur5", None, "xyz"),
-    "omni3_kinova_xyz": ("phantom_omni_3dof", None, "kinova", "j2s6s200_end_effector", "xyz"),
-    "ur5_panda_pose": ("ur5", None, "panda", None, "pose"),
-}
-
 
 def pair_config(master, master_frame, slave, slave_frame, task, **top) -> PairConfig:
-    raw = {
-        "name": "pair",
-        "duration_s": DURATION_S,
-        "task": {"axes": task},
-        "master": {"urdf": master, "frame": master_frame},
-        "slave": {"urdf": slave, "frame": slave_frame},
-        **top,
-    }
-    return PairConfig.from_dict(raw)
+    return PairConfig.from_dict(pair_raw(master, master_frame, slave, slave_frame, task, **top))
 
 
 def run(config: PairConfig):
@@ -36,8 +22,9 @@ def run(config: PairConfig):
 
 
 @pytest.fixture(scope="module", params=list(PAIRS))
-def pair_run(request):
-    return request.param, *run(pair_config(*PAIRS[request.param]))
+def pair_run(request, pinned_runs):
+    """Each pair with the defaults (shared with ``test_pinned_figures.py``)."""
+    return request.param, *pinned_runs.get(request.param)
 
 
 def test_pair_runs_to_the_end(pair_run):
@@ -77,14 +64,12 @@ def test_energy_balance_closes_with_gravity_on(pair_run):
     assert summary["energy"]["balance_residual_rel"] < 2e-3
 
 
-def test_square_pair_gives_the_same_run_in_both_modes():
-    """n2 = n1: the Euclidean and inertia-weighted inverses coincide (NOTES.md 8)."""
+def test_square_pair_gives_the_same_run_in_both_modes(pinned_runs):
+    """n2 = n1: the Euclidean and inertia-weighted inverses coincide (docs/decomposition.md)."""
     logs = []
     for mode in ("paper", "consistent"):
-        config = pair_config(
-            "phantom_omni_3dof", None, "phantom_omni_3dof", None, "xyz", mode=mode, duration_s=3.0
-        )
-        _, result, summary = run(config)
+        _, result, summary = pinned_runs.get(f"omni3_omni3_xyz_{mode}")
+        assert (summary["mode"], summary["n1"], summary["n2"]) == (mode, 3, 3)
         assert summary["coordination_error_m"]["settled"] < 1e-3
         logs.append(result.log)
     for column in ("x2_0", "x2_1", "x2_2", "tau1_0", "tau2_2", "W_ctrl"):

@@ -17,8 +17,10 @@ def run_paper(mode: str, **overrides):
 
 
 @pytest.fixture(scope="module", params=["paper", "consistent"])
-def paper_run(request):
-    return run_paper(request.param)
+def paper_run(request, pinned_runs):
+    """The shipped config as is, in each mode (shared with ``test_pinned_figures.py``)."""
+    _, result, summary = pinned_runs.get(f"paper_{request.param}")
+    return result, summary
 
 
 def test_run_completes_without_divergence(paper_run):

@@ -1,0 +1,1 @@
+"""Pinned summary figures of the shipped runs (see ``make_pinned.py``)."""
