@@ -25,6 +25,10 @@ class DimensionError(TeleopError):
     """A vector of the wrong length (a joint configuration, a gain, ...)."""
 
 
+class NonFiniteStateError(TeleopError):
+    """A joint state (q, v) holding a NaN or an infinity."""
+
+
 class ConfigError(TeleopError):
     """A pair config with an unknown key, a bad value or a missing entry."""
 
