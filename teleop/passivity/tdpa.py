@@ -1,0 +1,195 @@
+"""Two-port time-domain passivity approach: observers and controllers at the link's ports.
+
+Ryu, Artigas & Preusche, "A passive bilateral control scheme for a teleoperator with
+time-varying communication delay", Mechatronics 20(7), 2010; Artigas, Ryu, Preusche &
+Hirzinger, "Network representation and passivity of delayed teleoperation systems",
+IROS 2011. See docs/delay.md.
+
+Each site's port of the link has power variables: the task velocity v (m,) [m/s] and the
+task force f (m,) [N]. ``power_in = f . v`` is the power entering the channel at that port
+(sign conventions per port in the classes). The observer books, per sample of dt [s],
+
+    E_in  += max(power_in, 0) dt,     E_out += max(-power_in, 0) dt     (both monotone).
+
+Each site sends its E_in with its packets. With the newest remote value E_in,remote (its
+maximum so far: a lost packet is covered by the next), the site observes
+
+    W(k) = E_in,remote - E_out(k) + E_pc(k - 1),
+
+the energy the channel still owes it; the channel is passive while W >= 0 at both ports.
+When W < 0 the passivity controller dissipates exactly the deficit -W at this port, within
+its clamp, and books it in E_pc. A deficit the clamp leaves stays in W and is dissipated
+at the next samples. The observers use the channel-side variables (before the correction);
+the energy the sites put into link and controllers together is then the channel's plus
+E_pc, and it is >= W_master + W_slave >= 0 (E_in,remote lags the remote's E_in).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+
+from teleop.errors import ConfigError
+
+
+@dataclass(frozen=True)
+class TdpaParams:
+    """Clamps and thresholds of the passivity controllers.
+
+    Attributes:
+        damping_max: Largest adaptive damping beta on the impedance side [N s/m].
+        velocity_min: Below this speed the impedance side does not damp (a damping
+            -W / (dt |v|^2) would be impulsive near v = 0) [m/s].
+        force_min: Below this force the admittance side does not correct [N].
+        correction_max: Largest velocity correction on the admittance side [m/s].
+        drift_time_s: Time constant with which the admittance side's position drift
+            (the integral of its corrections) is led back to zero [s], or None to keep it.
+    """
+
+    damping_max: float = 500.0
+    velocity_min: float = 1e-4
+    force_min: float = 1e-3
+    correction_max: float = 0.5
+    drift_time_s: float | None = 1.0
+
+    def __post_init__(self):
+        for key in ("damping_max", "velocity_min", "force_min", "correction_max"):
+            value = getattr(self, key)
+            if math.isnan(value) or value < 0:
+                raise ConfigError(f"tdpa {key} = {value!r} must be a number >= 0")
+        if self.drift_time_s is not None and not self.drift_time_s > 0:
+            raise ConfigError(f"tdpa drift_time_s = {self.drift_time_s!r} must be > 0 or None")
+
+
+class PortCorrection(NamedTuple):
+    """One sample of a passivity controller.
+
+    Attributes:
+        value: The corrected force [N] (impedance side) or velocity [m/s] (admittance side).
+        W_observed: W before the correction [J].
+        dissipated: Energy the controller dissipated this sample [J].
+        W: W after the correction [J].
+    """
+
+    value: np.ndarray
+    W_observed: float
+    dissipated: float
+    W: float
+
+
+class PassivityObserver:
+    """Cumulative input and output energy of one port of the channel [J]."""
+
+    def __init__(self):
+        self.E_in = self.E_out = 0.0
+
+    def observe(self, power_in_W: float, dt: float) -> None:
+        """Book one sample of the power entering the channel [W] over dt [s]."""
+        if power_in_W >= 0:
+            self.E_in += power_in_W * dt
+        else:
+            self.E_out -= power_in_W * dt
+
+
+class _PortController:
+    """Observer, dissipated energy and the remote E_in shared by both causalities."""
+
+    def __init__(self, params: TdpaParams | None = None):
+        self.params = params or TdpaParams()
+        self.observer = PassivityObserver()
+        self.E_pc = 0.0
+        self.E_in_remote = 0.0
+
+    @property
+    def W(self) -> float:
+        """E_in,remote - E_out + E_pc [J]: >= 0 while the channel is passive at this port."""
+        return self.E_in_remote - self.observer.E_out + self.E_pc
+
+    def _observe(self, power_in: float, E_in_remote: float, dt: float) -> float:
+        self.E_in_remote = max(self.E_in_remote, E_in_remote)
+        self.observer.observe(power_in, dt)
+        return self.W
+
+    def _book(self, W_observed: float, value: np.ndarray, dissipated: float) -> PortCorrection:
+        self.E_pc += dissipated
+        return PortCorrection(value, W_observed, dissipated, self.W)
+
+
+class ImpedancePassivityController(_PortController):
+    """The side that receives a force and sends its velocity (here: the master).
+
+    ``f`` is the force applied to the arm at the port, so the power entering the channel
+    is ``-f_rx . v``. On a deficit the force gets an adaptive damping,
+
+        f = f_rx - beta v,   beta = min(-W / (dt |v|^2), damping_max),
+
+    (written f = f_rx + beta v in the literature's sign for the force the arm exerts),
+    which dissipates beta |v|^2 dt; none below ``velocity_min``.
+    """
+
+    def step(self, v: np.ndarray, f_rx: np.ndarray, E_in_remote: float, dt: float):
+        """One sample: the force to apply [N] and the books (:class:`PortCorrection`).
+
+        Args:
+            v: Port velocity (m,) [m/s].
+            f_rx: Received force (m,) [N].
+            E_in_remote: Newest E_in the other side sent [J].
+            dt: Sample period [s].
+        """
+        W = self._observe(-float(np.dot(f_rx, v)), E_in_remote, dt)
+        v2 = float(np.dot(v, v))
+        if W >= 0 or v2 <= self.params.velocity_min**2:
+            return self._book(W, f_rx, 0.0)
+        beta = min(-W / (dt * v2), self.params.damping_max)
+        return self._book(W, f_rx - beta * v, beta * v2 * dt)
+
+
+class AdmittancePassivityController(_PortController):
+    """The side that receives a velocity and sends a force (here: the slave site).
+
+    ``f`` is the force the site applies at the port (to the remote arm it stands for), so
+    the power entering the channel is ``f . v``. On a deficit the velocity gets
+
+        v_cmd = v_rx + alpha f,   alpha = -W / (dt |f|^2), |alpha f| <= correction_max,
+
+    which dissipates alpha |f|^2 dt; none below ``force_min``. The force paired with the
+    velocity is the one held over the sample (the previous tick's). The corrections
+    integrate to a position drift d = int (v_cmd - v_rx) dt, applied as x_cmd = x_rx + d
+    so position and velocity stay consistent; with ``drift_time_s`` = T the command also
+    carries -d / T, which leads the drift back (that recovery is itself observed, so it
+    can only happen while the channel has the energy for it).
+    """
+
+    def __init__(self, params: TdpaParams | None = None):
+        super().__init__(params)
+        self.drift: np.ndarray | None = None
+
+    def step(self, v_rx: np.ndarray, f: np.ndarray, E_in_remote: float, dt: float):
+        """One sample: the velocity to use [m/s] and the books (:class:`PortCorrection`).
+
+        Args:
+            v_rx: Received velocity (m,) [m/s].
+            f: Force held at the port over this sample (m,) [N].
+            E_in_remote: Newest E_in the other side sent [J].
+            dt: Sample period [s].
+        """
+        if self.drift is None:
+            self.drift = np.zeros(len(v_rx))
+        T = self.params.drift_time_s
+        v = v_rx - self.drift / T if T is not None else np.array(v_rx, dtype=float)
+        W = self._observe(float(np.dot(f, v)), E_in_remote, dt)
+        f2 = float(np.dot(f, f))
+        dissipated = 0.0
+        if W < 0 and f2 > self.params.force_min**2:
+            alpha = min(-W / (dt * f2), self.params.correction_max / math.sqrt(f2))
+            v = v + alpha * f
+            dissipated = alpha * f2 * dt
+        self.drift = self.drift + (v - v_rx) * dt
+        return self._book(W, v, dissipated)
+
+    def position(self, x_rx: np.ndarray) -> np.ndarray:
+        """The position consistent with the corrected velocity, x_rx + drift [m]."""
+        return x_rx if self.drift is None else x_rx + self.drift
