@@ -1,0 +1,182 @@
+"""An energy tank: the energy a controller may inject, booked from sampled power (docs/energy.md).
+
+Franken, Stramigioli, Misra, Secchi & Macchelli, "Bilateral telemanipulation with time
+delays: a two-layer approach combining passivity and transparency", IEEE T-RO 27(4), 2011.
+A tank holds a level H [J]. Per control sample k, with the torque tau(k-1) held over the
+sample,
+
+    H(k) = H(k-1) - tau(k-1)^T (q(k) - q(k-1)) + H_in(k) - H_out(k),
+
+which is exact for a zero-order-hold torque whatever the motion within the sample (so
+sampling is covered, not only delay). H_in is energy received (from the other site's tank, or
+what a damping dissipated), H_out energy sent away. Above H_max the excess is dissipated.
+The controller's torque is scaled by a factor s in [0, 1] that is 1 well above H_low and
+falls smoothly (a C1 cubic) to 0 at H_low; a predicted draw can further limit s so that the
+sample's draw stays within H - H_low. The same class serves the link's tanks and the
+null-space tank (energy stored by a damping, drawn by a gradient torque).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from teleop.errors import ConfigError
+
+
+@dataclass(frozen=True)
+class TankParams:
+    """Levels and transfer rate of a tank [J].
+
+    Defaults are sized for small haptic arms (controller works of 1e-3 .. 1e-1 J).
+
+    Attributes:
+        initial_J: Level at the start [J].
+        low_J: H_low: the torque is scaled to 0 here [J] (> 0 keeps a margin for the
+            prediction error of one sample).
+        band_J: Width above H_low over which the scale rises from 0 to 1 [J].
+        max_J: H_max: energy above it is dissipated [J].
+        desired_J: Level above which a tank sends energy to the other site [J].
+        transfer_fraction: Share of (H - desired) a tank sends with each packet.
+    """
+
+    initial_J: float = 0.1
+    low_J: float = 0.01
+    band_J: float = 0.02
+    max_J: float = 1.0
+    desired_J: float = 0.1
+    transfer_fraction: float = 0.05
+
+    def __post_init__(self):
+        for key in ("initial_J", "low_J", "band_J", "max_J", "desired_J"):
+            value = getattr(self, key)
+            if not (math.isfinite(value) and value >= 0):
+                raise ConfigError(f"tank {key} = {value!r} must be a finite number >= 0 [J]")
+        if not self.low_J + self.band_J <= self.max_J:
+            raise ConfigError(f"tank low_J + band_J must not exceed max_J = {self.max_J!r}")
+        if not 0 <= self.transfer_fraction <= 1:
+            raise ConfigError(
+                f"tank transfer_fraction = {self.transfer_fraction!r} must be in [0, 1]"
+            )
+
+
+class EnergyTank:
+    """One tank and its books.
+
+    Args:
+        params: Levels and transfer rate.
+
+    Attributes:
+        stored_J: Energy put in so far (dissipated by the arm or a damping) [J].
+        drawn_J: Energy taken out so far by the torques it allowed [J].
+        sent_J: Energy sent away so far [J].
+        received_J: Energy received so far [J].
+        overflow_J: Energy dissipated above H_max so far [J].
+    """
+
+    def __init__(self, params: TankParams | None = None):
+        self.params = params or TankParams()
+        self._level = min(self.params.initial_J, self.params.max_J)
+        self.overflow_J = self.params.initial_J - self._level
+        self.stored_J = self.drawn_J = self.sent_J = self.received_J = 0.0
+
+    @property
+    def level(self) -> float:
+        """H [J]."""
+        return self._level
+
+    def scaling(self, predicted_draw_J: float = 0.0) -> float:
+        """Factor s in [0, 1] for the torque of the coming sample.
+
+        s = sigma((H - H_low) / band) with sigma(u) = 3u^2 - 2u^3 on [0, 1] (continuous
+        with its slope), times min(1, (H - H_low) / draw) when the unscaled torque is
+        predicted to draw ``predicted_draw_J`` > 0 (e.g. tau^T qdot dt).
+        """
+        p = self.params
+        room = self._level - p.low_J
+        u = min(max(room / p.band_J, 0.0), 1.0) if p.band_J > 0 else float(room > 0)
+        s = u * u * (3.0 - 2.0 * u)
+        if predicted_draw_J > 0 and s > 0:
+            s = min(s, max(room, 0.0) / predicted_draw_J)
+        return s
+
+    def add(self, energy_J: float) -> None:
+        """Store energy (> 0) or draw it (< 0) [J]; the excess over H_max is dissipated."""
+        if energy_J >= 0:
+            self.stored_J += energy_J
+        else:
+            self.drawn_J -= energy_J
+        self._level += energy_J
+        self._spill()
+
+    def update(self, tau_prev: np.ndarray, dq: np.ndarray) -> float:
+        """Book one sample: the held torque tau(k-1) over the motion q(k) - q(k-1).
+
+        Args:
+            tau_prev: Torque (or force) held over the sample [N m] ([N]).
+            dq: Motion over the sample [rad] ([m]).
+
+        Returns:
+            The work the torque did on the arm [J] (drawn from the tank when > 0).
+        """
+        work = float(np.dot(tau_prev, dq))
+        self.add(-work)
+        return work
+
+    def withdraw_transfer(self) -> float:
+        """Take the energy for one outgoing packet: fraction * max(0, H - desired) [J]."""
+        p = self.params
+        energy = p.transfer_fraction * max(0.0, self._level - p.desired_J)
+        self._level -= energy
+        self.sent_J += energy
+        return energy
+
+    def deposit_transfer(self, energy_J: float) -> None:
+        """Credit energy received from the other tank [J] (see :class:`TankInbox`)."""
+        self._level += energy_J
+        self.received_J += energy_J
+        self._spill()
+
+    def balance_J(self) -> float:
+        """Initial level plus all inflows minus all outflows [J]; equals ``level`` always."""
+        return (
+            self.params.initial_J + self.stored_J - self.drawn_J
+            + self.received_J - self.sent_J - self.overflow_J
+        )  # fmt: skip
+
+    def _spill(self) -> None:
+        if self._level > self.params.max_J:
+            self.overflow_J += self._level - self.params.max_J
+            self._level = self.params.max_J
+
+
+class TankInbox:
+    """Credits energy packets to a tank once each, by sequence number.
+
+    The link's receiver holds its newest packet over several ticks, and an old packet can
+    arrive late: only a packet newer than the last credited one is credited, so a duplicate
+    is rejected and a lost or late packet only destroys the energy it carried.
+
+    Args:
+        tank: The tank to credit.
+    """
+
+    def __init__(self, tank: EnergyTank):
+        self.tank = tank
+        self.last_seq = -1
+        self.rejected = 0
+
+    def accept(self, seq: int, energy_J: float) -> bool:
+        """Credit ``energy_J`` [J] carried by packet ``seq``.
+
+        Rejected (counted, nothing credited) when the packet is not newer than the last
+        credited one, or its energy is not a finite number >= 0.
+        """
+        if seq <= self.last_seq or not (math.isfinite(energy_J) and energy_J >= 0):
+            self.rejected += 1
+            return False
+        self.last_seq = seq
+        self.tank.deposit_transfer(energy_J)
+        return True
