@@ -3,11 +3,44 @@ of ``tests/pinned/runs.py``, simulated once per session."""
 
 from __future__ import annotations
 
+import importlib
+import importlib.util
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
 from pinned import runs as pinned_runs_spec
 
+import teleop
 from teleop import Robot
+
+
+def _import_urdf_package_from_source_tree() -> None:
+    """Make ``teleop.urdf`` importable when teleop is imported from a source tree.
+
+    pyproject's ``package-dir`` installs the top-level ``urdf/`` folder as ``teleop.urdf``;
+    ``python -m pytest`` in a checkout imports ``teleop`` from the checkout instead, where
+    that package does not exist. The URDF files themselves are found either way
+    (``teleop.robot.urdf_loading.packaged_urdf_dir``); this gives the tests the generator
+    module (``teleop.urdf.generate``) in the same way, from the ``urdf/`` beside ``teleop/``.
+    """
+    try:
+        importlib.import_module("teleop.urdf")
+        return
+    except ModuleNotFoundError:
+        pass
+    folder = Path(teleop.__file__).resolve().parents[1] / "urdf"
+    spec = importlib.util.spec_from_file_location(
+        "teleop.urdf", folder / "__init__.py", submodule_search_locations=[str(folder)]
+    )
+    module = importlib.util.module_from_spec(spec)
+    sys.modules["teleop.urdf"] = module
+    spec.loader.exec_module(module)
+    teleop.urdf = module
+
+
+_import_urdf_package_from_source_tree()
 
 
 @pytest.fixture(scope="session")
