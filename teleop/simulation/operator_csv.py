@@ -1,0 +1,53 @@
+"""The check of an operator path CSV (``operator.csv``) before a run is built."""
+
+from __future__ import annotations
+
+import csv
+import math
+from pathlib import Path
+
+from teleop.errors import ConfigError
+
+
+def check_operator_csv(path: str | Path, k: int) -> None:
+    """Check a CSV of t [s], x_0 .. x_{k-1} [m]: rectangular, finite, times increasing.
+
+    An optional header row and ``#`` comment lines are allowed.
+
+    Raises:
+        ConfigError: one line naming the file, the line and what is wrong.
+    """
+    name = f"operator.csv {str(path)!r}"
+    try:
+        text = Path(path).read_text()
+    except (OSError, UnicodeDecodeError) as err:
+        raise ConfigError(f"cannot read {name}: {err}") from None
+    rows = [
+        (n, row)
+        for n, row in enumerate(csv.reader(text.splitlines()), start=1)
+        if row and not row[0].lstrip().startswith("#")
+    ]
+    if rows and not _numeric(rows[0][1][0]):
+        rows = rows[1:]  # a header row
+    if not rows:
+        raise ConfigError(f"{name} holds no rows of t, x_0 .. x_{k - 1}")
+    last_t = -math.inf
+    for n, row in rows:
+        if len(row) != k + 1:
+            raise ConfigError(
+                f"{name} line {n} has {len(row)} fields, expected {k + 1} (t, x_0 .. x_{k - 1})"
+            )
+        values = [float(v) if _numeric(v) else math.nan for v in row]
+        if not all(math.isfinite(v) for v in values):
+            raise ConfigError(f"{name} line {n}: every field must be a finite number, got {row}")
+        if values[0] <= last_t:
+            raise ConfigError(f"{name} line {n}: times must increase, got t = {values[0]}")
+        last_t = values[0]
+
+
+def _numeric(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True

@@ -1,0 +1,212 @@
+"""Robot-dependent checks and defaults of a config: a pure map (config, robots) -> config.
+
+What the config model cannot check alone is checked here, once the robots are loaded:
+vector lengths (gains, ``q0``, waypoints, walls), joint indices, the operator CSV. Gains
+left out are computed at the initial state (docs/sampling.md for the choice of rates):
+
+* shape: Kp = w^2 diag(M_E), Kv = 2 zeta w diag(M_E) (``shape.natural_frequency_hz``,
+  ``shape.damping_ratio``), isotropic over the rotation axes of a pose;
+* null space: K = w^2 diag(M2), D = 2 zeta w diag(M2) on the joints;
+* operator: K_h = w^2 diag(M_L), D_h = 2 zeta w diag(M_L), the hand's own impedance against
+  the locked inertia it moves.
+"""
+
+from __future__ import annotations
+
+from typing import Any, NamedTuple
+
+import numpy as np
+
+from teleop.configs.config_errors import bad_value
+from teleop.configs.config_model import PairConfigModel
+from teleop.configs.pair_config import PairConfig
+from teleop.decomposition import PassiveDecomposition
+from teleop.errors import ConfigError, DimensionError
+from teleop.mapping import WorkspaceMapping
+from teleop.robot.initial_configuration import initial_configuration
+from teleop.robot.robot import Robot
+from teleop.simulation.operator_csv import check_operator_csv
+
+
+class StartState(NamedTuple):
+    """The pair at its initial configuration: mapping, decomposition and states."""
+
+    mapping: WorkspaceMapping
+    decomposition: PassiveDecomposition
+    s1: Any
+    s2: Any
+    d0: Any
+
+
+def resolve(config: PairConfig, master: Robot, slave: Robot) -> PairConfig:
+    """A new config with every robot-dependent default filled in; ``config`` is not changed.
+
+    Raises:
+        ConfigError, DimensionError: one line naming the key, its value and what fits.
+    """
+    c = config.model
+    check_pair(master, slave)
+    check_lengths(c, master, slave, config.source)
+    q1 = initial_q(master, c.master.q0, "master")
+    q2 = initial_q(slave, c.slave.q0, "slave")
+    start = start_state(c, master, slave, q1, q2)
+    changes: dict[str, Any] = {"master.q0": q1.tolist(), "slave.q0": q2.tolist()}
+    if c.settling_time_s is None:
+        changes["settling_time_s"] = 0.25 * c.duration_s
+    pose = master.task.is_pose
+    changes |= _shape_gains(c, start.d0, pose)
+    if c.null_space.tasks:
+        changes |= _gains(c.null_space, "null_space", "gain", "damping", np.diag(start.s2.M))
+    changes |= _operator_defaults(c, start, pose)
+    return config.with_overrides(changes)
+
+
+def start_state(c: PairConfigModel, master: Robot, slave: Robot, q1, q2) -> StartState:
+    """Mapping and decomposition of the config, started at (q1, q2), and d0 there."""
+    mp = c.mapping
+    mapping = WorkspaceMapping(master.task, mp.scale, mp.rotation_rpy, mp.offset, mp.anchoring)
+    decomposition = PassiveDecomposition(c.mode, float(c.singular_threshold))
+    s1, s2 = master.update(q1), slave.update(q2)
+    mapping.start(s1, s2)
+    d0 = decomposition.decompose(mapping.apply(s1), s2)
+    return StartState(mapping, decomposition, s1, s2, d0)
+
+
+def check_pair(master: Robot, slave: Robot) -> None:
+    """The master square in the task space, the slave at least as wide."""
+    m = master.task_dim
+    if master.nv != m:
+        raise DimensionError(
+            f"master {master.name!r} has n1 = {master.nv} joints but the task "
+            f"{master.task.spec!r} has dimension {m}: the master must be square in the task "
+            f"space (n1 = task dimension); choose a task of dimension {master.nv} or another arm"
+        )
+    if slave.nv < m:
+        raise DimensionError(
+            f"slave {slave.name!r} has n2 = {slave.nv} joints, fewer than the task "
+            f"{slave.task.spec!r} needs ({m}); choose a smaller task or another arm"
+        )
+
+
+def check_lengths(c: PairConfigModel, master: Robot, slave: Robot, source: str) -> None:
+    """Every vector as long as the robots need, every joint index inside the slave."""
+    m, n1, n2 = master.task_dim, master.nv, slave.nv
+    k = len(master.task.position_rows)
+    per = {"m": (m, "task coordinate"), "n1": (n1, "master joint"), "n2": (n2, "slave joint")}
+    per["k"] = (k, "position coordinate")
+    sized = [("shape.kp", c.shape.kp, "m"), ("shape.kv", c.shape.kv, "m")]
+    sized += [("null_space.gain", c.null_space.gain, "n2")]
+    sized += [("null_space.damping", c.null_space.damping, "n2")]
+    sized += [("observer.kf", c.observer.kf, "n1"), ("observer.kl", c.observer.kl, "n1")]
+    sized += [("operator.stiffness", c.operator.stiffness, "k")]
+    sized += [("operator.damping", c.operator.damping, "k")]
+    for n, wall in enumerate(c.walls):
+        sized += [(f"walls[{n}].stiffness", wall.stiffness, "k")]
+        sized += [(f"walls[{n}].damping", wall.damping, "k")]
+        for f, face in enumerate(wall.faces):
+            _exact(f"walls[{n}].faces[{f}].point", face.point, k, "position coordinate", source)
+    for j, task in enumerate(c.null_space.tasks):
+        where = f"null_space.tasks[{j}]"
+        for name in ("q_ref", "weights"):
+            sized += [(f"{where}.{name}", getattr(task, name, None), "n2")]
+        for i in getattr(task, "joints", []):
+            if i >= n2:
+                need = f"must be slave joint indices 0 .. {n2 - 1} ({slave.name!r})"
+                raise bad_value(f"{where}.joints", need, task.joints, source)
+    for path, value, size in sized:
+        if isinstance(value, list):
+            _exact(path, value, *per[size], source, scalar_ok=not path.endswith("q_ref"))
+    _check_path(c, k, source)
+
+
+def _exact(path, value, n, what, source, scalar_ok=False) -> None:
+    if len(value) != n:
+        need = f"must have {n} entries (one per {what})" + (" or be one number" * scalar_ok)
+        raise bad_value(path, need, value, source)
+
+
+def _check_path(c: PairConfigModel, k: int, source: str) -> None:
+    op = c.operator
+    if op.csv is not None:
+        check_operator_csv(op.csv, k)
+        return
+    for j, row in enumerate(op.waypoints or []):
+        if row[1:] != ["start"] and len(row) != k + 1:
+            need = f"must be [t_s, 'start'] or [t_s, x_0 .. x_{k - 1}] ({k} positions [m])"
+            raise bad_value(f"operator.waypoints[{j}]", need, row, source)
+    times = [row[0] for row in op.waypoints or []]
+    if any(b <= a for a, b in zip(times, times[1:], strict=False)):
+        raise bad_value("operator.waypoints", "must have increasing times", times, source)
+
+
+def initial_q(robot: Robot, q0: list[float] | None, which: str) -> np.ndarray:
+    """The configured q0 (joint angles or a configuration), or one away from singularities."""
+    if q0 is None:
+        q = initial_configuration(robot)
+    else:
+        q = np.asarray(q0, dtype=float)
+        if q.shape == (robot.nv,) and robot.nq != robot.nv:
+            q = robot.configuration(q)  # joint angles of an arm with continuous joints
+        if q.shape != (robot.nq,):
+            raise DimensionError(
+                f"{which}.q0 has {q.size} entries, expected nq = {robot.nq} for {robot.name!r}"
+            )
+    outside = robot.limits.violation(q)
+    if np.any(outside):
+        k = int(np.argmax(outside))
+        raise ConfigError(
+            f"{which}.q0[{k}] = {q[k]:.4g} is outside the joint limits "
+            f"[{robot.limits.lower[k]:.4g}, {robot.limits.upper[k]:.4g}]"
+        )
+    return q
+
+
+def frequency_gains(section, inertia_diag: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """w^2 I and 2 zeta w I for the section's natural frequency [Hz] and damping ratio."""
+    w = 2 * np.pi * float(section.natural_frequency_hz)
+    return w**2 * inertia_diag, 2 * float(section.damping_ratio) * w * inertia_diag
+
+
+def _gains(section, where: str, k_name: str, d_name: str, diag: np.ndarray) -> dict:
+    """The computed gains of a section for the keys left out (None)."""
+    if getattr(section, k_name) is not None and getattr(section, d_name) is not None:
+        return {}
+    k, d = frequency_gains(section, diag.copy())
+    out = {}
+    if getattr(section, k_name) is None:
+        out[f"{where}.{k_name}"] = k.tolist()
+    if getattr(section, d_name) is None:
+        out[f"{where}.{d_name}"] = d.tolist()
+    return out
+
+
+def _shape_gains(c: PairConfigModel, d0, pose: bool) -> dict:
+    diag = np.diag(d0.M_E).copy()
+    if pose:  # an isotropic rotational spring keeps the log-map potential exact
+        diag[3:] = diag[3:].mean()
+    return _gains(c.shape, "shape", "kp", "kv", diag)
+
+
+def _operator_defaults(c: PairConfigModel, start: StartState, pose: bool) -> dict:
+    op, k = c.operator, len(start.s1.x)
+    out: dict[str, Any] = {}
+    if op.waypoints is None and op.csv is None:
+        out["operator.waypoints"] = default_waypoints(c.duration_s, k)
+        out["operator.origin"] = "start"
+    diag = np.diag(start.d0.M_L)
+    out |= _gains(op, "operator", "stiffness", "damping", diag[:k])
+    if pose and op.rotational_stiffness is None:
+        kr, dr = frequency_gains(op, np.array([diag[3:].mean()]))
+        out["operator.rotational_stiffness"] = float(kr[0])
+        out["operator.rotational_damping"] = float(dr[0])
+    return out
+
+
+def default_waypoints(duration_s: float, k: int) -> list[list[float]]:
+    """A few centimetres around the start: a 3 cm square in the first two axes, 2 cm up."""
+    steps = [[0.0] * k, [0.03] + [0.0] * (k - 1)]
+    if k >= 2:
+        steps += [[0.03, 0.03] + [0.02] * (k - 2), [0.0, 0.03] + [0.0] * (k - 2)]
+    steps.append([0.0] * k)
+    times = np.linspace(0.1, 0.9, len(steps)) * duration_s
+    return [[float(t), *p] for t, p in zip(times, steps, strict=True)]
