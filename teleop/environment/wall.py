@@ -49,11 +49,6 @@ class Wall(Environment):
         self._ks = np.broadcast_to(self.stiffness, (dim,)).astype(float)
         self._kd = np.broadcast_to(self.damping, (dim,)).astype(float)
 
-    @classmethod
-    def half_space(cls, point, normal, stiffness, damping=0.0) -> Wall:
-        """A single plane: solid on the side opposite to ``normal``."""
-        return cls([(point, normal)], stiffness, damping)
-
     @property
     def dim(self) -> int:
         """Dimension of the space the wall lives in."""
