@@ -1,4 +1,4 @@
-"""The integrators: one step against its closed form, convergence order, agreement."""
+"""The Pinocchio plants' integrators: one step against its closed form, orders, agreement."""
 
 from __future__ import annotations
 
@@ -6,57 +6,100 @@ import numpy as np
 import pytest
 
 from teleop.configs import PairConfig
+from teleop.operator import ImpedanceOperator, ReferencePath
+from teleop.plants.loads import HandLoad
+from teleop.plants.pinocchio_plant import RK4Plant, SemiImplicitPlant
+from teleop.plants.plant import StepStart
 from teleop.robot.loading import load_robot
 from teleop.simulation import Scenario
-from teleop.simulation.integrators import RK4, PairState, SemiImplicitEuler
-from teleop.simulation.pair_dynamics import PairDynamics
 
 
 @pytest.fixture(scope="module")
-def free_pair():
-    """The paper's arms without gravity, no hand, no wall: only the control torques act."""
-    master = load_robot("phantom_omni_2dof", task="xy", gravity=False)
-    slave = load_robot("planar_3r", task="xy", gravity=False)
-    return PairDynamics(master, slave)
+def free_slave():
+    """The paper's slave without gravity: only the control torque acts."""
+    return load_robot("planar_3r", task="xy", gravity=False)
 
 
-def _state(rng):
-    return PairState(
-        rng.uniform(-0.5, 0.5, 2),
-        rng.standard_normal(2),
-        rng.uniform(-1, 1, 3),
-        rng.standard_normal(3),
-    )
+def _state(rng, n=3):
+    return rng.uniform(-1, 1, n), rng.standard_normal(n)
 
 
-def test_semi_implicit_step_is_its_closed_form(free_pair):
+def test_semi_implicit_step_is_its_closed_form(free_slave):
     rng = np.random.default_rng(2)
-    state, tau1, tau2, h = _state(rng), rng.standard_normal(2), rng.standard_normal(3), 1e-3
-    works = np.zeros(3)
-    out = SemiImplicitEuler(free_pair).step(0.0, state, tau1, tau2, h, works)
-    m, s = free_pair.master, free_pair.slave
-    w1 = state.v1 + h * m.forward_dynamics(state.q1, state.v1, tau1)  # ABA / CRBA, not the kernel
-    w2 = state.v2 + h * s.forward_dynamics(state.q2, state.v2, tau2)
-    np.testing.assert_allclose(out.v1, w1, rtol=1e-10, atol=1e-12)
-    np.testing.assert_allclose(out.v2, w2, rtol=1e-10, atol=1e-12)
-    np.testing.assert_allclose(out.q1, state.q1 + h * out.v1, atol=1e-15)
-    work = h * (tau1 @ (state.v1 + w1) + tau2 @ (state.v2 + w2)) / 2
-    np.testing.assert_allclose(works, [work, 0.0, 0.0], rtol=1e-10, atol=1e-18)
+    (q, v), tau, h = _state(rng), rng.standard_normal(3), 1e-3
+    plant = SemiImplicitPlant(free_slave)
+    plant.reset(q, v)
+    out = plant.step(0.0, tau, h)
+    w = v + h * free_slave.forward_dynamics(q, v, tau)  # ABA / CRBA, not the kernel
+    np.testing.assert_allclose(out.v, w, rtol=1e-10, atol=1e-12)
+    np.testing.assert_allclose(out.q, q + h * out.v, atol=1e-15)
+    assert out.W_control == pytest.approx(h * tau @ (v + w) / 2, rel=1e-10)
+    assert out.W_external == 0.0
+    assert plant.q is out.q and plant.v is out.v  # the step moved the plant
 
 
-def test_rk4_step_error_falls_as_the_fifth_power_of_the_step(free_pair):
+def test_semi_implicit_reuses_the_tick_state_it_is_given(free_slave):
+    rng = np.random.default_rng(3)
+    (q, v), tau = _state(rng), rng.standard_normal(3)
+    fresh, reused = SemiImplicitPlant(free_slave), SemiImplicitPlant(free_slave)
+    for plant in (fresh, reused):
+        plant.reset(q, v)
+    state = free_slave.update(q, v)
+    a = fresh.step(0.0, tau, 1e-3)
+    b = reused.step(0.0, tau, 1e-3, StepStart(state, reused.load(0.0, state)))
+    np.testing.assert_array_equal(a.v, b.v)
+    assert a.W_control == b.W_control
+
+
+def test_rk4_step_error_falls_as_the_fifth_power_of_the_step(free_slave):
     rng = np.random.default_rng(4)
-    state, tau1, tau2 = _state(rng), rng.standard_normal(2), rng.standard_normal(3)
-    rk4 = RK4(free_pair)
+    (q, v), tau = _state(rng), rng.standard_normal(3)
+    plant = RK4Plant(free_slave)
 
     def one_step_error(h):
-        coarse = rk4.step(0.0, state, tau1, tau2, h, np.zeros(3))
-        fine = state
-        for k in range(8):
-            fine = rk4.step(k * h / 8, fine, tau1, tau2, h / 8, np.zeros(3))
-        return np.abs(coarse.v2 - fine.v2).max()
+        plant.reset(q, v)
+        coarse = plant.step(0.0, tau, h)
+        plant.reset(q, v)
+        fine = plant.advance(0.0, tau, h / 8, substeps=8)
+        return np.abs(coarse.v - fine.v).max()
 
     assert 24 < one_step_error(1e-2) / one_step_error(5e-3) < 44  # local error O(h^5): 2^5 = 32
+
+
+def test_advance_sums_the_works_of_its_substeps(free_slave):
+    rng = np.random.default_rng(5)
+    (q, v), tau = _state(rng), rng.standard_normal(3)
+    plant = RK4Plant(free_slave)
+    plant.reset(q, v)
+    whole = plant.advance(0.0, tau, 1e-3, substeps=4)
+    plant.reset(q, v)
+    parts = [plant.step(k * 1e-3, tau, 1e-3) for k in range(4)]
+    np.testing.assert_array_equal(whole.v, parts[-1].v)
+    assert whole.W_control == pytest.approx(sum(p.W_control for p in parts), rel=1e-14)
+
+
+def test_rk4_balance_of_one_arm_under_a_hand_closes_to_its_order():
+    """E(t) - E(0) = W_control + W_external for the master pulled by the scripted hand."""
+    master = load_robot("phantom_omni_2dof", task="xy", gravity=True)
+    q0 = np.array([0.3, -0.6])
+    x0 = master.update(q0).x
+    path = ReferencePath([0.0, 0.5], [x0, x0 + [0.03, -0.02]])
+    hand = ImpedanceOperator(path, [300.0, 300.0], [5.0, 5.0])
+    plant = RK4Plant(master, HandLoad(hand))
+    plant.reset(q0, np.zeros(2))
+    tau = np.array([0.01, -0.01])  # [N m], a held torque that does work too
+
+    def energy():
+        s = master.update(plant.q, plant.v)
+        return s.kinetic_energy + s.potential_energy
+
+    e0, w_control, w_external, total = energy(), 0.0, 0.0, 0.0
+    for k in range(500):
+        out = plant.step(k * 1e-3, tau, 1e-3)
+        w_control, w_external = w_control + out.W_control, w_external + out.W_external
+        total += abs(out.W_control) + abs(out.W_external)
+    assert abs(w_external) > 1e-6 and abs(w_control) > 1e-4  # both did work
+    assert abs(energy() - e0 - w_control - w_external) < 1e-7 * total
 
 
 @pytest.fixture(scope="module")

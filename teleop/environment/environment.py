@@ -17,9 +17,20 @@ class Environment(ABC):
     def force(self, x: np.ndarray, xdot: np.ndarray) -> np.ndarray:
         """Task-space force f (m,) [N] on the end-effector at x [m], xdot [m/s]."""
 
+    def load(self, x: np.ndarray, xdot: np.ndarray, J: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Joint torque J^T f [N m], eq. (52), and the force f [N] itself.
+
+        Args:
+            x: Position [m] of the end-effector (m,).
+            xdot: Its velocity [m/s] (m,).
+            J: The Jacobian rows of those coordinates (m, nv).
+        """
+        f = self.force(x, xdot)
+        return J.T @ f, f
+
     def joint_torque(self, x: np.ndarray, xdot: np.ndarray, J: np.ndarray) -> np.ndarray:
-        """Joint torque J^T f [N m], eq. (52)."""
-        return J.T @ self.force(x, xdot)
+        """Joint torque J^T f [N m], eq. (52) (see :meth:`load`)."""
+        return self.load(x, xdot, J)[0]
 
 
 class CompositeEnvironment(Environment):

@@ -1,98 +1,202 @@
-"""The per-tick log of a run: named columns, SI units, one row per control tick."""
+"""The per-tick log of a run, streamed to disk as it grows: memory stays flat on long runs.
+
+Rows (float64, SI units, one per control tick, columns as in :mod:`log_layout`) are kept
+in a buffer of :attr:`RunLog.CHUNK_ROWS` rows and appended to a binary file ``rows.f64``
+whenever it fills, so a run of any length holds one chunk in memory. Readers go through
+:meth:`RunLog.chunks` (bounded memory) or :attr:`RunLog.data` (a read-only ``np.memmap``
+of every row). :meth:`RunLog.write` writes a run folder's ``log.csv`` and ``layout.json``
+chunk by chunk; :meth:`RunLog.read` reads them back.
+"""
 
 from __future__ import annotations
 
+import shutil
+import tempfile
+import weakref
+from collections.abc import Iterator
+from itertools import islice
 from pathlib import Path
 
 import numpy as np
 
+from teleop.errors import TeleopError
+from teleop.simulation.log_layout import LAYOUT_FILE, LogLayout
 
-def log_columns(n1: int, n2: int, m: int, k: int | None = None) -> list[str]:
-    """Column names of ``log.csv`` for a pair with n1, n2 joints and task dimension m.
+LOG_FILE = "log.csv"
 
-    ``x1_*``, ``x2_*`` are each arm's own task coordinates (for a pose: position, then the
-    rotation vector log R); ``xE_*`` is the coordination error in the mapped coordinates;
-    ``f_e_*`` has one entry per position coordinate (k, default m); ``clutch``,
-    ``saturated`` and ``damped`` are 0/1 flags of the tick.
+
+class LogView:
+    """Rows of a log with access by group name.
+
+    Attributes:
+        layout: The log's layout.
+        data: The rows, (rows, columns).
     """
-    k = m if k is None else k
 
-    def vec(name: str, n: int) -> list[str]:
-        return [f"{name}_{i}" for i in range(n)]
+    def __init__(self, layout: LogLayout, data: np.ndarray):
+        self.layout, self.data = layout, data
 
-    return (
-        ["t"]
-        + vec("q1", n1)
-        + vec("dq1", n1)
-        + vec("q2", n2)
-        + vec("dq2", n2)
-        + vec("x1", m)
-        + vec("x2", m)
-        + vec("tau1", n1)
-        + vec("tau2", n2)
-        + vec("tau_h", n1)
-        + vec("tau_h_hat", n1)
-        + vec("tau_e", n2)
-        + vec("f_e", k)
-        + vec("xE", m)
-        + ["clutch", "saturated", "damped"]
-        + ["E_kin", "E_pot", "W_ctrl", "W_human", "W_env"]
-    )
+    @property
+    def rows(self) -> int:
+        """Number of rows."""
+        return self.data.shape[0]
+
+    def column(self, name: str) -> np.ndarray:
+        """A scalar group (``t``, ``E_kin``, ...) as a (rows,) array."""
+        return self.data[:, self.layout.slice(name).start]
+
+    def block(self, name: str) -> np.ndarray:
+        """A vector group (``q1``, ``f_e``, ...) as a (rows, size) array."""
+        return self.data[:, self.layout.slice(name)]
 
 
 class RunLog:
-    """A preallocated table of the run, filled one control tick at a time.
+    """One row per control tick, appended in order and streamed to ``rows.f64``.
 
-    Attributes:
-        columns: Column names (see :func:`log_columns`).
-        data: The rows written so far, (rows, columns).
+    Args:
+        layout: The columns.
+        folder: Where ``rows.f64`` goes (None: a temporary folder, removed with the log).
     """
 
-    def __init__(self, columns: list[str], capacity: int):
-        self.columns = columns
-        self._index = {c: k for k, c in enumerate(columns)}
-        self._table = np.full((capacity, len(columns)), np.nan)
+    CHUNK_ROWS = 1024
+    """Rows buffered in memory before they are appended to the file."""
+
+    def __init__(self, layout: LogLayout, folder: str | Path | None = None):
+        self.layout = layout
+        if folder is None:
+            folder = tempfile.mkdtemp(prefix="teleop-log-")
+            self._cleanup = weakref.finalize(self, shutil.rmtree, folder, True)
+        self.path = Path(folder) / "rows.f64"
+        self.path.write_bytes(b"")
+        self._buffer = np.empty((self.CHUNK_ROWS, layout.width))
+        self._buffered = 0
         self.rows = 0
 
+    @property
+    def columns(self) -> list[str]:
+        """The column names, in order."""
+        return self.layout.columns
+
     def append(self, *parts: np.ndarray) -> None:
-        """Write one row from 1-D arrays, in column order (wrap scalars: ``np.array([t])``)."""
-        np.concatenate(parts, out=self._table[self.rows])
+        """Append one row from 1-D arrays, in column order (wrap scalars: ``np.array([t])``)."""
+        np.concatenate(parts, out=self._buffer[self._buffered])
+        self._buffered += 1
         self.rows += 1
+        if self._buffered == self.CHUNK_ROWS:
+            self.flush()
+
+    def _append_block(self, block: np.ndarray) -> None:
+        self.flush()
+        with open(self.path, "ab") as f:
+            f.write(np.ascontiguousarray(block, dtype=float).tobytes())
+        self.rows += len(block)
+
+    def flush(self) -> None:
+        """Append the buffered rows to the file."""
+        if self._buffered:
+            with open(self.path, "ab") as f:
+                f.write(self._buffer[: self._buffered].tobytes())
+            self._buffered = 0
+
+    def last_row(self) -> np.ndarray:
+        """The newest row (from memory when it is still buffered)."""
+        if self._buffered:
+            return self._buffer[self._buffered - 1].copy()
+        return self.data[-1].copy()
+
+    def chunks(self, rows: int = 8192) -> Iterator[LogView]:
+        """The rows in order, ``rows`` at a time, read from the file (bounded memory)."""
+        self.flush()
+        width = self.layout.width
+        with open(self.path, "rb") as f:
+            for start in range(0, self.rows, rows):
+                count = min(rows, self.rows - start)
+                block = np.fromfile(f, dtype=np.float64, count=count * width)
+                yield LogView(self.layout, block.reshape(count, width))
 
     @property
     def data(self) -> np.ndarray:
-        """The filled rows."""
-        return self._table[: self.rows]
+        """Every row, (rows, columns): a read-only memory map of the file."""
+        self.flush()
+        if self.rows == 0:
+            return np.empty((0, self.layout.width))
+        return np.memmap(self.path, np.float64, "r", shape=(self.rows, self.layout.width))
+
+    def view(self) -> LogView:
+        """Every row with access by group name (see :attr:`data`)."""
+        return LogView(self.layout, self.data)
 
     def column(self, name: str) -> np.ndarray:
-        """One column by name."""
-        return self.data[:, self._index[name]]
+        """A scalar group over every row (see :meth:`LogView.column`)."""
+        return self.view().column(name)
 
-    def indices(self, prefix: str) -> list[int]:
-        """Column indices of ``prefix_0, prefix_1, ...``."""
-        return [
-            k
-            for c, k in self._index.items()
-            if c.rsplit("_", 1)[0] == prefix and c.rsplit("_", 1)[-1].isdigit()
-        ]
+    def block(self, name: str) -> np.ndarray:
+        """A vector group over every row (see :meth:`LogView.block`)."""
+        return self.view().block(name)
 
-    def block(self, prefix: str) -> np.ndarray:
-        """All columns ``prefix_0, prefix_1, ...`` as a (rows, k) array."""
-        return self.data[:, self.indices(prefix)]
+    def indices(self, name: str) -> list[int]:
+        """Column indices of group ``name``."""
+        return list(range(self.layout.width))[self.layout.slice(name)]
+
+    def write(self, folder: str | Path) -> Path:
+        """Write ``log.csv`` and ``layout.json`` into an existing ``folder``; return the CSV.
+
+        ``log.csv``: a header row of column names, then one row per tick, ``%.10g``.
+        """
+        path = Path(folder) / LOG_FILE
+        self.write_csv(path)
+        return path
 
     def write_csv(self, path: str | Path) -> None:
-        """Write ``log.csv`` with a header row."""
-        np.savetxt(
-            path, self.data, delimiter=",", header=",".join(self.columns), comments="", fmt="%.10g"
-        )
+        """Write ``path`` as :meth:`write` does ``log.csv`` (its ``layout.json`` beside it)."""
+        path = Path(path)
+        with open(path, "w") as f:
+            f.write(",".join(self.columns) + "\n")
+            for chunk in self.chunks():
+                np.savetxt(f, chunk.data, delimiter=",", fmt="%.10g")
+        (path.parent / LAYOUT_FILE).write_text(self.layout.to_json())
+
+    @classmethod
+    def read(cls, folder: str | Path) -> RunLog:
+        """The log of a run folder (``log.csv`` and ``layout.json``), read chunk by chunk."""
+        return cls.read_csv(Path(folder) / LOG_FILE)
 
     @classmethod
     def read_csv(cls, path: str | Path) -> RunLog:
-        """Read a ``log.csv`` written by :meth:`write_csv`."""
+        """A ``log.csv`` with its ``layout.json`` beside it; one-line TeleopError if damaged."""
+        path = Path(path)
+        if not path.is_file():
+            raise TeleopError(
+                f"{str(path)!r} does not exist: give a folder written by 'teleop run'"
+            )
+        layout = LogLayout.read(path.parent)
+        log = cls(layout)
         with open(path) as f:
-            columns = f.readline().strip().split(",")
-        data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
-        log = cls(columns, len(data))
-        log._table[:] = data
-        log.rows = len(data)
+            header = f.readline().strip().split(",")
+            if header != layout.columns:
+                raise TeleopError(
+                    f"{str(path)!r}: the header does not match {LAYOUT_FILE} "
+                    f"({len(header)} columns, the layout has {layout.width})"
+                )
+            line = 2
+            while lines := list(islice(f, cls.CHUNK_ROWS)):
+                log._append_block(_parse(lines, layout.width, path, line))
+                line += len(lines)
+        if log.rows == 0:
+            raise TeleopError(f"{str(path)!r} holds no rows (header only): the run is damaged")
         return log
+
+
+def _parse(lines: list[str], width: int, path: Path, first_line: int) -> np.ndarray:
+    try:
+        block = np.loadtxt(lines, delimiter=",", ndmin=2)
+    except ValueError as e:
+        raise TeleopError(
+            f"{str(path)!r} is damaged near line {first_line}: {str(e).splitlines()[0]}"
+        ) from None
+    if block.shape[1] != width:
+        raise TeleopError(
+            f"{str(path)!r} near line {first_line}: rows of {block.shape[1]} values, "
+            f"the layout has {width}"
+        )
+    return block

@@ -1,4 +1,10 @@
-"""`Simulator`: both arms integrated with Pinocchio's forward dynamics, closed by the controller."""
+"""`Simulator`: two plants (master, slave) and one controller, data flowing one way per tick.
+
+Each control tick: the arms' states are updated with the controller's models, the
+external loads are read from the plants, the controller computes the torques, the row is
+logged, and each plant advances a control interval under its held torque (zero-order
+hold). The arms are independent given the held torques, so the pair is two plants.
+"""
 
 from __future__ import annotations
 
@@ -6,7 +12,8 @@ import sys
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import NamedTuple
+from pathlib import Path
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -15,10 +22,15 @@ from teleop.environment.environment import Environment
 from teleop.errors import ConfigError, listing
 from teleop.jit.checks_kernel import all_finite
 from teleop.operator.impedance_operator import ImpedanceOperator
+from teleop.plants.loads import EnvironmentLoad, HandLoad
+from teleop.plants.pinocchio_plant import INTEGRATORS
+from teleop.plants.plant import ExternalLoad, Plant, StepStart
 from teleop.robot.robot import Robot
-from teleop.simulation.integrators import INTEGRATORS, PairState, TickDynamics
-from teleop.simulation.pair_dynamics import PairDynamics
-from teleop.simulation.run_log import RunLog, log_columns
+from teleop.simulation.log_layout import log_layout
+from teleop.simulation.run_log import RunLog
+
+#: A stop request checked at every tick: a ``threading.Event`` or a callable returning True.
+StopRequest = Any
 
 
 @dataclass(frozen=True)
@@ -29,47 +41,48 @@ class Divergence:
     cause: str
 
 
-class Tick(NamedTuple):
-    """What a control tick leaves for the physics steps that follow it."""
-
-    tau1: np.ndarray
-    tau2: np.ndarray
-    cause: str | None
-    dynamics: TickDynamics
-
-
 @dataclass(frozen=True)
 class RunResult:
-    """A finished (or stopped) run.
+    """A finished (or stopped) run; the log holds every tick up to the end or the stop.
 
     Attributes:
         log: One row per control tick.
         diverged: None, or when and why the run stopped.
         wall_clock_s: Time the run took [s].
+        interrupted: The run was stopped on request before its duration.
     """
 
     log: RunLog
     diverged: Divergence | None
     wall_clock_s: float
+    interrupted: bool = False
+
+
+class Tick(NamedTuple):
+    """What a control tick hands on: the held torques, the plants' starts, a divergence."""
+
+    tau1: np.ndarray
+    tau2: np.ndarray
+    start1: StepStart | None
+    start2: StepStart | None
+    cause: str | None
 
 
 class Simulator:
     """Integrates master and slave at the physics rate; the controller runs at the control rate.
 
-    Torques are held between control ticks (zero-order hold). The cumulative works
-    ``W = int tau^T v dt`` are integrated with the joint states by the same scheme, so that
-    the energy balance ``E(t) - E(0) = W_ctrl + W_human + W_env`` closes to the
-    integrator's accuracy. Integrators:
+    The cumulative works ``W = int tau^T v dt`` come from the plants' steps, integrated by
+    the same scheme as the states, so the energy balance ``E(t) - E(0) = W_ctrl + W_human
+    + W_env`` closes to the integrator's accuracy. Pinocchio plants (``integrator``):
 
-    * ``rk4`` (default, :class:`~teleop.simulation.integrators.RK4`): human and wall
+    * ``rk4`` (default, :class:`~teleop.plants.pinocchio_plant.RK4Plant`): the external
       forces at every stage; the balance closes to about 1e-7 of the total work.
-    * ``semi_implicit`` (:class:`~teleop.simulation.integrators.SemiImplicitEuler`): the
-      step after a control tick reuses the tick's dynamics, so at equal rates the physics
-      costs no Pinocchio pass of its own: the real-time choice; first order, the balance
-      closes to about 1e-5 - 1e-4.
+    * ``semi_implicit`` (:class:`~teleop.plants.pinocchio_plant.SemiImplicitPlant`): the
+      step after a tick reuses the tick's dynamics: the real-time choice; first order, the
+      balance closes to about 1e-5 - 1e-4.
 
     Args:
-        master, slave: The arms.
+        master, slave: The arms (the controller's models).
         controller: The control step.
         environment: Forces on the slave's end-effector (None: free space).
         operator: The scripted human on the master (None: hands off).
@@ -78,6 +91,8 @@ class Simulator:
         use_true_human_torque: Give the controller the true human torque (no observer).
         energy_limit_J: Kinetic energy [J] above which the run counts as diverged.
         integrator: ``"rk4"`` or ``"semi_implicit"`` (see above).
+        plants: (master, slave) plants to use instead of Pinocchio plants built from the
+            arms, ``integrator``, ``operator`` and ``environment``.
     """
 
     def __init__(
@@ -92,8 +107,9 @@ class Simulator:
         use_true_human_torque: bool = False,
         energy_limit_J: float = 1e3,
         integrator: str = "rk4",
+        plants: tuple[Plant, Plant] | None = None,
     ):
-        if integrator not in INTEGRATORS:
+        if plants is None and integrator not in INTEGRATORS:
             raise ConfigError(
                 f"integrator {integrator!r} is not known; integrators: {listing(INTEGRATORS)}"
             )
@@ -105,15 +121,25 @@ class Simulator:
             )
         self.master, self.slave = master, slave
         self.controller = controller
-        self.environment = environment
-        self.operator = operator
-        self.dynamics = PairDynamics(master, slave, environment, operator)
+        self.environment, self.operator = environment, operator
         self.control_dt = 1.0 / control_rate_hz
         self.substeps = int(round(ratio))
         self.physics_dt = self.control_dt / self.substeps
         self.use_true_human_torque = use_true_human_torque
         self.energy_limit_J = energy_limit_J
-        self.integrator = INTEGRATORS[integrator](self.dynamics)
+        self.integrator = integrator
+        if plants is None:
+            plant = INTEGRATORS[integrator]
+            plants = (
+                plant(master, None if operator is None else HandLoad(operator)),
+                plant(slave, None if environment is None else EnvironmentLoad(environment)),
+            )
+        self.master_plant, self.slave_plant = plants
+
+    def log_layout(self):
+        """The layout of this simulator's log (:func:`log_layout`)."""
+        m, s = self.master, self.slave
+        return log_layout(m.nv, s.nv, m.task_dim, len(m.task.position_rows))
 
     # --------------------------------------------------------------------- run
     def run(
@@ -125,6 +151,8 @@ class Simulator:
         v2: np.ndarray | None = None,
         progress: Callable[[float], None] | None = None,
         on_tick: Callable[[float, RunLog], None] | None = None,
+        stop: StopRequest = None,
+        log_folder: str | Path | None = None,
     ) -> RunResult:
         """Simulate from (q1, v1), (q2, v2) for ``duration_s`` [s].
 
@@ -136,71 +164,83 @@ class Simulator:
             v2: Slave initial velocity [rad/s] (default zero).
             progress: Called with the completed fraction every 500 ticks.
             on_tick: Called with (t, log) after every logged tick (a live view).
+            stop: Checked after every logged tick (a ``threading.Event`` or a callable);
+                when set, the run ends there with ``interrupted=True``, its log intact.
+            log_folder: Where the log streams its rows (None: a temporary folder).
         """
         m, s = self.master, self.slave
         q1, q2 = m.check_q(q1).copy(), s.check_q(q2).copy()
         v1 = np.zeros(m.nv) if v1 is None else m.check_v(v1).copy()
         v2 = np.zeros(s.nv) if v2 is None else s.check_v(v2).copy()
+        stopped = _stop_check(stop)
         ticks = int(round(duration_s / self.control_dt))
-        log = RunLog(log_columns(m.nv, s.nv, m.task_dim, len(m.task.position_rows)), ticks + 1)
+        log = RunLog(self.log_layout(), log_folder)
         self.controller.start(q1, v1, q2, v2)
         if self.operator is not None:
             self.operator.start(self.controller.master_state.R)
-        works = np.zeros(3)
-        diverged = None
+        self.master_plant.reset(q1, v1)
+        self.slave_plant.reset(q2, v2)
+        works = np.zeros(3)  # (W_ctrl, W_human, W_env) [J], a new array per interval
+        diverged, interrupted = None, False
         start = time.perf_counter()
         for k in range(ticks + 1):
             t = k * self.control_dt
             tick = self._tick(t, q1, v1, q2, v2, works, log)
-            cause = tick.cause
             if on_tick is not None:
                 on_tick(t, log)
+            cause = tick.cause
+            if cause is None and k < ticks and stopped():
+                interrupted = True
+                break
             if cause is None and k < ticks:
-                state = PairState(q1, v1, q2, v2)
-                for j in range(self.substeps):
-                    start_dynamics = tick.dynamics if j == 0 else None
-                    state = self.integrator.step(
-                        t, state, tick.tau1, tick.tau2, self.physics_dt, works, start_dynamics
-                    )
-                    t += self.physics_dt
-                q1, v1, q2, v2 = state
+                (q1, v1, q2, v2), works = self._interval(t, tick, works)
                 if not (all_finite(q1, v1) and all_finite(q2, v2)):
-                    cause = "non-finite joint state"
-                    t = (k + 1) * self.control_dt
+                    cause, t = "non-finite joint state", (k + 1) * self.control_dt
             if cause is not None:
                 diverged = Divergence(time_s=t, cause=cause)
                 break
             if progress is not None and k % 500 == 0:
                 progress(t / max(duration_s, 1e-12))
-        return RunResult(log, diverged, time.perf_counter() - start)
+        log.flush()
+        return RunResult(log, diverged, time.perf_counter() - start, interrupted)
 
-    def _tick(self, t, q1, v1, q2, v2, works, log) -> Tick:
+    def _interval(self, t: float, tick: Tick, works: np.ndarray):
+        """Both plants over one control interval: the new state and the new works."""
+        h, n = self.physics_dt, self.substeps
+        a = self.master_plant.advance(t, tick.tau1, h, n, tick.start1)
+        b = self.slave_plant.advance(t, tick.tau2, h, n, tick.start2)
+        step_works = np.array([a.W_control + b.W_control, a.W_external, b.W_external])
+        return (a.q, a.v, b.q, b.v), works + step_works
+
+    def _tick(self, t, q1, v1, q2, v2, works, log: RunLog) -> Tick:
+        """Sense, control, log: one control tick at time t [s]."""
         s1, s2 = self.master.update(q1, v1), self.slave.update(q2, v2)
-        tau_h = self.dynamics.human(t, s1.x, s1.xdot, s1.J, s1.R)
-        tau_e, f_e = self.dynamics.wall(s2.x, s2.xdot, s2.J)
-        true_h = tau_h if self.use_true_human_torque else None
+        load1 = self.master_plant.load(t, s1)
+        load2 = self.slave_plant.load(t, s2)
+        true_h = load1.tau if self.use_true_human_torque else None
         if self.operator is not None:
             self.controller.set_clutch(self.operator.clutch_pressed(t))
-        out = self.controller.control(s1, s2, tau_e, self.control_dt, true_h)
-        e_kin = s1.kinetic_energy + s2.kinetic_energy
-        e_pot = s1.potential_energy + s2.potential_energy
-        m, s = self.master, self.slave
+        out = self.controller.control(s1, s2, load2.tau, self.control_dt, true_h)
+        e1, e2 = self.master_plant.energy(s1), self.slave_plant.energy(s2)
+        e_kin = e1.kinetic + e2.kinetic
         flags_and_energies = np.array(
-            [out.clutched, out.saturated, out.damped, e_kin, e_pot], dtype=float
+            [out.clutched, out.saturated, out.damped, e_kin, e1.potential + e2.potential],
+            dtype=float,
         )
+        f_e = np.zeros(len(s2.x)) if load2.f is None else load2.f
         log.append(
             np.array([t]),
-            m.angles(q1),
+            self.master.angles(q1),
             v1,
-            s.angles(q2),
+            self.slave.angles(q2),
             v2,
             s1.task_coordinates,
             s2.task_coordinates,
             out.tau1,
             out.tau2,
-            tau_h,
+            load1.tau,
             out.tau_h_used,
-            tau_e,
+            load2.tau,
             f_e,
             out.xE,
             flags_and_energies,
@@ -211,7 +251,24 @@ class Simulator:
             cause = "non-finite control torque (singular Jacobian?)"
         elif e_kin > self.energy_limit_J:
             cause = f"runaway kinetic energy {e_kin:.3g} J > limit {self.energy_limit_J:.3g} J"
-        return Tick(out.tau1, out.tau2, cause, TickDynamics(s1, s2, tau_h, tau_e))
+        start1 = _start(self.master_plant, self.master, s1, load1)
+        start2 = _start(self.slave_plant, self.slave, s2, load2)
+        return Tick(out.tau1, out.tau2, start1, start2, cause)
+
+
+def _start(plant: Plant, robot: Robot, state, load: ExternalLoad) -> StepStart | None:
+    """The tick's dynamics for the plant's first step, if the plant integrates ``robot``."""
+    return StepStart(state, load) if plant.model is robot else None
+
+
+def _stop_check(stop: StopRequest) -> Callable[[], bool]:
+    if stop is None:
+        return lambda: False
+    if hasattr(stop, "is_set"):
+        return stop.is_set
+    if callable(stop):
+        return stop
+    raise ConfigError(f"stop must be a threading.Event or a callable, got {type(stop).__name__}")
 
 
 def terminal_progress(label: str = "simulating") -> Callable[[float], None] | None:

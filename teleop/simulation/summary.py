@@ -1,11 +1,17 @@
-"""The run's summary: the figures a reader checks first, computed from the log."""
+"""The run's summary: the figures a reader checks first, computed from the log chunk by chunk.
+
+The log is read in chunks (:meth:`RunLog.chunks`), so the summary of a run of any length
+needs the memory of one chunk. Every figure is a running reduction (max, sum, count, last).
+"""
 
 from __future__ import annotations
 
 import numpy as np
 
-from teleop.simulation.run_log import RunLog
+from teleop.simulation.run_log import LogView, RunLog
 from teleop.simulation.simulator import RunResult
+
+WORKS = ("W_ctrl", "W_human", "W_env")
 
 
 def _limit_excess(angles: np.ndarray, limits) -> float:
@@ -14,6 +20,24 @@ def _limit_excess(angles: np.ndarray, limits) -> float:
         return 0.0
     excess = np.maximum(angles - limits.upper, limits.lower - angles)
     return float(max(excess.max(), 0.0))
+
+
+class _Reduction:
+    """Running max / sum / last of named per-row series over the chunks of a log."""
+
+    def __init__(self):
+        self.max: dict[str, float] = {}
+        self.sum: dict[str, float] = {}
+        self.last: dict[str, float] = {}
+
+    def add(self, name: str, values: np.ndarray, mask: np.ndarray | None = None) -> None:
+        """Fold in a chunk's values (``mask``: the rows counted in the max)."""
+        chosen = values if mask is None else values[mask]
+        if len(chosen):
+            self.max[name] = max(self.max.get(name, -np.inf), float(chosen.max()))
+        self.sum[name] = self.sum.get(name, 0.0) + float(values.sum())
+        if len(values):
+            self.last[name] = float(values[-1])
 
 
 def summarize(
@@ -40,66 +64,138 @@ def summarize(
         integrator: The simulator's integrator.
     """
     log = result.log
-    t = log.column("t")
-    q2 = log.block("q2")
-    xE = log.block("xE")
-    k = log.block("f_e").shape[1]  # position coordinates
-    err = np.linalg.norm(xE[:, :k], axis=1)
-    rot = np.linalg.norm(xE[:, k:], axis=1) if xE.shape[1] > k else None
-    settled = t >= settling_time_s
+    layout = log.layout
+    r, settled_r = _Reduction(), _Reduction()
+    rows, excess, energy = 0, 0.0, _EnergyBooks()
+    for chunk in log.chunks():
+        rows += chunk.rows
+        settled = chunk.column("t") >= settling_time_s
+        for name, values in _series(chunk, layout.position_dim, secondary_cost).items():
+            r.add(name, values)
+            settled_r.add(name, values, settled)
+        for arm, group in ((0, "q1"), (1, "q2")):
+            arm_limits = None if limits is None else limits[arm]
+            excess = max(excess, _limit_excess(chunk.block(group), arm_limits))
+        energy.add(chunk)
     dt = 1.0 / control_rate_hz
-    f_e = np.linalg.norm(log.block("f_e"), axis=1)
-    tau_h, tau_h_hat = log.block("tau_h"), log.block("tau_h_hat")
-    cost = np.array([secondary_cost(q) for q in q2]) if secondary_cost else np.zeros(len(t))
-    duration = float(t[-1]) if len(t) else 0.0
+    duration = r.last["t"]
 
-    def settled_max(values: np.ndarray) -> float | None:
-        return float(values[settled].max()) if np.any(settled) else None
+    def settled_max(name: str) -> float | None:
+        return settled_r.max.get(name)
 
+    def rms(name: str) -> float:
+        return float(np.sqrt(r.sum[name] / rows))
+
+    rotation = layout.size("xE") > layout.position_dim
     return {
         "mode": mode,
-        "n1": log.block("q1").shape[1],
-        "n2": q2.shape[1],
+        "n1": layout.size("q1"),
+        "n2": layout.size("q2"),
         "duration_s": duration,
         "control_rate_hz": control_rate_hz,
         "physics_rate_hz": physics_rate_hz,
         "integrator": integrator,
         "settling_time_s": settling_time_s,
         "coordination_error_m": {
-            "max": float(err.max()),
-            "rms": float(np.sqrt(np.mean(err**2))),
-            "final": float(err[-1]),
-            "settled": settled_max(err),
+            "max": r.max["err"],
+            "rms": rms("err2"),
+            "final": r.last["err"],
+            "settled": settled_max("err"),
         },
-        "orientation_error_rad": None
-        if rot is None
-        else {
-            "max": float(rot.max()),
-            "final": float(rot[-1]),
-            "settled": settled_max(rot),
-        },
+        "orientation_error_rad": {
+            "max": r.max["rot"],
+            "final": r.last["rot"],
+            "settled": settled_max("rot"),
+        }
+        if rotation
+        else None,
         "events": {
-            "saturated_ticks": int(log.column("saturated").sum()),
-            "damped_ticks": int(log.column("damped").sum()),
-            "clutch_s": float(log.column("clutch").sum() * dt),
-            "joint_limit_excess_rad": max(
-                _limit_excess(log.block("q1"), None if limits is None else limits[0]),
-                _limit_excess(q2, None if limits is None else limits[1]),
-            ),
+            "saturated_ticks": int(r.sum["saturated"]),
+            "damped_ticks": int(r.sum["damped"]),
+            "clutch_s": r.sum["clutch"] * dt,
+            "joint_limit_excess_rad": excess,
         },
-        "max_abs_tau1_Nm": float(np.abs(log.block("tau1")).max()),
-        "max_abs_tau2_Nm": float(np.abs(log.block("tau2")).max()),
-        "secondary_task": {"final": float(cost[-1]), "max_settled": settled_max(cost)},
-        "observer_rms_error_Nm": float(np.sqrt(np.mean(np.sum((tau_h - tau_h_hat) ** 2, 1)))),
-        "wall_contact_s": float(np.count_nonzero(f_e > 0) * dt),
-        "max_wall_force_N": float(f_e.max()),
-        "energy": energy_figures(log),
+        "max_abs_tau1_Nm": r.max["tau1"],
+        "max_abs_tau2_Nm": r.max["tau2"],
+        "secondary_task": {"final": r.last["cost"], "max_settled": settled_max("cost")},
+        "observer_rms_error_Nm": rms("observer2"),
+        "wall_contact_s": r.sum["contact"] * dt,
+        "max_wall_force_N": r.max["f_e"],
+        "energy": energy.figures(),
         "diverged": None
         if result.diverged is None
         else {"time_s": result.diverged.time_s, "cause": result.diverged.cause},
+        "interrupted": result.interrupted,
         "wall_clock_s": result.wall_clock_s,
         "real_time_factor": duration / result.wall_clock_s if result.wall_clock_s > 0 else None,
     }
+
+
+def _series(chunk: LogView, k: int, secondary_cost) -> dict[str, np.ndarray]:
+    """The per-row series the summary reduces, for one chunk."""
+    xE = chunk.block("xE")
+    err = np.linalg.norm(xE[:, :k], axis=1)
+    f_e = np.linalg.norm(chunk.block("f_e"), axis=1)
+    q2 = chunk.block("q2")
+    observer = chunk.block("tau_h") - chunk.block("tau_h_hat")
+    cost = np.array([secondary_cost(q) for q in q2]) if secondary_cost else np.zeros(chunk.rows)
+    series = {
+        "t": chunk.column("t"),
+        "err": err,
+        "err2": err**2,
+        "saturated": chunk.column("saturated"),
+        "damped": chunk.column("damped"),
+        "clutch": chunk.column("clutch"),
+        "tau1": np.abs(chunk.block("tau1")).max(axis=1),
+        "tau2": np.abs(chunk.block("tau2")).max(axis=1),
+        "cost": cost,
+        "observer2": np.sum(observer**2, 1),
+        "contact": (f_e > 0).astype(float),
+        "f_e": f_e,
+    }
+    if xE.shape[1] > k:
+        series["rot"] = np.linalg.norm(xE[:, k:], axis=1)
+    return series
+
+
+class _EnergyBooks:
+    """Running energy balance over the chunks (see :func:`energy_figures`)."""
+
+    def __init__(self):
+        self.first: float | None = None
+        self.previous: np.ndarray | None = None  # last row's works, for the differences
+        self.total = 0.0
+        self.residual = 0.0
+        self.works = _Reduction()
+
+    def add(self, chunk: LogView) -> None:
+        """Fold in one chunk."""
+        energy = chunk.column("E_kin") + chunk.column("E_pot")
+        works = np.stack([chunk.column(c) for c in WORKS], axis=1)
+        if self.first is None:
+            self.first, self.previous = float(energy[0]), works[0]
+        residual = energy - self.first - works.sum(axis=1)
+        self.residual = max(self.residual, float(np.abs(residual).max()))
+        steps = np.abs(np.diff(np.vstack([self.previous, works]), axis=0)).sum(axis=0)
+        self.total += float(steps.sum())
+        self.previous = works[-1]
+        for j, name in enumerate(WORKS):
+            self.works.add(name, works[:, j])
+        self.works.add("E_kin", chunk.column("E_kin"))
+
+    def figures(self) -> dict:
+        """The energy figures."""
+        w = self.works
+        return {
+            "balance_residual_J": self.residual,
+            "balance_residual_rel": self.residual / self.total if self.total > 0 else 0.0,
+            "total_abs_work_J": self.total,
+            "W_ctrl_max_J": w.max["W_ctrl"],
+            "W_ctrl_final_J": w.last["W_ctrl"],
+            "W_human_J": w.last["W_human"],
+            "W_env_J": w.last["W_env"],
+            "E_kin_max_J": w.max["E_kin"],
+        }
 
 
 def energy_figures(log: RunLog) -> dict:
@@ -109,17 +205,7 @@ def energy_figures(log: RunLog) -> dict:
     total absolute work sum_k |dW_k|; ``W_ctrl_max_J`` is max_t W_ctrl(t), the c^2 of
     Assumption 4 (eq. 15).
     """
-    energy = log.column("E_kin") + log.column("E_pot")
-    works = {c: log.column(c) for c in ("W_ctrl", "W_human", "W_env")}
-    residual = energy - energy[0] - sum(works.values())
-    total = sum(float(np.abs(np.diff(w)).sum()) for w in works.values())
-    return {
-        "balance_residual_J": float(np.abs(residual).max()),
-        "balance_residual_rel": float(np.abs(residual).max() / total) if total > 0 else 0.0,
-        "total_abs_work_J": total,
-        "W_ctrl_max_J": float(works["W_ctrl"].max()),
-        "W_ctrl_final_J": float(works["W_ctrl"][-1]),
-        "W_human_J": float(works["W_human"][-1]),
-        "W_env_J": float(works["W_env"][-1]),
-        "E_kin_max_J": float(log.column("E_kin").max()),
-    }
+    books = _EnergyBooks()
+    for chunk in log.chunks():
+        books.add(chunk)
+    return books.figures()

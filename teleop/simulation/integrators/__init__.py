@@ -1,17 +1,10 @@
-"""Integrators of the pair's joint dynamics: ``rk4`` (accurate) and ``semi_implicit``."""
+"""The integrators by config name: Pinocchio plants (see :mod:`teleop.plants.pinocchio_plant`).
 
-from teleop.simulation.integrators.integrator import (
-    Integrator,
-    PairState,
-    TickDynamics,
-)
-from teleop.simulation.integrators.rk4 import RK4
-from teleop.simulation.integrators.semi_implicit_euler import SemiImplicitEuler
+Kept so that ``from teleop.simulation.integrators import INTEGRATORS`` goes on working; the
+schemes live in :class:`~teleop.plants.pinocchio_plant.RK4Plant` and
+:class:`~teleop.plants.pinocchio_plant.SemiImplicitPlant`, one arm each.
+"""
 
-#: Integrators by config name.
-INTEGRATORS: dict[str, type[Integrator]] = {
-    RK4.name: RK4,
-    SemiImplicitEuler.name: SemiImplicitEuler,
-}
+from teleop.plants.pinocchio_plant import INTEGRATORS, RK4Plant, SemiImplicitPlant
 
-__all__ = ["INTEGRATORS", "RK4", "Integrator", "PairState", "SemiImplicitEuler", "TickDynamics"]
+__all__ = ["INTEGRATORS", "RK4Plant", "SemiImplicitPlant"]

@@ -1,0 +1,47 @@
+"""The arm's share of MuJoCo's contact forces: joint torque and net force on the arm.
+
+``qfrc_constraint`` holds every constraint's force (contacts, joint limits, the mimic
+equality); the contact part alone is ``J_c^T f_c`` over the contact rows of ``efc_force``
+(``mj_mulJacTVec`` with the other rows zeroed), ``docs/mujoco.md``.
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+_CONTACT_ROWS = (
+    int(mujoco.mjtConstraint.mjCNSTR_CONTACT_FRICTIONLESS),
+    int(mujoco.mjtConstraint.mjCNSTR_CONTACT_PYRAMIDAL),
+    int(mujoco.mjtConstraint.mjCNSTR_CONTACT_ELLIPTIC),
+)
+
+
+def contact_joint_torque(model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
+    """Generalized force of all contacts, sum_i J_i^T f_i (model.nv,) [N m or N]."""
+    out = np.zeros(model.nv)
+    if data.nefc == 0:
+        return out
+    force = np.where(np.isin(data.efc_type, _CONTACT_ROWS), data.efc_force, 0.0)
+    mujoco.mj_mulJacTVec(model, data, out, force)
+    return out
+
+
+def contact_force_on(model: mujoco.MjModel, data: mujoco.MjData, bodies: np.ndarray) -> np.ndarray:
+    """Net contact force (3,) [N] in world axes on the geoms of ``bodies``.
+
+    MuJoCo's contact frame has its normal from geom1 to geom2 and the force pushes geom2
+    along it, so a contact adds +F on geom2's side and -F on geom1's.
+    """
+    total, local = np.zeros(3), np.zeros(6)
+    owner = model.geom_bodyid
+    for i in range(data.ncon):
+        contact = data.contact[i]
+        on2 = owner[contact.geom2] in bodies
+        on1 = owner[contact.geom1] in bodies
+        if on1 == on2:
+            continue
+        mujoco.mj_contactForce(model, data, i, local)
+        world = contact.frame.reshape(3, 3).T @ local[:3]
+        total += world if on2 else -world
+    return total

@@ -1,0 +1,195 @@
+"""`MujocoPlant`: one arm simulated by MuJoCo, with real contacts against objects.
+
+The controller keeps its Pinocchio model; the plant is MuJoCo's model of the same URDF
+(:func:`~teleop.plants.mujoco_model.build_arm`). q, v are read from MuJoCo and mapped to
+the controller's coordinates (the mimic rule ``q_mj = A q + b``); the control torque
+drives MuJoCo's motors; contacts come from MuJoCo's solver. Integrators
+(``docs/mujoco.md``):
+
+* ``semi_implicit``: MuJoCo's own Euler step (``mj_Euler``: v+ = v + h qdd,
+  q+ = q (+) h v+), forces held over the step, works h tau^T (v + v+)/2, the same scheme
+  as the Pinocchio plant's.
+* ``rk4``: the classical RK4 over ``mj_forward`` (what ``mj_RungeKutta`` does), with the
+  external force (the hand's) and the contact torque evaluated at every stage and the
+  works integrated as a fifth state, so the energy balance closes to RK4's accuracy.
+
+Contact forces come from an acceleration-level solve, so they depend on the torque held;
+the load at the current state is the one under the last torque held.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import mujoco
+import numpy as np
+
+from teleop.plants.mujoco_contacts import contact_force_on, contact_joint_torque
+from teleop.plants.mujoco_model import ArmModel, ArmOptions, build_arm
+from teleop.plants.plant import Energy, ExternalForce, ExternalLoad, Plant, PlantStep, StepStart
+from teleop.robot.robot import Robot
+
+_VEL = int(mujoco.mjtStage.mjSTAGE_VEL)
+
+
+class _Stage(NamedTuple):
+    """Accelerations and powers at one evaluation of the dynamics."""
+
+    qacc: np.ndarray  # MuJoCo's, all dofs (model.nv,) [rad/s^2]
+    power: np.ndarray  # (control, external) [W]
+    tau_ext: np.ndarray  # external and contact joint torque (nv,) [N m]
+
+
+class MujocoPlant(Plant):
+    """One arm in MuJoCo; see the module docstring.
+
+    Args:
+        robot: The controller's model of the arm (its URDF, frame, locked joints).
+        options: How the MuJoCo model is built (step, integrator, objects, payload).
+        external: A force from outside (the hand on the master); contacts are MuJoCo's.
+
+    Attributes:
+        robot: The controller's ``Robot``.
+        arm: The compiled MuJoCo model and the coordinate map.
+        data: MuJoCo's data (the plant's state; read-only outside this class).
+    """
+
+    def __init__(
+        self,
+        robot: Robot,
+        options: ArmOptions | None = None,
+        external: ExternalForce | None = None,
+    ):
+        super().__init__(external)
+        self.options = options or ArmOptions()
+        self.robot = robot
+        self.arm: ArmModel = build_arm(robot, self.options)
+        self.data = mujoco.MjData(self.arm.model)
+        self._rk4 = self.options.integrator == "rk4"
+        loose = [b for b in range(1, self.arm.model.nbody) if b not in set(self.arm.arm_bodies)]
+        self._object_dofs = np.array(
+            [d for d in range(self.arm.model.nv) if self.arm.model.dof_bodyid[d] in loose], int
+        )
+        self._object_bodies = np.array(loose, int)
+        self.reset(robot.neutral(), np.zeros(robot.nv))
+
+    # ------------------------------------------------------------------ state
+    def reset(self, q: np.ndarray, v: np.ndarray) -> None:
+        """Arm at (q [rad], v [rad/s]); objects at their initial poses, at rest."""
+        model, data, arm = self.arm.model, self.data, self.arm
+        mujoco.mj_resetData(model, data)
+        data.qpos[arm.qpos] = arm.A @ self.robot.angles(self.robot.check_q(q)) + arm.b
+        data.qvel[arm.dofs] = arm.A @ self.robot.check_v(v)
+        mujoco.mj_forward(model, data)
+
+    @property
+    def q(self) -> np.ndarray:
+        """Current configuration in the controller's coordinates (nq,) [rad]."""
+        arm = self.arm
+        angles = arm.A_pinv @ (self.data.qpos[arm.qpos] - arm.b)
+        return angles if self.robot.nq == self.robot.nv else self.robot.configuration(angles)
+
+    @property
+    def v(self) -> np.ndarray:
+        """Current joint velocity in the controller's coordinates (nv,) [rad/s]."""
+        return self.arm.A_pinv @ self.data.qvel[self.arm.dofs]
+
+    def body_position(self, name: str) -> np.ndarray:
+        """World position [m] of a MuJoCo body (e.g. a loose object) at the current state."""
+        return self.data.xpos[self.arm.model.body(name).id].copy()
+
+    # ------------------------------------------------------------------- step
+    def step(
+        self, t: float, tau: np.ndarray, h: float, start: StepStart | None = None
+    ) -> PlantStep:
+        """See :meth:`Plant.step`; ``start`` is not needed (MuJoCo has its own dynamics)."""
+        tau = np.asarray(tau, dtype=float)
+        if self._rk4:
+            return self._rk4_step(t, tau, h)
+        return self._euler_step(t, tau, h)
+
+    def _euler_step(self, t: float, tau: np.ndarray, h: float) -> PlantStep:
+        model, data = self.arm.model, self.data
+        v0 = self.v
+        first = self._evaluate(t, tau, current=True)
+        model.opt.timestep = h
+        mujoco.mj_Euler(model, data)
+        mujoco.mj_forward(model, data)
+        mean = 0.5 * (v0 + self.v)
+        return PlantStep(self.q, self.v, h * float(tau @ mean), h * float(first.tau_ext @ mean))
+
+    def _rk4_step(self, t: float, tau: np.ndarray, h: float) -> PlantStep:
+        model, data = self.arm.model, self.data
+        q0, v0 = data.qpos.copy(), data.qvel.copy()
+        stage = self._evaluate(t, tau, current=True)
+        w = v0
+        vel, acc, power = v0.copy(), stage.qacc.copy(), stage.power.copy()
+        for c, weight in ((0.5, 2.0), (0.5, 2.0), (1.0, 1.0)):
+            qc = q0.copy()
+            mujoco.mj_integratePos(model, qc, w, c * h)
+            w = v0 + c * h * stage.qacc
+            data.qpos[:], data.qvel[:] = qc, w
+            stage = self._evaluate(t + c * h, tau, current=False)
+            vel += weight * w
+            acc += weight * stage.qacc
+            power += weight * stage.power
+        data.qpos[:] = q0
+        mujoco.mj_integratePos(model, data.qpos, vel / 6.0, h)
+        data.qvel[:] = v0 + h * acc / 6.0
+        mujoco.mj_forward(model, data)
+        return PlantStep(self.q, self.v, h * power[0] / 6.0, h * power[1] / 6.0)
+
+    def _evaluate(self, t: float, tau: np.ndarray, current: bool) -> _Stage:
+        """Dynamics at data's (qpos, qvel) under tau and the external force at time t [s].
+
+        ``current``: data is already forwarded at this state (only the torques changed), so
+        the position and velocity stages are skipped.
+        """
+        model, data, arm = self.arm.model, self.data, self.arm
+        v = self.v
+        tau_ext = self._external_torque(t, self.q, v)
+        data.ctrl[:] = (arm.A_pinv.T @ tau)[arm.motors]
+        data.qfrc_applied[arm.dofs] = arm.A_pinv.T @ tau_ext
+        if current:
+            mujoco.mj_forwardSkip(model, data, _VEL, 0)
+        else:
+            mujoco.mj_forward(model, data)
+        tau_c = arm.A.T @ contact_joint_torque(model, data)[arm.dofs]
+        tau_ext = tau_ext + tau_c
+        return _Stage(data.qacc.copy(), np.array([tau @ v, tau_ext @ v]), tau_ext)
+
+    def _external_torque(self, t: float, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+        if self.external is None:
+            return np.zeros(self.robot.nv)
+        return self.external(t, self.robot.task_kinematics(q, v)).tau
+
+    # ------------------------------------------------------------ what it feels
+    def load(self, t: float, kin) -> ExternalLoad:
+        """The contact torque at the current state [N m], plus the external force's.
+
+        The contact part is the one under the last torque held; ``f`` is the net contact
+        force on the arm [N], on the task's position axes.
+        """
+        model, data, arm = self.arm.model, self.data, self.arm
+        tau = arm.A.T @ contact_joint_torque(model, data)[arm.dofs]
+        force = contact_force_on(model, data, arm.arm_bodies)[self.robot.task.position_rows]
+        if self.external is not None:
+            tau = tau + self.external(t, kin).tau
+        return ExternalLoad(tau, force)
+
+    def energy(self, state=None) -> Energy:
+        """The arm's kinetic and potential energy [J] from MuJoCo's (``mjENBL_ENERGY``).
+
+        MuJoCo's energy covers the whole scene; the loose objects' share (their kinetic
+        energy from the mass matrix, their potential -m g^T c) is taken out.
+        """
+        model, data = self.arm.model, self.data
+        potential, kinetic = float(data.energy[0]), float(data.energy[1])
+        if len(self._object_bodies):
+            M = np.zeros((model.nv, model.nv))
+            mujoco.mj_fullM(model, data, M)
+            dofs, vel = self._object_dofs, data.qvel[self._object_dofs]
+            kinetic -= 0.5 * float(vel @ M[np.ix_(dofs, dofs)] @ vel)
+            masses = model.body_mass[self._object_bodies]
+            potential += float(masses @ (data.xipos[self._object_bodies] @ model.opt.gravity))
+        return Energy(kinetic, potential)
