@@ -32,8 +32,8 @@ def test_mdot_equals_c_plus_ct_by_finite_differences(arm, rng):
 
 
 def test_coriolis_times_v_is_rnea_difference(arm, rng):
-    tw = arm._twin
-    model = arm.model if tw is None else tw.model
+    tw = arm.twin
+    model = arm.dynamics_model
     data = model.createData()
     for _ in range(5):
         q, v = random_state(arm, rng)

@@ -108,8 +108,8 @@ def baseline_timer(scenario: Scenario, states):
     """A function timing the unavoidable Pinocchio calls for both arms at the same states."""
     arms = []
     for robot in (scenario.master, scenario.slave):
-        model = robot._dyn_model
-        arms.append((model, model.createData(), robot._dyn_frame_id, robot._twin))
+        model = robot.dynamics_model
+        arms.append((model, model.createData(), model.getFrameId(robot.frame), robot.twin))
     clock = time.perf_counter
 
     def run(indices: range, durations: np.ndarray) -> None:

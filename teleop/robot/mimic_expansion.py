@@ -16,7 +16,7 @@ import numpy as np
 import pinocchio as pin
 
 from teleop.errors import RobotModelError
-from teleop.jit.mimic_kernel import expand, reduce_dynamics
+from teleop.jit.mimic_kernel import columns, congruent, expand, generalized, reduce_dynamics
 from teleop.robot.urdf_loading import Mimic
 
 
@@ -49,6 +49,7 @@ class MimicExpansion:
             self.A[iq : iq + joint.nq, src.idx_q : src.idx_q + joint.nq] = np.eye(joint.nq)
             self.G[iv : iv + joint.nv, src.idx_v : src.idx_v + joint.nv] = np.eye(joint.nv)
         self._q_e, self._v_e = np.empty(twin.nq), np.empty(twin.nv)
+        self._zero_q, self._zero_v = np.zeros(mimic_model.nq), np.zeros(mimic_model.nv)
 
     def _add_mimic(self, mimic_model: pin.Model, mimic: Mimic, iq: int, iv: int, joint) -> None:
         if not mimic_model.existJointName(mimic.mimicked):
@@ -82,13 +83,28 @@ class MimicExpansion:
         return (*out, xdot)
 
     def q(self, q: np.ndarray) -> np.ndarray:
-        """Twin configuration q_e = A q + b."""
-        return self.A @ q + self.b
+        """Twin configuration q_e = A q + b (a new array)."""
+        return self.expand(q, self._zero_v)[0].copy()
 
     def v(self, v: np.ndarray) -> np.ndarray:
-        """Twin velocity v_e = G v."""
-        return self.G @ v
+        """Twin velocity v_e = G v (a new array)."""
+        return self.expand(self._zero_q, v)[1].copy()
 
     def congruent(self, matrix: np.ndarray) -> np.ndarray:
-        """G^T X G, for M and C."""
-        return self.G.T @ matrix @ self.G
+        """G^T X G (nv, nv) for the twin's M or C, compiled."""
+        n = self.G.shape[1]
+        out = np.empty((n, n))
+        congruent(self.G, matrix, out)
+        return out
+
+    def columns(self, jacobian: np.ndarray) -> np.ndarray:
+        """J G (m, nv) for the twin's Jacobian or its time variation, compiled."""
+        out = np.empty((jacobian.shape[0], self.G.shape[1]))
+        columns(jacobian, self.G, out)
+        return out
+
+    def force(self, f: np.ndarray) -> np.ndarray:
+        """G^T f (nv,) for a generalized force of the twin (g, C v + g), compiled."""
+        out = np.empty(self.G.shape[1])
+        generalized(self.G, f, out)
+        return out

@@ -50,7 +50,7 @@ class RobotState:
 
     @property
     def Mdot(self) -> np.ndarray:
-        """Time derivative of M along v [kg m^2/s]: Mdot = C + C^T (NOTES.md 9)."""
+        """Time derivative of M along v [kg m^2/s]: Mdot = C + C^T (docs/decomposition.md)."""
         return self.C + self.C.T
 
     def acceleration(self, tau: np.ndarray) -> np.ndarray:

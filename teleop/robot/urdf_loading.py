@@ -1,13 +1,20 @@
 """Find, validate and load URDF files into Pinocchio models.
 
-yourdfpy checks a URDF before Pinocchio sees it (and reports mimic joints);
-Pinocchio builds the models that all the dynamics run on.
+yourdfpy and the physical checks (:mod:`teleop.robot.urdf_checks`) vet a URDF before
+Pinocchio sees it (and report mimic joints); Pinocchio builds the models that all the
+dynamics run on. urdfdom, Pinocchio's C++ parser, writes its messages to file descriptor 2:
+they are caught (:func:`urdfdom_messages`) and turned into one-line errors.
 """
 
 from __future__ import annotations
 
 import logging
+import os
+import sys
+import tempfile
 import xml.etree.ElementTree as ET
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
@@ -16,6 +23,7 @@ import numpy as np
 import pinocchio as pin
 
 from teleop.errors import RobotModelError, listing
+from teleop.robot.urdf_checks import check_physics
 
 
 @dataclass(frozen=True)
@@ -79,10 +87,11 @@ def resolve_urdf_path(path_or_name: str | Path) -> Path:
 
 
 def check_urdf(path: Path, package_dirs: tuple[str, ...] = ()) -> UrdfSource:
-    """Check that a URDF parses and is valid, and read its mimic joints.
+    """Check that a URDF parses, is valid and physical, and read its mimic joints.
 
     Raises:
-        RobotModelError: malformed XML, not a ``<robot>``, or invalid for yourdfpy.
+        RobotModelError: malformed XML, not a ``<robot>``, invalid for yourdfpy, or
+            physically invalid (:func:`check_physics`).
     """
     try:
         root = ET.parse(path).getroot()
@@ -91,6 +100,7 @@ def check_urdf(path: Path, package_dirs: tuple[str, ...] = ()) -> UrdfSource:
     if root.tag != "robot":
         raise RobotModelError(f"URDF {str(path)!r} has root element <{root.tag}>, expected <robot>")
     _validate_with_yourdfpy(path)
+    check_physics(root, str(path))
     mimics = []
     for joint in root.iter("joint"):
         mimic = joint.find("mimic")
@@ -132,10 +142,36 @@ def _validate_with_yourdfpy(path: Path) -> None:
 
 def build_model(source: UrdfSource, mimic: bool) -> pin.Model:
     """Build a Pinocchio model; with ``mimic=False`` mimic joints stay independent."""
-    try:
-        return pin.buildModelFromUrdf(str(source.path), mimic=mimic)
-    except (RuntimeError, ValueError) as err:
-        raise RobotModelError(f"Pinocchio cannot load {str(source.path)!r}: {err}") from None
+    with urdfdom_messages(str(source.path)):
+        try:
+            return pin.buildModelFromUrdf(str(source.path), mimic=mimic)
+        except (RuntimeError, ValueError) as err:
+            raise RobotModelError(f"Pinocchio cannot load {str(source.path)!r}: {err}") from None
+
+
+@contextmanager
+def urdfdom_messages(path: str) -> Iterator[None]:
+    """Keep urdfdom's C++ messages off the terminal; an ``Error:`` among them is raised.
+
+    File descriptor 2 points to a temporary file during the block. When the block raises,
+    that error goes on; else an error urdfdom printed (it then carries on with a value
+    replaced by zero) becomes a :class:`RobotModelError` with its first line.
+    """
+    sys.stderr.flush()
+    with tempfile.TemporaryFile(mode="w+b") as sink:
+        saved = os.dup(2)
+        os.dup2(sink.fileno(), 2)
+        try:
+            yield
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
+        sink.seek(0)
+        text = sink.read().decode(errors="replace")
+    errors = [line.strip() for line in text.splitlines() if line.strip().startswith("Error:")]
+    if errors:
+        detail = errors[0].removeprefix("Error:").strip()
+        raise RobotModelError(f"URDF {path!r} cannot be read: {detail}")
 
 
 def example_robot_data_source(name: str) -> UrdfSource:

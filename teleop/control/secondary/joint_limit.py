@@ -21,7 +21,6 @@ class JointLimitTask(SecondaryTask):
 
     def __init__(self, limits: JointLimits):
         finite = np.isfinite(limits.lower) & np.isfinite(limits.upper)
-        self.mask = finite
         self.center = limits.center
         span = np.where(finite, limits.upper - limits.lower, 1.0)
         self.scale = np.where(finite, 1.0 / span, 0.0)
