@@ -1,16 +1,18 @@
-"""The paper's Figs. 4-9 in kind, and an energy figure, drawn from a run's log."""
+"""The paper's Figs. 4-9 in kind, and an energy figure, drawn from a run's log.
+
+The figures are plain ``matplotlib.figure.Figure`` objects saved to PNG: no pyplot, so
+importing this module selects no backend and leaves the caller's matplotlib state alone.
+The number of position coordinates comes from the log's layout (``layout.json``).
+"""
 
 from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
+import numpy as np
+from matplotlib.figure import Figure
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from teleop.simulation.run_log import RunLog  # noqa: E402
+from teleop.simulation.run_log import RunLog
 
 AXES = ("x", "y", "z", "rx", "ry", "rz")
 
@@ -27,14 +29,19 @@ def _finish(fig, ax_list, path: Path) -> Path:
         ax.legend(loc="best", fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
-    plt.close(fig)
     return path
+
+
+def _subplots(rows: int, cols: int, figsize, **options):
+    """A figure and its axes, without pyplot."""
+    fig = Figure(figsize=figsize)
+    return fig, fig.subplots(rows, cols, **options)
 
 
 def end_effector_positions(log: RunLog, out: Path) -> Path:
     """Fig. 4: both end-effectors' task coordinates over time, each in its own frame."""
     t = log.column("t")
-    fig, axes = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    fig, axes = _subplots(2, 1, (8, 6), sharex=True)
     for ax, arm in zip(axes, ("x1", "x2"), strict=True):
         block = log.block(arm)
         _lines(ax, t, block[:, : min(3, block.shape[1])], f"{arm} ", labels=AXES)
@@ -46,7 +53,7 @@ def end_effector_positions(log: RunLog, out: Path) -> Path:
 
 def paths(log: RunLog, out: Path) -> Path:
     """Fig. 5: the paths of both end-effectors in their first two position axes."""
-    fig, axes = plt.subplots(1, 2, figsize=(9, 4.5))
+    fig, axes = _subplots(1, 2, (9, 4.5))
     for ax, arm, color in zip(axes, ("x1", "x2"), ("tab:blue", "tab:orange"), strict=True):
         block = log.block(arm)
         k = min(2, block.shape[1])
@@ -66,8 +73,8 @@ def paths(log: RunLog, out: Path) -> Path:
 def coordination_error(log: RunLog, out: Path) -> Path:
     """Fig. 6: the shape system, x1 - x2 in mapped coordinates, over time [mm]."""
     t, xE = log.column("t"), log.block("xE")
-    k = log.block("f_e").shape[1]
-    fig, ax = plt.subplots(figsize=(8, 4))
+    k = log.layout.position_dim
+    fig, ax = _subplots(1, 1, (8, 4))
     _lines(ax, t, xE[:, :k], "xE ", 1e3, labels=AXES)
     ax.set_xlabel("time [s]")
     ax.set_ylabel("coordination error [mm]")
@@ -79,7 +86,7 @@ def coordination_error(log: RunLog, out: Path) -> Path:
 def joint_torques(log: RunLog, out: Path) -> Path:
     """Fig. 7: the joint torques applied to both arms."""
     t = log.column("t")
-    fig, axes = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    fig, axes = _subplots(2, 1, (8, 6), sharex=True)
     _lines(axes[0], t, log.block("tau1"), "tau1,")
     _lines(axes[1], t, log.block("tau2"), "tau2,")
     axes[0].set_ylabel("master torque [N m]")
@@ -92,7 +99,7 @@ def joint_torques(log: RunLog, out: Path) -> Path:
 def human_and_environment(log: RunLog, out: Path) -> Path:
     """Fig. 8: the human torque, true and as the controller used it, and the wall's torque."""
     t = log.column("t")
-    fig, axes = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    fig, axes = _subplots(2, 1, (8, 6), sharex=True)
     _lines(axes[0], t, log.block("tau_h"), "true tau_h,")
     _lines(axes[0], t, log.block("tau_h_hat"), "estimate,", style="--")
     _lines(axes[1], t, log.block("tau_e"), "tau_e,")
@@ -106,7 +113,7 @@ def human_and_environment(log: RunLog, out: Path) -> Path:
 def slave_joints(log: RunLog, out: Path) -> Path:
     """Fig. 9: the slave's joint positions (the secondary task shows here)."""
     t = log.column("t")
-    fig, ax = plt.subplots(figsize=(8, 4))
+    fig, ax = _subplots(1, 1, (8, 4))
     _lines(ax, t, log.block("q2"), "q2,")
     ax.set_xlabel("time [s]")
     ax.set_ylabel("slave joint position [rad]")
@@ -119,7 +126,7 @@ def energy(log: RunLog, out: Path) -> Path:
     t = log.column("t")
     e = log.column("E_kin") + log.column("E_pot")
     works = {c: log.column(c) for c in ("W_ctrl", "W_human", "W_env")}
-    fig, axes = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    fig, axes = _subplots(2, 1, (8, 6), sharex=True)
     axes[0].plot(t, log.column("E_kin"), label="kinetic energy")
     if np.any(log.column("E_pot") != log.column("E_pot")[0]):
         axes[0].plot(t, log.column("E_pot") - log.column("E_pot")[0], label="potential - E_pot(0)")

@@ -1,0 +1,40 @@
+"""The run's figures: drawn from a log with its layout, without touching pyplot's state."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import matplotlib.image as mpimg
+import numpy as np
+import pytest
+
+from teleop.configs import PairConfig
+from teleop.simulation import RunLog, Scenario
+from teleop.viz.plots import FIGURES, write_figures
+
+
+@pytest.fixture(scope="module")
+def saved_run(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("run")
+    scenario = Scenario.from_config(PairConfig.load("paper").with_overrides(duration_s=0.3))
+    scenario.run().log.write(folder)
+    return folder
+
+
+def test_every_figure_is_written_from_a_read_back_log(saved_run, tmp_path):
+    paths = write_figures(RunLog.read(saved_run), tmp_path)
+    assert len(paths) == len(FIGURES)
+    for path in paths:
+        image = mpimg.imread(path)
+        assert image.shape[0] > 100 and np.ptp(image) > 0  # drawn, not blank
+
+
+def test_importing_the_plots_selects_no_backend_and_no_pyplot():
+    code = (
+        "import sys, matplotlib, teleop.viz.plots\n"
+        "print('matplotlib.pyplot' in sys.modules, "
+        "matplotlib.rcParams._get_backend_or_none())"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.split() == ["False", "None"]
