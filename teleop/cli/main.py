@@ -1,4 +1,4 @@
-"""The ``teleop`` command line: ``inspect``, ``list``, ``run``, ``replay``, ``plot``."""
+"""The ``teleop`` command line: inspect, list, run, replay, plot, summary, bench."""
 
 from __future__ import annotations
 
@@ -8,6 +8,17 @@ import sys
 from collections.abc import Sequence
 
 from teleop.errors import TeleopError
+
+EXIT_BAD_INPUT = 2
+EXIT_INTERRUPTED = 130
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """An argument parser whose usage errors are one line on stderr (exit 2)."""
+
+    def error(self, message: str):
+        """Print ``PROG: error: MESSAGE (see PROG --help)`` and exit 2."""
+        self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -19,9 +30,10 @@ def build_parser() -> argparse.ArgumentParser:
         plot_command,
         replay_command,
         run_command,
+        summary_command,
     )
 
-    parser = argparse.ArgumentParser(
+    parser = OneLineParser(
         prog="teleop",
         description="Passivity-based bilateral tele-operation of dissimilar robot arms.",
     )
@@ -32,6 +44,7 @@ def build_parser() -> argparse.ArgumentParser:
         run_command,
         replay_command,
         plot_command,
+        summary_command,
         bench_command,
     ):
         module.add_parser(sub)
@@ -46,10 +59,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         return int(args.handler(args) or 0)
     except TeleopError as err:
         print(f"teleop {args.command}: error: {err}", file=sys.stderr)
-        return 2
+        return EXIT_BAD_INPUT
     except KeyboardInterrupt:
         print(f"teleop {args.command}: interrupted", file=sys.stderr)
-        return 130
+        return EXIT_INTERRUPTED
 
 
 def _terminate(signum, frame) -> None:

@@ -6,6 +6,7 @@ import argparse
 from pathlib import Path
 
 from teleop.errors import ConfigError
+from teleop.simulation.run_folder import load_run
 from teleop.simulation.run_log import RunLog
 
 
@@ -18,13 +19,15 @@ def add_parser(sub) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Read the log and write the figures."""
-    log_path = Path(args.run_dir) / "log.csv"
-    if not log_path.is_file():
-        raise ConfigError(
-            f"{args.run_dir!r} holds no log.csv: give a folder written by 'teleop run'"
-        )
-    paths = write_plots(RunLog.read_csv(log_path), args.out or Path(args.run_dir) / "plots")
+    """Read and check the whole run, then write the figures."""
+    folder = load_run(args.run_dir)  # checked before anything is written
+    out = Path(args.out) if args.out else folder.path / "plots"
+    if not str(out).strip() or (out.exists() and not out.is_dir()):
+        raise ConfigError(f"--out {str(out)!r} is not a folder; choose another --out")
+    try:
+        paths = write_plots(folder.log, out)
+    except OSError as err:
+        raise ConfigError(f"cannot write the figures into {str(out)!r}: {err.strerror}") from None
     for path in paths:
         print(path)
     return 0

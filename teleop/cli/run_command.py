@@ -5,17 +5,22 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-import time
 from pathlib import Path
 
+from teleop.cli.headline import headline
+from teleop.cli.output_folder import OutputFolder, discard
 from teleop.cli.plot_command import write_plots
+from teleop.cli.stop_request import StopRequest
+from teleop.configs.overrides import parse_assignment
 from teleop.configs.pair_config import PairConfig
 from teleop.errors import ConfigError
-from teleop.simulation.integrators import INTEGRATORS
+from teleop.simulation.run_folder import CONFIG_FILE, SUMMARY_FILE
 from teleop.simulation.scenario import Scenario
-from teleop.simulation.simulator import terminal_progress
+from teleop.simulation.simulator import RunResult, terminal_progress
 
 EXIT_DIVERGED = 3
+EXIT_INTERRUPTED = 130
+INTEGRATOR_NAMES = ("rk4", "semi_implicit")
 
 
 def add_parser(sub) -> None:
@@ -45,7 +50,7 @@ def add_parser(sub) -> None:
     p.add_argument("--physics-rate", type=float, default=None, help="physics rate [Hz]")
     p.add_argument(
         "--integrator",
-        choices=list(INTEGRATORS),
+        choices=INTEGRATOR_NAMES,
         default=None,
         help="rk4 (default: energy balance to ~1e-7) or semi_implicit (real time, ~1e-4)",
     )
@@ -54,7 +59,15 @@ def add_parser(sub) -> None:
         action="store_true",
         help="give the controller the true human torque instead of the observer's",
     )
-    p.add_argument("--force", action="store_true", help="overwrite an earlier run in --out")
+    p.add_argument(
+        "--set",
+        dest="assignments",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="set a config key, a TOML value (repeatable): --set shape.kp=[8.0,5.0]",
+    )
+    p.add_argument("--force", action="store_true", help="replace an earlier run in --out")
     p.add_argument(
         "--view",
         action="store_true",
@@ -66,7 +79,10 @@ def add_parser(sub) -> None:
 
 
 def config_from_args(args: argparse.Namespace) -> PairConfig:
-    """The config a command line asks for: a named/TOML config, or a pair from flags."""
+    """The config a command line asks for: a named/TOML config, or a pair from flags.
+
+    Precedence: the config file, then the flags, then ``--set KEY=VALUE`` in order.
+    """
     pair_flags = (
         args.master,
         args.slave,
@@ -92,40 +108,74 @@ def config_from_args(args: argparse.Namespace) -> PairConfig:
             },
             source="<flags>",
         )
-    config = config.with_overrides(
-        duration_s=args.duration,
-        mode=args.mode,
-        control_rate_hz=args.control_rate,
-        physics_rate_hz=args.physics_rate,
-        integrator=args.integrator,
-    )
-    if args.true_human_torque:
-        config.data["observer"]["enabled"] = False
-    if args.control_rate is not None and args.physics_rate is None:
-        config.data["physics_rate_hz"] = max(config["physics_rate_hz"], args.control_rate)
-    return config
+    physics = args.physics_rate
+    if args.control_rate is not None and physics is None:
+        physics = max(config["physics_rate_hz"], args.control_rate)
+    changes = {
+        "duration_s": args.duration,
+        "mode": args.mode,
+        "control_rate_hz": args.control_rate,
+        "physics_rate_hz": physics,
+        "integrator": args.integrator,
+        "observer.enabled": False if args.true_human_torque else None,
+    }
+    changes |= dict(parse_assignment(text) for text in args.assignments)
+    return config.with_overrides(changes)
 
 
 def run(args: argparse.Namespace) -> int:
-    """Build the scenario, run it, write the outputs, print the headline figures."""
+    """Check the output folder, build the scenario, run it, write the outputs atomically.
+
+    Exit codes: 0 done, 2 bad input (nothing written), 3 diverged (the log up to there is
+    kept), 130 interrupted by SIGINT or SIGTERM (the log so far is kept).
+    """
     config = config_from_args(args)
-    out = _output_folder(args.out, config["name"], args.force)
+    config_file = Path(args.config) if args.config and Path(args.config).is_file() else None
+    folder = OutputFolder.check(args.out, config["name"], config_file, args.force)
     scenario = Scenario.from_config(config)
-    on_tick = _live_view(scenario, args.open) if args.view else None
-    progress = None if args.view else terminal_progress(f"teleop run {config['name']}")
+    staging = folder.stage()
     try:
-        result = scenario.run(progress=progress, on_tick=on_tick)
+        with StopRequest() as stop:
+            result = _simulate(scenario, args, stop)
+            summary = _write(scenario, result, staging, args.no_plots or result.interrupted)
+            out = folder.commit(staging)
+            staging = None
+    finally:
+        discard(staging)
+    print(headline(summary, out))
+    return _report(result, out, stop.signal is not None)
+
+
+def _simulate(scenario: Scenario, args, stop: StopRequest) -> RunResult:
+    name = scenario.config["name"]
+    on_tick = _live_view(scenario, args.open) if args.view else None
+    progress = None if args.view else terminal_progress(f"teleop run {name}")
+    try:
+        return scenario.run(progress=progress, on_tick=on_tick, stop=stop)
     finally:
         if on_tick is not None:
             on_tick.scene.close()
+
+
+def _write(scenario: Scenario, result: RunResult, folder: Path, no_plots: bool) -> dict:
+    """Log, layout, summary and config (and the plots) into the staging folder."""
     summary = scenario.summary(result)
-    out.mkdir(parents=True, exist_ok=True)
-    result.log.write_csv(out / "log.csv")
-    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
-    (out / "config.toml").write_text(scenario.config.to_toml())
-    if not args.no_plots:
-        write_plots(result.log, out / "plots")
-    print(headline(summary, out))
+    result.log.write(folder)
+    (folder / SUMMARY_FILE).write_text(json.dumps(summary, indent=2) + "\n")
+    (folder / CONFIG_FILE).write_text(scenario.config.to_toml())
+    if not no_plots:
+        write_plots(result.log, folder / "plots")
+    return summary
+
+
+def _report(result: RunResult, out: Path, signalled: bool) -> int:
+    if result.interrupted or signalled:
+        t = result.log.last_row()[0] if result.log.rows else 0.0
+        print(
+            f"teleop run: interrupted at t = {t:.3f} s; the log so far is in {out}",
+            file=sys.stderr,
+        )
+        return EXIT_INTERRUPTED
     if result.diverged is not None:
         print(
             f"teleop run: diverged at t = {result.diverged.time_s:.3f} s: "
@@ -146,47 +196,3 @@ def _live_view(scenario: Scenario, open_browser: bool):
     if open_browser:
         webbrowser.open(scene.url)
     return LiveView(scene)
-
-
-def _output_folder(out: str | None, name: str, force: bool) -> Path:
-    if out is None:
-        stamp = time.strftime("%Y%m%d-%H%M%S")
-        path = Path("runs") / f"{name}-{stamp}"
-        k = 1
-        while path.exists():
-            path = Path("runs") / f"{name}-{stamp}-{k}"
-            k += 1
-        return path
-    path = Path(out)
-    if (path / "summary.json").exists() or (path / "log.csv").exists():
-        if not force:
-            raise ConfigError(
-                f"output folder {str(path)!r} holds an earlier run; choose another --out "
-                "or pass --force to overwrite it"
-            )
-    elif path.exists() and not path.is_dir():
-        raise ConfigError(f"output path {str(path)!r} exists and is not a folder")
-    return path
-
-
-def headline(summary: dict, out: Path) -> str:
-    """A few lines with the figures a reader checks first."""
-    e = summary["coordination_error_m"]
-    settled = "-" if e["settled"] is None else f"{1e3 * e['settled']:.3f}"
-    en = summary["energy"]
-    return "\n".join(
-        [
-            f"mode {summary['mode']}, {summary['duration_s']:.1f} s simulated in "
-            f"{summary['wall_clock_s']:.1f} s (x{summary['real_time_factor'] or 0:.2f} real time)",
-            f"coordination error: max {1e3 * e['max']:.2f} mm, after settling {settled} mm, "
-            f"final {1e3 * e['final']:.3f} mm",
-            f"max |tau1| {summary['max_abs_tau1_Nm']:.3f} N m, max |tau2| "
-            f"{summary['max_abs_tau2_Nm']:.3f} N m",
-            f"wall contact {summary['wall_contact_s']:.2f} s, max force "
-            f"{summary['max_wall_force_N']:.3f} N; observer rms error "
-            f"{summary['observer_rms_error_Nm']:.2e} N m",
-            f"energy balance residual {en['balance_residual_rel']:.2e} of the total work; "
-            f"max W_ctrl {en['W_ctrl_max_J']:.3e} J",
-            f"written to {out}/ (log.csv, summary.json, config.toml, plots/)",
-        ]
-    )

@@ -1,0 +1,85 @@
+"""Reading a run folder back (``teleop plot``, ``replay``, ``summary``), checked in full first.
+
+A folder written by ``teleop run`` holds ``log.csv`` with its ``layout.json``,
+``summary.json`` and ``config.toml`` (and ``plots/``). :func:`load_run` reads and checks
+all of them before a caller writes anything, so a damaged or partial run gives one line
+naming what is missing or broken.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import NamedTuple
+
+from teleop.configs.pair_config import PairConfig
+from teleop.errors import ConfigError
+from teleop.simulation.log_layout import LAYOUT_FILE
+from teleop.simulation.run_log import LOG_FILE, RunLog
+
+SUMMARY_FILE = "summary.json"
+CONFIG_FILE = "config.toml"
+#: The files every run folder holds.
+RUN_FILES = (LOG_FILE, LAYOUT_FILE, SUMMARY_FILE, CONFIG_FILE)
+
+
+class RunFolder(NamedTuple):
+    """A run read back from its folder.
+
+    Attributes:
+        path: The folder.
+        config: The resolved config the run was made with (repeats it).
+        summary: The summary figures (``summary.json``).
+        log: The per-tick log.
+    """
+
+    path: Path
+    config: PairConfig
+    summary: dict
+    log: RunLog
+
+
+def load_run(folder: str | Path) -> RunFolder:
+    """Read and check a run folder.
+
+    Raises:
+        TeleopError: one line naming the folder and what is missing or damaged (a missing
+            file, a log that is empty, header-only or truncated, a summary that is not
+            JSON, a config that does not validate).
+    """
+    path = Path(folder)
+    if not path.is_dir():
+        raise ConfigError(f"{str(path)!r} is not a folder: give a folder written by 'teleop run'")
+    missing = [name for name in RUN_FILES if not (path / name).is_file()]
+    if missing:
+        raise ConfigError(
+            f"{str(path)!r} is not a complete run: it holds no {' and no '.join(missing)}; "
+            "give a folder written by 'teleop run' (or run it again)"
+        )
+    summary = read_summary(path / SUMMARY_FILE)
+    config = PairConfig.load(path / CONFIG_FILE)
+    log = RunLog.read(path)
+    _check_length(log, summary, path, config["control_rate_hz"])
+    return RunFolder(path, config, summary, log)
+
+
+def read_summary(path: Path) -> dict:
+    """``summary.json`` as a dict (one-line error when it is not a JSON object)."""
+    try:
+        summary = json.loads(path.read_text())
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as err:
+        raise ConfigError(f"{str(path)!r} is not a readable JSON summary: {err}") from None
+    if not isinstance(summary, dict) or "duration_s" not in summary:
+        raise ConfigError(f"{str(path)!r} is not a run summary (no 'duration_s')")
+    return summary
+
+
+def _check_length(log: RunLog, summary: dict, path: Path, control_rate_hz: float) -> None:
+    """The log reaches the time the summary reports (a log cut at a line break parses)."""
+    last_t = float(log.last_row()[log.layout.slice("t").start])
+    expected = summary["duration_s"]
+    if not isinstance(expected, int | float) or abs(last_t - expected) > 0.5 / control_rate_hz:
+        raise ConfigError(
+            f"{str(path / LOG_FILE)!r} ends at t = {last_t:.6g} s but {SUMMARY_FILE} reports "
+            f"{expected!r} s: the log is truncated (or belongs to another run)"
+        )
