@@ -32,7 +32,7 @@ def test_run_completes_without_divergence(paper_run):
 def test_coordination_error_under_1mm_after_15s(paper_run):
     _, summary = paper_run
     assert summary["coordination_error_m"]["settled"] < 1e-3
-    assert summary["coordination_error_m"]["max"] > 0.1  # starts ~107 mm apart (NOTES.md 11)
+    assert summary["coordination_error_m"]["max"] > 0.1  # starts ~107 mm apart (docs/experiment.md)
 
 
 def test_every_joint_torque_under_the_phantom_limit(paper_run):
@@ -89,7 +89,7 @@ def test_true_human_torque_switch_bypasses_the_observer():
 
 
 def test_100hz_loop_diverges_and_stops_with_a_cause():
-    """NOTES.md 10: Kv T / lambda_min > 2 at 100 Hz."""
+    """docs/sampling.md: T lambda_max(M_E^-1 Kv) near or above 2 at 100 Hz."""
     result, summary = run_paper("paper", duration_s=3.0, control_rate_hz=100.0)
     assert result.diverged is not None
     assert "energy" in result.diverged.cause or "non-finite" in result.diverged.cause

@@ -6,7 +6,7 @@ beside this file and print
 the fit residuals. Nothing here is typed in by hand except the paper's printed numbers.
 
 Master, PHANToM Omni joints 2 and 3 (Section 5). Eq. (42) uses absolute link angles
-(NOTES.md 4): link 1 turns by t1 and link 2 by t2, both about -Z. A massless
+(``docs/paper_models.md``): link 1 turns by t1 and link 2 by t2, both about -Z. A massless
 intermediate joint at the elbow mimics joint 1 with multiplier -1, so the serial chain
 keeps the paper's coordinates. A 2R chain in absolute angles has
 
@@ -15,7 +15,7 @@ keeps the paper's coordinates. A 2R chain in absolute angles has
 
 for link 2's centre of mass at (cx, cy) in its frame, so eq. (39) gives cx = -0.5 k1 /
 (m2 l1), cy = 0; k3 and k4 fix the rest. The constant k2 of M12 (parallelogram and
-transmission, NOTES.md 3) cannot come from a serial chain: the residual on M12 is k2.
+transmission, ``docs/paper_models.md``) cannot come from a serial chain: the residual on M12 is k2.
 The free choice r2 = -cx is the middle of the interval where every inertia is positive.
 
 Joint limits are not in the paper: the master's keep the absolute angles inside the range
@@ -29,9 +29,9 @@ Slave, virtual planar 3R arm (links of 0.127 m, relative angles, eq. 46). Its in
 
 with A = I1 + m1 r1^2 + (m2 + m3) l^2, B = I2 + m2 r2^2 + m3 l^2, Cc = I3 + m3 r3^2,
 D = (m2 r2 + m3 l) l, E = m3 r3 l. The five lumped parameters are fitted by least squares
-to eqs. (43)-(45) (with the physical M13 = p5 + p7 (c3 + c23), NOTES.md 2) over a grid of
-configurations; centres of mass at mid-link and a rod-like link 1 then give masses and
-inertias.
+to eqs. (43)-(45) (with the physical M13 = p5 + p7 (c3 + c23), ``docs/paper_models.md``)
+over a grid of configurations; centres of mass at mid-link and a rod-like link 1 then give
+masses and inertias.
 """
 
 from __future__ import annotations
@@ -74,7 +74,7 @@ def master_links() -> tuple[Link, Link]:
 
 
 def printed_slave_inertia(q: np.ndarray) -> np.ndarray:
-    """Eq. (43) with (45) and the physical M13 = p5 + p7 (c3 + c23) of NOTES.md 2."""
+    """Eq. (43) with (45) and the physical M13 = p5 + p7 (c3 + c23) (docs/paper_models.md)."""
     p = P
     c2, c3, c23 = np.cos(q[1]), np.cos(q[2]), np.cos(q[1] + q[2])
     m11 = p["p1"] * c2 + p["p2"] * (c3 + c23) + p["p3"]
