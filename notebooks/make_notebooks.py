@@ -138,7 +138,7 @@ INSIDE = [
         """# Inside the decomposition
 
 S, Phi, the locked and shape inertias at one state of the paper's pair, and the two variants
-side by side (NOTES.md 6-8).""",
+side by side ([docs/decomposition.md](../docs/decomposition.md)).""",
     ),
     (
         "code",
@@ -188,8 +188,9 @@ assert rows[1][1] < 1e-8 and rows[0][1] > 1e-3""",
     ),
     (
         "md",
-        """With the Euclidean inverses of the paper the passivity properties fail for n2 > n1
-(NOTES.md 7); with the inertia-weighted inverses they hold to round-off (NOTES.md 8).""",
+        """With the Euclidean inverses of the paper the passivity properties fail for n2 > n1;
+the inertia-weighted inverses keep them to round-off
+([docs/decomposition.md](../docs/decomposition.md) says why).""",
     ),
 ]
 
