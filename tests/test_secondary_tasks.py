@@ -12,6 +12,7 @@ from teleop.control.secondary import (
     JointReferenceTask,
     ManipulabilityTask,
 )
+from teleop.robot import JointLimits
 
 
 def fd_gradient(task, q, h=1e-6):
@@ -53,3 +54,48 @@ def test_weighted_sum_adds_costs_and_gradients(tasks, rng):
 def test_manipulability_is_higher_away_from_a_stretched_arm(slave):
     task = ManipulabilityTask(slave)
     assert task.cost(np.array([0.0, 0.01, 0.01])) > task.cost(np.array([0.0, 1.0, 1.0]))
+
+
+@pytest.mark.parametrize("name", ["slave", "panda", "kinova", "omni3"])
+def test_manipulability_gradient_is_exact_on_redundant_continuous_and_mimic_arms(name, request):
+    robot = request.getfixturevalue(name)
+    task = ManipulabilityTask(robot)
+    rng = np.random.default_rng(7)
+    for _ in range(3):
+        q = rng.uniform(-1.0, 1.0, robot.nv)
+        want = fd_gradient(task, q, h=1e-6)
+        scale = max(1e-3, np.abs(want).max())
+        np.testing.assert_allclose(task.gradient(q), want, atol=1e-7 * scale)
+
+
+def test_manipulability_gradient_runs_no_full_update(slave, monkeypatch):
+    task = ManipulabilityTask(slave)
+    q = np.array([0.2, 0.7, -0.4])
+    before = task.gradient(q)
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("the gradient must not run Robot.update")
+
+    monkeypatch.setattr(type(slave), "update", refuse)
+    np.testing.assert_array_equal(task.gradient(q), before)
+
+
+def test_manipulability_gradient_is_zero_at_a_singularity(slave):
+    task = ManipulabilityTask(slave)
+    q = np.zeros(3)  # stretched planar arm: J J^T singular
+    assert task.cost(q) == pytest.approx(0.0, abs=1e-12)
+    assert np.all(np.isfinite(task.gradient(q)))
+
+
+def test_joint_limit_task_ignores_unlimited_joints():
+    inf = np.inf
+    limits = JointLimits(
+        lower=np.array([-1.0, -inf, 0.0]),
+        upper=np.array([1.0, inf, 2.0]),
+        velocity=np.full(3, inf),
+        effort=np.full(3, inf),
+    )
+    task = JointLimitTask(limits)
+    q = np.array([0.5, 3.0, 0.0])
+    np.testing.assert_allclose(task.gradient(q), [0.5 / 4 / 2, 0.0, -1.0 / 4 / 2])
+    assert task.cost(q) == pytest.approx((0.25**2 + 0.5**2) / 4)

@@ -55,4 +55,6 @@ class JointLimits:
     def center(self) -> np.ndarray:
         """Middle of the position range (nq,); 0 where a joint has no limits."""
         finite = np.isfinite(self.lower) & np.isfinite(self.upper)
-        return np.where(finite, 0.5 * (self.lower + self.upper), 0.0)
+        center = np.zeros_like(self.lower)
+        center[finite] = 0.5 * (self.lower[finite] + self.upper[finite])
+        return center
