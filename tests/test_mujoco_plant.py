@@ -1,0 +1,152 @@
+"""The MuJoCo plant moves like the Pinocchio plant without contacts, and feels its contacts."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pytest
+
+from teleop.plants.mujoco_model import ArmOptions
+from teleop.plants.mujoco_plant import MujocoPlant
+from teleop.plants.objects import SceneObject
+from teleop.plants.pinocchio_plant import INTEGRATORS
+from teleop.plants.plant import ExternalLoad
+
+H = 1e-3
+
+
+def _start(robot, rng):
+    return robot.configuration(rng.uniform(-0.5, 0.5, robot.nv)), rng.uniform(-0.3, 0.3, robot.nv)
+
+
+@pytest.mark.parametrize("integrator", ["rk4", "semi_implicit"])
+@pytest.mark.parametrize("name", ["slave", "panda", "ur5", "omni3"])
+def test_free_motion_under_a_held_torque_agrees_with_the_pinocchio_plant(
+    name, integrator, request, rng
+):
+    robot = request.getfixturevalue(name)
+    plant = MujocoPlant(robot, ArmOptions(timestep_s=H, integrator=integrator))
+    reference = INTEGRATORS[integrator](robot)
+    q0, v0 = _start(robot, rng)
+    state = robot.update(q0)
+    tau = state.g + state.M @ rng.uniform(-1.0, 1.0, robot.nv)  # about 1 rad/s^2 at the start
+    plant.reset(q0, v0)
+    reference.reset(q0, v0)
+    works, ref_works = np.zeros(2), np.zeros(2)
+    for k in range(2000):  # 2 s
+        step = plant.step(k * H, tau, H)
+        ref = reference.step(k * H, tau, H)
+        works += step.W_control, step.W_external
+        ref_works += ref.W_control, ref.W_external
+    np.testing.assert_allclose(robot.angles(plant.q), robot.angles(reference.q), atol=1e-6)
+    np.testing.assert_allclose(plant.v, reference.v, atol=1e-5)
+    np.testing.assert_allclose(works, ref_works, rtol=1e-6, atol=1e-9)
+
+
+@pytest.mark.parametrize("name", ["panda", "ur5", "omni3"])
+def test_energies_from_mujoco_equal_pinocchios(name, request, rng):
+    robot = request.getfixturevalue(name)
+    plant = MujocoPlant(robot)
+    q, v = _start(robot, rng)
+    plant.reset(q, v)
+    energy, state = plant.energy(), robot.update(q, v)
+    assert energy.kinetic == pytest.approx(state.kinetic_energy, abs=1e-12)
+    assert energy.potential == pytest.approx(state.potential_energy, abs=1e-12)
+
+
+def test_reset_then_read_returns_the_state_in_the_controllers_coordinates(omni3, rng):
+    plant = MujocoPlant(omni3)
+    q, v = _start(omni3, rng)
+    plant.reset(q, v)
+    np.testing.assert_allclose(plant.q, q, atol=1e-15)
+    np.testing.assert_allclose(plant.v, v, atol=1e-15)
+
+
+def test_hand_force_is_felt_at_every_rk4_stage_like_the_pinocchio_plant(omni3, rng):
+    def spring(t, kin):  # a hand pulling the tip towards a point moving in time
+        target = np.array([0.02 * np.sin(3.0 * t), 0.1, -0.1])
+        f = 40.0 * (target - kin.x) - 2.0 * kin.xdot
+        return ExternalLoad(kin.J.T @ f, None)
+
+    plant = MujocoPlant(omni3, external=spring)
+    reference = INTEGRATORS["rk4"](omni3, external=spring)
+    q0, v0 = _start(omni3, rng)
+    plant.reset(q0, v0)
+    reference.reset(q0, v0)
+    for k in range(1000):
+        step, ref = plant.step(k * H, np.zeros(3), H), reference.step(k * H, np.zeros(3), H)
+    np.testing.assert_allclose(plant.q, reference.q, atol=1e-9)
+    assert step.W_external == pytest.approx(ref.W_external, rel=1e-6)
+
+
+def test_rk4_energy_balance_closes_without_contacts(ur5, rng):
+    plant = MujocoPlant(ur5)
+    plant.reset(*_start(ur5, rng))
+    start = sum(plant.energy())
+    work = sum(sum(plant.step(k * H, np.full(6, 0.2), H)[2:]) for k in range(1000))
+    assert sum(plant.energy()) - start == pytest.approx(work, abs=1e-6 * (1 + abs(work)))
+
+
+# ------------------------------------------------------------------ contacts
+def _box_in_the_way(slave):
+    box = SceneObject(
+        "box", size=(0.06, 0.06, 0.06), pos=(0.36, 0.046, 0.0), mass_kg=0.1, name="box"
+    )
+    plant = MujocoPlant(slave, ArmOptions(objects=(box,)))
+    plant.reset(np.zeros(3), np.array([0.1, 0.0, 0.0]))  # swinging towards the box
+    return plant
+
+
+def _jacobian_transpose_of_contacts(plant):
+    """sum_i J_i(p_i)^T F_i over the arm's contacts, from mj_jac at each contact point."""
+    model, data, arm = plant.arm.model, plant.data, plant.arm
+    tau, local = np.zeros(model.nv), np.zeros(6)
+    jacp = np.zeros((3, model.nv))
+    for i in range(data.ncon):
+        contact = data.contact[i]
+        bodies = model.geom_bodyid[[contact.geom1, contact.geom2]]
+        on_arm = np.isin(bodies, arm.arm_bodies)
+        if on_arm.sum() != 1:
+            continue
+        mujoco.mj_contactForce(model, data, i, local)
+        force = contact.frame.reshape(3, 3).T @ local[:3] * (1.0 if on_arm[1] else -1.0)
+        mujoco.mj_jac(model, data, jacp, None, contact.pos, bodies[on_arm][0])
+        tau += jacp.T @ force
+    return arm.A.T @ tau[arm.dofs]
+
+
+def test_pushing_a_loose_box_moves_it_and_the_contact_torque_is_j_transpose_f(slave):
+    plant = _box_in_the_way(slave)
+    start = plant.body_position("box")
+    touching, energy0, works = 0, sum(plant.energy()), 0.0
+    for k in range(500):
+        step = plant.step(k * H, np.array([0.3, 0.0, 0.0]), H)
+        works += step.W_control + step.W_external
+        load = plant.load((k + 1) * H, slave.task_kinematics(plant.q, plant.v))
+        if plant.data.ncon:
+            touching += 1
+            np.testing.assert_allclose(load.tau, _jacobian_transpose_of_contacts(plant), atol=1e-12)
+            assert np.linalg.norm(load.f) > 0
+    assert touching >= 10
+    assert plant.body_position("box")[1] - start[1] > 0.003  # pushed along +y
+    # arm energy: the control work plus the (negative) work of the box on the arm
+    assert sum(plant.energy()) - energy0 == pytest.approx(works, rel=1e-5)
+
+
+def test_a_sphere_dropped_on_a_plane_comes_to_rest_on_it_with_weight_as_contact_force(panda):
+    floor = SceneObject("plane", pos=(0.0, 0.0, 0.0))
+    ball = SceneObject("sphere", size=(0.05,), pos=(1.5, 0.0, 0.3), mass_kg=0.2, name="ball")
+    plant = MujocoPlant(panda, ArmOptions(objects=(floor, ball)))
+    plant.reset(panda.neutral(), np.zeros(7))
+    for k in range(1500):
+        hold = panda.update(plant.q, plant.v).g  # gravity compensation keeps the arm still
+        plant.step(k * H, hold, H)
+    model, data = plant.arm.model, plant.data
+    assert plant.body_position("ball")[2] == pytest.approx(0.05, abs=1e-3)
+    forces, normal = np.zeros(6), 0.0
+    for i in range(data.ncon):
+        mujoco.mj_contactForce(model, data, i, forces)
+        normal += forces[0]
+    assert normal == pytest.approx(0.2 * 9.81, rel=1e-3)
+    kin = panda.task_kinematics(plant.q, plant.v)
+    np.testing.assert_array_equal(plant.load(0.0, kin).tau, 0.0)  # the ball does not touch the arm
