@@ -23,11 +23,22 @@ def add_parser(sub) -> None:
         default=None,
         help="instead: profile the control step of this pair by function (cProfile)",
     )
+    p.add_argument(
+        "--memory",
+        action="store_true",
+        help="instead: peak memory of 'teleop run paper --no-plots' for 30 s and 300 s",
+    )
     p.set_defaults(handler=run)
 
 
 def run(args: argparse.Namespace) -> int:
     """Run the benchmark and print it."""
+    if args.memory:
+        from teleop.benchmark.memory_bench import memory_figures, memory_table
+
+        figures = memory_figures()
+        print(json.dumps(figures, indent=2) if args.json else memory_table(figures))
+        return 0
     from teleop.benchmark import profile_step, run_benchmark
 
     if args.profile is not None:
