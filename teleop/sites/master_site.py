@@ -1,0 +1,104 @@
+"""`MasterSite`: the haptic device's side of the split loop (docs/delay.md, section 1).
+
+It runs the human-torque observer (it knows the torque it applied), sends its joint state
+and the estimate, and applies tau1 = J1(q1)^T f1 + g1(q1) with its own current Jacobian and
+gravity from the newest task force f1 it received (after its passivity layer).
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from teleop.jit.saturation_kernel import clip_in_place
+from teleop.link.packet import Packet
+from teleop.observer.human_torque_observer import HumanTorqueObserver
+from teleop.robot.robot import Robot
+from teleop.robot.robot_state import RobotState
+from teleop.sites.layouts import force_layout, state_layout
+from teleop.sites.site_passivity import MasterPassivity
+
+
+class MasterAction(NamedTuple):
+    """What the master site applies in one tick.
+
+    Attributes:
+        tau1: Joint torque (n1,) [N m], gravity included, clipped to the effort limits.
+        f1_rx: Task force received (m,) [N] (zero before the first packet).
+        f1: Task force applied after the passivity layer (m,) [N].
+        saturated: Some torque was clipped.
+    """
+
+    tau1: np.ndarray
+    f1_rx: np.ndarray
+    f1: np.ndarray
+    saturated: bool
+
+
+class MasterSite:
+    """The master arm's site.
+
+    Args:
+        robot: The master arm.
+        observer: The human-torque observer, or None (the true torque is sent).
+        passivity: The site's passivity layer.
+        effort_limit: |tau1| bound [N m], or None not to clip.
+    """
+
+    def __init__(
+        self,
+        robot: Robot,
+        observer: HumanTorqueObserver | None,
+        passivity: MasterPassivity,
+        effort_limit: np.ndarray | None = None,
+    ):
+        self.robot, self.observer, self.passivity = robot, observer, passivity
+        self.effort_limit = None if effort_limit is None else np.array(effort_limit, float)
+        self.state_layout = state_layout(robot.nq, robot.nv)
+        self.force_layout = force_layout(robot.task_dim)
+        self._angles: np.ndarray | None = None
+        self._tau_link = np.zeros(robot.nv)
+
+    def start(self, s1: RobotState) -> None:
+        """Reset the observer at the initial state."""
+        if self.observer is not None:
+            self.observer.reset(s1.v)
+        self._angles, self._tau_link = None, np.zeros(self.robot.nv)
+
+    def sense(self, t: float, seq: int, s1: RobotState, dt: float, tau_h_true, clutch: bool,
+              ready: bool) -> Packet:  # fmt: skip
+        """The state packet of this tick (the observer advances to s1)."""
+        if self.observer is not None:
+            tau_h = self.observer.update(s1, dt)
+        else:
+            tau_h = np.zeros(self.robot.nv) if tau_h_true is None else tau_h_true
+        return self.state_layout.compose(
+            seq, t, q1=s1.q, v1=s1.v, tau_h=tau_h, clutch=float(clutch),
+            energy=self.passivity.outgoing(ready),
+        )  # fmt: skip
+
+    def act(self, s1: RobotState, packet: Packet | None, dt: float) -> MasterAction:
+        """The torque from the newest force packet (None before the first)."""
+        if packet is None:
+            f_rx, energy, seq = np.zeros(self.robot.task_dim), 0.0, -1
+        else:
+            f_rx = self.force_layout.field(packet, "f1")
+            energy, seq = float(self.force_layout.field(packet, "energy")[0]), packet.seq
+        f = self.passivity.force(s1, f_rx, energy, seq, self._sample_work(s1), dt)
+        tau1 = s1.J.T @ f
+        if self.robot.has_gravity:
+            tau1 += s1.g
+        limit = self.effort_limit
+        saturated = bool(clip_in_place(tau1, limit)) if limit is not None else False
+        self._tau_link = tau1 - s1.g if self.robot.has_gravity else tau1.copy()
+        if self.observer is not None:
+            self.observer.commit(tau1)
+        return MasterAction(tau1, f_rx, f, saturated)
+
+    def _sample_work(self, s1: RobotState) -> float:
+        """tau_link(k-1)^T (q(k) - q(k-1)) [J]: the last sample's work of the link's torque."""
+        angles = self.robot.angles(s1.q)
+        work = 0.0 if self._angles is None else float(self._tau_link @ (angles - self._angles))
+        self._angles = angles
+        return work

@@ -1,0 +1,106 @@
+"""`SplitController`: master site, link and slave site behind the controller's interface.
+
+One control tick at time t = k dt: the master site senses and sends its state packet; the
+slave site controls on the newest state packet it has and sends the task force; the master
+site applies the newest force packet it has. With an ideal link at the control rate every
+packet arrives at the tick it is sent, so the torques are today's (docs/delay.md, section 1).
+The simulator calls it like a :class:`~teleop.control.teleop_controller.TeleopController`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import NamedTuple
+
+import numpy as np
+
+from teleop.control.teleop_controller import ControlOutput
+from teleop.link.channel import Link
+from teleop.robot.robot_state import RobotState
+from teleop.sites.master_site import MasterSite
+from teleop.sites.slave_site import SlaveSite
+
+
+class LinkRecord(NamedTuple):
+    """The link's books after a tick (the log's link columns).
+
+    Attributes:
+        W_link: Net energy the two sites have put into the link and its passivity
+            controllers so far [J] (master port -f1 . xdot1, slave port f1 . xdot1_used).
+        E_pc: Energy the passivity layer dissipated [J] (TDPA: both controllers; tanks:
+            overflow and the energy of packets lost or not yet credited).
+        H_master: Master tank level [J] (nan without tanks).
+        H_slave: Slave tank level [J] (nan without tanks).
+        f1_k: Task force the master applied (m,) [N].
+    """
+
+    W_link: float
+    E_pc: float
+    H_master: float
+    H_slave: float
+    f1_k: np.ndarray
+
+
+class SplitController:
+    """The two sites joined by a link, run tick by tick in one process.
+
+    Args:
+        master_site: The master's site (observer, passivity layer).
+        slave_site: The slave's site (controller, passivity layer).
+        link: The two one-way channels.
+    """
+
+    def __init__(self, master_site: MasterSite, slave_site: SlaveSite, link: Link):
+        self.master_site, self.slave_site, self.link = master_site, slave_site, link
+        self.master_state: RobotState | None = None
+        self.record: LinkRecord | None = None
+        self._clutch = False
+        self._k = 0
+        self._W = 0.0
+
+    @property
+    def null_space(self):
+        """The slave controller's null-space controller (or None)."""
+        return self.slave_site.controller.null_space
+
+    def start(self, q1, v1, q2, v2) -> None:
+        """Reset both sites and the link's books at the initial state."""
+        self.master_state = self.master_site.robot.update(q1, v1)
+        self.master_site.start(self.master_state)
+        self.slave_site.start(q1, v1, q2, v2)
+        self._clutch, self._k, self._W = False, 0, 0.0
+
+    def set_clutch(self, pressed: bool) -> None:
+        """Press or release the clutch; the flag travels in the master's state packet."""
+        self._clutch = bool(pressed)
+
+    def control(self, s1: RobotState, s2: RobotState, tau_e, dt: float, tau_h_true=None):
+        """One tick of both sites through the link (arguments as the controller's)."""
+        t, k = self._k * dt, self._k
+        self._k += 1
+        self.master_state = s1
+        m2s, s2m = self.link.master_to_slave, self.link.slave_to_master
+        m2s.send(t, self.master_site.sense(t, k, s1, dt, tau_h_true, self._clutch, m2s.ready(t)))
+        step = self.slave_site.control(m2s.receive(t), s2, np.asarray(tau_e, float), dt)
+        s2m.send(t, self.slave_site.packet(t, k, step.f1, s2m.ready(t)))
+        act = self.master_site.act(s1, s2m.receive(t), dt)
+        self._W += (np.dot(step.f1_held, step.xdot1_used) - np.dot(act.f1, s1.xdot)) * dt
+        self.record = self._record(act.f1)
+        out: ControlOutput = step.out
+        return dataclasses.replace(
+            out, tau1=act.tau1, master=s1, saturated=out.saturated or act.saturated
+        )
+
+    def _record(self, f1: np.ndarray) -> LinkRecord:
+        mp, sp = self.master_site.passivity, self.slave_site.passivity
+        E_pc = mp.E_pc + sp.E_pc
+        tanks = [getattr(p, "tank", None) for p in (mp, sp)]
+        if all(tank is not None for tank in tanks):
+            E_pc += sum(t.overflow_J + t.sent_J - t.received_J for t in tanks)
+        return LinkRecord(self._W, E_pc, mp.level, sp.level, f1)
+
+    def packet_stats(self) -> dict:
+        """Packets sent, lost and late-dropped over both channels."""
+        a, b = self.link.master_to_slave.stats(), self.link.slave_to_master.stats()
+        return {"sent": a.sent + b.sent, "lost": a.lost + b.lost,
+                "late_dropped": a.late_dropped + b.late_dropped}  # fmt: skip
