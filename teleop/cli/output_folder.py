@@ -56,6 +56,7 @@ class OutputFolder:
             raise ConfigError("--out is empty; give a folder name, e.g. --out runs/mine")
         target = Path(out).expanduser()
         if not target.exists():
+            _check_ancestors(target, out)
             return cls(target, False)
         if not target.is_dir():
             raise ConfigError(f"--out {out!r} is a file, not a folder; choose another --out")
@@ -116,6 +117,17 @@ def discard(staging: Path | None) -> None:
     """Remove a staging folder that will not be committed."""
     if staging is not None:
         shutil.rmtree(staging, ignore_errors=True)
+
+
+def _check_ancestors(target: Path, out: str) -> None:
+    """The nearest existing ancestor of a new target must be a folder."""
+    for parent in target.parents:
+        if parent.exists():
+            if not parent.is_dir():
+                raise ConfigError(
+                    f"--out {out!r}: {str(parent)!r} is a file, not a folder; choose another --out"
+                )
+            return
 
 
 def _umask() -> int:

@@ -6,11 +6,13 @@ import argparse
 import json
 import sys
 from pathlib import Path
+from typing import get_args
 
 from teleop.cli.headline import headline
 from teleop.cli.output_folder import OutputFolder, discard
 from teleop.cli.plot_command import write_plots
 from teleop.cli.stop_request import StopRequest
+from teleop.configs.config_model import IntegratorName, Mode
 from teleop.configs.overrides import parse_assignment
 from teleop.configs.pair_config import PairConfig
 from teleop.errors import ConfigError
@@ -20,7 +22,6 @@ from teleop.simulation.simulator import RunResult, terminal_progress
 
 EXIT_DIVERGED = 3
 EXIT_INTERRUPTED = 130
-INTEGRATOR_NAMES = ("rk4", "semi_implicit")
 
 
 def add_parser(sub) -> None:
@@ -42,15 +43,13 @@ def add_parser(sub) -> None:
     p.add_argument("--slave-q", type=float, nargs="+", help="slave initial q [rad]")
     p.add_argument("--task", help="task axes (x, y, z, xy, xz, yz, xyz) or pose")
     p.add_argument("--duration", type=float, default=None, help="simulated time [s]")
-    p.add_argument(
-        "--mode", choices=["paper", "consistent"], default=None, help="decomposition variant"
-    )
+    p.add_argument("--mode", choices=get_args(Mode), default=None, help="decomposition variant")
     p.add_argument("--out", default=None, help="output folder (default: a new one under runs/)")
     p.add_argument("--control-rate", type=float, default=None, help="control rate [Hz]")
     p.add_argument("--physics-rate", type=float, default=None, help="physics rate [Hz]")
     p.add_argument(
         "--integrator",
-        choices=INTEGRATOR_NAMES,
+        choices=get_args(IntegratorName),
         default=None,
         help="rk4 (default: energy balance to ~1e-7) or semi_implicit (real time, ~1e-4)",
     )

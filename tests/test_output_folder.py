@@ -1,0 +1,120 @@
+"""``teleop run --out``: checked before simulating, one run or none in a folder, no mix."""
+
+from __future__ import annotations
+
+import json
+import shutil
+
+import pytest
+from cli_helpers import assert_refused, run_cli
+
+from teleop.cli.main import main
+from teleop.simulation.run_folder import load_run
+
+SHORT = ["--duration", "0.05", "--no-plots"]
+
+
+@pytest.fixture
+def teleop(tmp_path, monkeypatch, capsys):
+    """Run the CLI in-process from tmp_path; return (exit code, stderr)."""
+    monkeypatch.chdir(tmp_path)
+    return lambda *args: run_cli(args, capsys)
+
+
+@pytest.fixture(scope="module")
+def earlier_run(tmp_path_factory):
+    """A finished run with plots (copied by the tests that need one)."""
+    out = tmp_path_factory.mktemp("earlier") / "run"
+    assert main(["run", "paper", "--duration", "0.1", "--out", str(out)]) == 0
+    return out
+
+
+def refused(capsys, tmp_path, args, message):
+    assert_refused(args, capsys, tmp_path, message)
+
+
+def test_an_empty_out_is_refused(teleop, capsys, tmp_path):
+    refused(capsys, tmp_path, ["run", "paper", *SHORT, "--out", ""], "--out is empty")
+
+
+def test_a_file_as_out_is_refused(teleop, capsys, tmp_path):
+    (tmp_path / "notes.txt").write_text("mine")
+    refused(capsys, tmp_path, ["run", "paper", *SHORT, "--out", "notes.txt"], "is a file")
+
+
+def test_an_out_under_a_file_is_refused(teleop, capsys, tmp_path):
+    (tmp_path / "notes.txt").write_text("mine")
+    refused(
+        capsys,
+        tmp_path,
+        ["run", "paper", *SHORT, "--out", "notes.txt/run"],
+        "is a file, not a folder",
+    )
+
+
+def test_an_out_on_a_read_only_file_system_is_refused(teleop, capsys, tmp_path):
+    args = ["run", "paper", *SHORT, "--out", "/sys/teleop-run"]
+    refused(capsys, tmp_path, args, "cannot write the run beside '/sys/teleop-run'")
+
+
+def test_an_earlier_run_is_kept_without_force(teleop, capsys, tmp_path, earlier_run):
+    shutil.copytree(earlier_run, tmp_path / "run")
+    refused(capsys, tmp_path, ["run", "paper", *SHORT, "--out", "run"], "--force")
+
+
+def test_a_folder_of_other_files_is_refused_even_with_force(teleop, capsys, tmp_path):
+    (tmp_path / "mine").mkdir()
+    (tmp_path / "mine" / "thesis.tex").write_text("years of work")
+    args = ["run", "paper", *SHORT, "--out", "mine", "--force"]
+    refused(capsys, tmp_path, args, "holds files that are not a teleop run ('thesis.tex')")
+
+
+def test_the_config_files_own_folder_is_refused_without_force(teleop, capsys, tmp_path):
+    (tmp_path / "mine").mkdir()
+    (tmp_path / "mine" / "config.toml").write_text(
+        "# my notes\nname = 'mine'\n[master]\nurdf = 'phantom_omni_2dof'\n"
+        "[slave]\nurdf = 'planar_3r'\n[task]\naxes = 'xy'\n"
+    )
+    args = ["run", "mine/config.toml", *SHORT, "--out", "mine"]
+    refused(capsys, tmp_path, args, "holds the config file you run from")
+
+
+def test_force_replaces_the_whole_run_and_leaves_no_stale_plots(teleop, tmp_path, earlier_run):
+    shutil.copytree(earlier_run, tmp_path / "run")
+    assert (tmp_path / "run" / "plots").is_dir()
+    code, err = teleop("run", "paper", *SHORT, "--out", "run", "--force")
+    assert code == 0, err
+    assert sorted(p.name for p in (tmp_path / "run").iterdir()) == [
+        "config.toml",
+        "layout.json",
+        "log.csv",
+        "summary.json",
+    ]
+    assert load_run(tmp_path / "run").summary["duration_s"] == pytest.approx(0.05)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run"]  # no staging left
+
+
+def test_a_run_folder_reruns_in_place_with_force(teleop, tmp_path, earlier_run):
+    shutil.copytree(earlier_run, tmp_path / "run")
+    before = (tmp_path / "run" / "log.csv").read_text()
+    code, err = teleop("run", "run/config.toml", "--out", "run", "--force", "--no-plots")
+    assert code == 0, err
+    assert (tmp_path / "run" / "log.csv").read_text() == before  # the config repeats the run
+
+
+def test_a_new_nested_out_is_created_and_the_name_never_leaves_runs(teleop, tmp_path):
+    code, err = teleop("run", "paper", *SHORT, "--out", "a/b/c")
+    assert code == 0, err
+    assert load_run(tmp_path / "a" / "b" / "c").config["name"] == "paper"
+    code, err = teleop("run", "paper", *SHORT, "--set", "name=mine")
+    assert code == 0, err
+    (made,) = (tmp_path / "runs").iterdir()
+    assert made.name.startswith("mine-") and made.parent == tmp_path / "runs"
+
+
+def test_set_overrides_reach_the_written_config(teleop, tmp_path):
+    code, err = teleop("run", "paper", *SHORT, "--out", "o", "--set", "shape.kp=[8.0,5.0]")
+    assert code == 0, err
+    run = load_run(tmp_path / "o")
+    assert run.config["shape"]["kp"] == [8.0, 5.0]
+    assert json.loads((tmp_path / "o" / "summary.json").read_text())["interrupted"] is False
