@@ -32,8 +32,9 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from teleop.environment.wall import Wall
 from teleop.errors import RobotModelError, listing
-from teleop.plants.objects import SceneObject, mj_quat
+from teleop.plants.objects import SceneObject, mj_quat, wall_box
 from teleop.robot.robot import Robot
 from teleop.robot.urdf_loading import Mimic
 
@@ -62,6 +63,8 @@ class ArmOptions:
             geometry [m].
         payload_kg: Point mass at the frame, in the plant only [kg] (0: none).
         objects: Objects in the arm's world (its base frame).
+        walls: Spring-damper walls, each built as a box (:func:`wall_box`) on the task's
+            position axes; its faces move in by the tip sphere's radius when there is one.
     """
 
     timestep_s: float = 1e-3
@@ -69,6 +72,7 @@ class ArmOptions:
     collision_radius_m: float = 0.01
     payload_kg: float = 0.0
     objects: tuple[SceneObject, ...] = ()
+    walls: tuple[Wall, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -128,7 +132,10 @@ def build_arm(robot: Robot, options: ArmOptions | None = None) -> ArmModel:
     for joint in spec.joints:
         spec.add_actuator(name=f"motor_{joint.name}", target=joint.name, trntype=_JOINT)
     _set_options(spec, robot, options)
-    for obj in options.objects:
+    inset = options.collision_radius_m if sphere else 0.0
+    axes = robot.task.position_rows
+    walls = (wall_box(w, axes, inset, i) for i, w in enumerate(options.walls))
+    for obj in (*options.objects, *walls):
         obj.add_to(spec)
     try:
         model = spec.compile()

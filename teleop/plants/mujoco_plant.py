@@ -38,6 +38,7 @@ class _Stage(NamedTuple):
     qacc: np.ndarray  # MuJoCo's, all dofs (model.nv,) [rad/s^2]
     power: np.ndarray  # (control, external) [W]
     tau_ext: np.ndarray  # external and contact joint torque (nv,) [N m]
+    v: np.ndarray  # the arm's velocity in the controller's coordinates (nv,) [rad/s]
 
 
 class MujocoPlant(Plant):
@@ -66,11 +67,16 @@ class MujocoPlant(Plant):
         self.arm: ArmModel = build_arm(robot, self.options)
         self.data = mujoco.MjData(self.arm.model)
         self._rk4 = self.options.integrator == "rk4"
-        loose = [b for b in range(1, self.arm.model.nbody) if b not in set(self.arm.arm_bodies)]
+        arm, model = self.arm, self.arm.model
+        loose = [b for b in range(1, model.nbody) if b not in set(arm.arm_bodies)]
         self._object_dofs = np.array(
-            [d for d in range(self.arm.model.nv) if self.arm.model.dof_bodyid[d] in loose], int
+            [d for d in range(model.nv) if model.dof_bodyid[d] in loose], int
         )
         self._object_bodies = np.array(loose, int)
+        self._iq, self._iv = _slice_if_contiguous(arm.qpos), _slice_if_contiguous(arm.dofs)
+        self._motor_map = arm.A_pinv.T[arm.motors]  # ctrl = A^+T tau, per actuator
+        self._continuous = robot.nq != robot.nv
+        self._no_torque = np.zeros(robot.nv)
         self.reset(robot.neutral(), np.zeros(robot.nv))
 
     # ------------------------------------------------------------------ state
@@ -85,14 +91,16 @@ class MujocoPlant(Plant):
     @property
     def q(self) -> np.ndarray:
         """Current configuration in the controller's coordinates (nq,) [rad]."""
-        arm = self.arm
-        angles = arm.A_pinv @ (self.data.qpos[arm.qpos] - arm.b)
-        return angles if self.robot.nq == self.robot.nv else self.robot.configuration(angles)
+        return self._q_of(self.data.qpos)
 
     @property
     def v(self) -> np.ndarray:
         """Current joint velocity in the controller's coordinates (nv,) [rad/s]."""
-        return self.arm.A_pinv @ self.data.qvel[self.arm.dofs]
+        return self.arm.A_pinv @ self.data.qvel[self._iv]
+
+    def _q_of(self, qpos: np.ndarray) -> np.ndarray:
+        angles = self.arm.A_pinv @ (qpos[self._iq] - self.arm.b)
+        return self.robot.configuration(angles) if self._continuous else angles
 
     def body_position(self, name: str) -> np.ndarray:
         """World position [m] of a MuJoCo body (e.g. a loose object) at the current state."""
@@ -104,32 +112,33 @@ class MujocoPlant(Plant):
     ) -> PlantStep:
         """See :meth:`Plant.step`; ``start`` is not needed (MuJoCo has its own dynamics)."""
         tau = np.asarray(tau, dtype=float)
+        self.data.ctrl[:] = self._motor_map @ tau
         if self._rk4:
             return self._rk4_step(t, tau, h)
         return self._euler_step(t, tau, h)
 
     def _euler_step(self, t: float, tau: np.ndarray, h: float) -> PlantStep:
         model, data = self.arm.model, self.data
-        v0 = self.v
-        first = self._evaluate(t, tau, current=True)
+        first = self._evaluate(t, tau, data.qpos, data.qvel, current=True)
         model.opt.timestep = h
         mujoco.mj_Euler(model, data)
         mujoco.mj_forward(model, data)
-        mean = 0.5 * (v0 + self.v)
-        return PlantStep(self.q, self.v, h * float(tau @ mean), h * float(first.tau_ext @ mean))
+        v = self.v
+        mean = 0.5 * (first.v + v)
+        w_ext = h * float(first.tau_ext @ mean)
+        return PlantStep(self.q, v, h * float(tau @ mean), w_ext)
 
     def _rk4_step(self, t: float, tau: np.ndarray, h: float) -> PlantStep:
         model, data = self.arm.model, self.data
         q0, v0 = data.qpos.copy(), data.qvel.copy()
-        stage = self._evaluate(t, tau, current=True)
-        w = v0
+        stage = self._evaluate(t, tau, q0, v0, current=True)
+        w, qc = v0, np.empty_like(q0)
         vel, acc, power = v0.copy(), stage.qacc.copy(), stage.power.copy()
         for c, weight in ((0.5, 2.0), (0.5, 2.0), (1.0, 1.0)):
-            qc = q0.copy()
+            qc[:] = q0
             mujoco.mj_integratePos(model, qc, w, c * h)
             w = v0 + c * h * stage.qacc
-            data.qpos[:], data.qvel[:] = qc, w
-            stage = self._evaluate(t + c * h, tau, current=False)
+            stage = self._evaluate(t + c * h, tau, qc, w, current=False)
             vel += weight * w
             acc += weight * stage.qacc
             power += weight * stage.power
@@ -139,29 +148,26 @@ class MujocoPlant(Plant):
         mujoco.mj_forward(model, data)
         return PlantStep(self.q, self.v, h * power[0] / 6.0, h * power[1] / 6.0)
 
-    def _evaluate(self, t: float, tau: np.ndarray, current: bool) -> _Stage:
-        """Dynamics at data's (qpos, qvel) under tau and the external force at time t [s].
+    def _evaluate(self, t, tau, qpos, qvel, current: bool) -> _Stage:
+        """Dynamics at (qpos, qvel) under tau and the external force at time t [s].
 
         ``current``: data is already forwarded at this state (only the torques changed), so
         the position and velocity stages are skipped.
         """
         model, data, arm = self.arm.model, self.data, self.arm
-        v = self.v
-        tau_ext = self._external_torque(t, self.q, v)
-        data.ctrl[:] = (arm.A_pinv.T @ tau)[arm.motors]
-        data.qfrc_applied[arm.dofs] = arm.A_pinv.T @ tau_ext
+        v = arm.A_pinv @ qvel[self._iv]
+        tau_ext = self._no_torque
+        if self.external is not None:
+            tau_ext = self.external(t, self.robot.task_kinematics(self._q_of(qpos), v)).tau
+            data.qfrc_applied[self._iv] = arm.A_pinv.T @ tau_ext
         if current:
             mujoco.mj_forwardSkip(model, data, _VEL, 0)
         else:
+            data.qpos[:], data.qvel[:] = qpos, qvel
             mujoco.mj_forward(model, data)
-        tau_c = arm.A.T @ contact_joint_torque(model, data)[arm.dofs]
-        tau_ext = tau_ext + tau_c
-        return _Stage(data.qacc.copy(), np.array([tau @ v, tau_ext @ v]), tau_ext)
-
-    def _external_torque(self, t: float, q: np.ndarray, v: np.ndarray) -> np.ndarray:
-        if self.external is None:
-            return np.zeros(self.robot.nv)
-        return self.external(t, self.robot.task_kinematics(q, v)).tau
+        if data.ncon:
+            tau_ext = tau_ext + arm.A.T @ contact_joint_torque(model, data)[self._iv]
+        return _Stage(data.qacc.copy(), np.array([tau @ v, tau_ext @ v]), tau_ext, v)
 
     # ------------------------------------------------------------ what it feels
     def load(self, t: float, kin) -> ExternalLoad:
@@ -193,3 +199,10 @@ class MujocoPlant(Plant):
             masses = model.body_mass[self._object_bodies]
             potential += float(masses @ (data.xipos[self._object_bodies] @ model.opt.gravity))
         return Energy(kinetic, potential)
+
+
+def _slice_if_contiguous(index: np.ndarray) -> slice | np.ndarray:
+    """A slice for consecutive addresses (a view, no copy), else the index array."""
+    if len(index) and np.array_equal(index, np.arange(index[0], index[0] + len(index))):
+        return slice(int(index[0]), int(index[0]) + len(index))
+    return index
