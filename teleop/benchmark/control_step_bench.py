@@ -4,7 +4,9 @@ For each pair: run a short simulation, take the states it visited, and time on t
 
 * the control step, ``TeleopController.step`` (kinematics and dynamics update, mapping,
   decomposition, controllers, observer);
-* the baseline, the Pinocchio calls that step cannot avoid: for each arm ``crba`` (M),
+* the baseline, the Pinocchio calls that step cannot avoid: for each arm (on its
+  :attr:`~teleop.robot.robot_model.RobotModel.dynamics_model`, after the compiled twin map
+  ``twin.expand`` for an arm with mimic joints) ``crba`` (M),
   ``computeCoriolisMatrix`` (C, and the joint Jacobians and their time variation),
   ``updateFramePlacement`` (x), ``getFrameJacobian`` (J), ``getFrameJacobianTimeVariation``
   (Jdot);
@@ -118,7 +120,7 @@ def baseline_timer(scenario: Scenario, states):
             start = clock()
             for (model, data, fid, tw), q, v in zip(arms, (q1, q2), (v1, v2), strict=True):
                 if tw is not None:
-                    q, v = tw.q(q), tw.v(v)
+                    q, v = tw.expand(q, v)  # the same compiled map as Robot.update
                 pin.crba(model, data, q)
                 pin.computeCoriolisMatrix(model, data, q, v)
                 pin.updateFramePlacement(model, data, fid)

@@ -14,9 +14,11 @@ from typing import NamedTuple
 import numpy as np
 import pinocchio as pin
 
+from teleop.jit.checks_kernel import all_finite
 from teleop.jit.dynamics_kernel import inertia_solve
 from teleop.robot.robot_model import RobotModel
 from teleop.robot.robot_state import RobotState
+from teleop.robot.state_checks import state_error
 from teleop.robot.task_space import TaskSpace
 
 __all__ = ["Robot", "TaskKinematics"]
@@ -94,7 +96,10 @@ class Robot(RobotModel):
             DimensionError: q or v of the wrong length.
             NonFiniteStateError: q or v holds a NaN or an infinity.
         """
-        q, v = self.check_state(q, v)
+        q = np.asarray(q, dtype=float)  # check_state, inlined on the hot path
+        v = np.zeros(self._nv) if v is None else np.asarray(v, dtype=float)
+        if q.shape != (self._nq,) or v.shape != (self._nv,) or not all_finite(q, v):
+            raise state_error(self, q, v)
         tw = self._twin
         qd, vd = (q, v) if tw is None else tw.expand(q, v)
         model, data, fid = self._dyn_model, self._dyn_data, self._fid
