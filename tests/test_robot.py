@@ -201,6 +201,9 @@ def test_update_refuses_a_non_finite_state(master, bad):
         master.check_q(q_bad)
     with pytest.raises(NonFiniteStateError):
         master.check_v(v_bad)
+    for getter in GETTERS.values():
+        with pytest.raises(NonFiniteStateError):
+            getter(master, q_bad, v)
 
 
 def test_a_non_finite_state_is_a_teleop_error():

@@ -96,7 +96,7 @@ class Robot(RobotModel):
             DimensionError: q or v of the wrong length.
             NonFiniteStateError: q or v holds a NaN or an infinity.
         """
-        q = np.asarray(q, dtype=float)  # check_state, inlined on the hot path
+        q = np.asarray(q, dtype=float)  # check_q and check_v in one compiled call
         v = np.zeros(self._nv) if v is None else np.asarray(v, dtype=float)
         if q.shape != (self._nq,) or v.shape != (self._nv,) or not all_finite(q, v):
             raise state_error(self, q, v)
@@ -122,40 +122,42 @@ class Robot(RobotModel):
         g = np.zeros(self._nv) if g is None else g
         return RobotState(q, v, M, C, g, x, xdot, J, Jdot, R, 0.0 if U is None else U)
 
-    # ---------------------------------------------------- single getters (one pass each)
+    # ------------------------------ single getters (one pass each, inputs checked)
     def mass_matrix(self, q: np.ndarray) -> np.ndarray:
         """Joint-space inertia M(q) [kg m^2], full symmetric (one ``crba``)."""
-        M = pin.crba(self._dyn_model, self._dyn_data, self._expand(q)[0])
+        M = pin.crba(self._dyn_model, self._dyn_data, self._checked(q)[0])
         return M if self._twin is None else self._twin.congruent(M)
 
     def coriolis_matrix(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
         """Coriolis matrix C(q, v) [kg m^2/s], Pinocchio's, so that Mdot = C + C^T."""
-        C = pin.computeCoriolisMatrix(self._dyn_model, self._dyn_data, *self._expand(q, v))
+        C = pin.computeCoriolisMatrix(self._dyn_model, self._dyn_data, *self._checked(q, v))
         return C if self._twin is None else self._twin.congruent(C)
 
     def gravity(self, q: np.ndarray) -> np.ndarray:
         """Generalized gravity g(q) [N m] (one ``computeGeneralizedGravity``)."""
+        qd = self._checked(q)[0]
         if not self._gravity_on:
             return np.zeros(self._nv)
-        g = pin.computeGeneralizedGravity(self._dyn_model, self._dyn_data, self._expand(q)[0])
+        g = pin.computeGeneralizedGravity(self._dyn_model, self._dyn_data, qd)
         return g if self._twin is None else self._twin.force(g)
 
     def potential_energy(self, q: np.ndarray) -> float:
         """Gravitational potential energy [J], the one :meth:`update` gives; 0 without gravity."""
+        qd = self._checked(q)[0]
         if not self._gravity_on:
             return 0.0
-        return pin.computePotentialEnergy(self._dyn_model, self._dyn_data, self._expand(q)[0])
+        return pin.computePotentialEnergy(self._dyn_model, self._dyn_data, qd)
 
     def task_position(self, q: np.ndarray) -> np.ndarray:
         """Task position x(q) (task_dim,) [m], eq. (5) (forward kinematics of one frame)."""
         model, data = self._dyn_model, self._dyn_data
-        pin.forwardKinematics(model, data, self._expand(q)[0])
+        pin.forwardKinematics(model, data, self._checked(q)[0])
         return pin.updateFramePlacement(model, data, self._fid).translation[self._xrows]
 
     def task_jacobian(self, q: np.ndarray) -> np.ndarray:
         """Task Jacobian J(q) (task_dim, nv) [m/rad], eq. (6) (one frame Jacobian)."""
         model, data = self._dyn_model, self._dyn_data
-        J = pin.computeFrameJacobian(model, data, self._expand(q)[0], self._fid, _LWA)[self._rows]
+        J = pin.computeFrameJacobian(model, data, self._checked(q)[0], self._fid, _LWA)[self._rows]
         return J if self._twin is None else self._twin.columns(J)
 
     def task_jacobian_dot(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -164,7 +166,7 @@ class Robot(RobotModel):
         Linear in v: ``task_jacobian_dot(q, e_k)`` is dJ/dq_k.
         """
         model, data, fid = self._dyn_model, self._dyn_data, self._fid
-        pin.computeJointJacobiansTimeVariation(model, data, *self._expand(q, v))
+        pin.computeJointJacobiansTimeVariation(model, data, *self._checked(q, v))
         pin.updateFramePlacement(model, data, fid)
         Jdot = pin.getFrameJacobianTimeVariation(model, data, fid, _LWA)[self._rows]
         return Jdot if self._twin is None else self._twin.columns(Jdot)
@@ -172,7 +174,8 @@ class Robot(RobotModel):
     def task_kinematics(self, q: np.ndarray, v: np.ndarray) -> TaskKinematics:
         """Task position x [m], velocity xdot [m/s] and Jacobian J: what a contact needs.
 
-        One joint-Jacobian pass, cheaper than :meth:`update`; used by the simulator.
+        One joint-Jacobian pass, cheaper than :meth:`update`; used by the simulator's inner
+        loop, so q (nq,) and v (nv,) are not checked.
         """
         model, data, fid = self._dyn_model, self._dyn_data, self._fid
         pin.computeJointJacobians(model, data, self._expand(q, v)[0])
@@ -187,7 +190,7 @@ class Robot(RobotModel):
 
         M from ``crba`` and C v + g from ``nonLinearEffects`` (RNEA), solved by Cholesky;
         the same for models with mimic joints (which Pinocchio's ABA rejects), reduced from
-        the twin.
+        the twin. The simulator's inner loop: q (nq,), v (nv,), tau (nv,) are not checked.
         """
         tw, model, data = self._twin, self._dyn_model, self._dyn_data
         qd, vd = self._expand(q, v)

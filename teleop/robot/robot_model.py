@@ -141,19 +141,6 @@ class RobotModel:
         return pin.integrate(self.model, pin.neutral(self.model), np.asarray(angles, float))
 
     # --------------------------------------------------------------- validation
-    def check_state(self, q, v=None) -> tuple[np.ndarray, np.ndarray]:
-        """(q, v) as float arrays of lengths nq and nv (v zero when None), finite.
-
-        Raises:
-            DimensionError: a wrong length.
-            NonFiniteStateError: a NaN or an infinity.
-        """
-        q = np.asarray(q, dtype=float)
-        v = np.zeros(self._nv) if v is None else np.asarray(v, dtype=float)
-        if q.shape != (self._nq,) or v.shape != (self._nv,) or not all_finite(q, v):
-            raise state_error(self, q, v)
-        return q, v
-
     def check_q(self, q) -> np.ndarray:
         """Return q as a float array, or raise if it is not of length nq or not finite."""
         q = np.asarray(q, dtype=float)
@@ -168,9 +155,13 @@ class RobotModel:
             raise state_error(self, None, v)
         return v
 
-    def _expand(self, q: np.ndarray, v: np.ndarray | None = None):
-        """(q, v) in the dynamics model's coordinates (the twin's buffers: use at once)."""
-        v = np.zeros(self._nv) if v is None else v
+    def _checked(self, q, v=None) -> tuple[np.ndarray, np.ndarray]:
+        """Checked (q, v) in the dynamics model's coordinates (a twin's buffers: use at once)."""
+        q = self.check_q(q)
+        return self._expand(q, np.zeros(self._nv) if v is None else self.check_v(v))
+
+    def _expand(self, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(q, v) in the dynamics model's coordinates, unchecked (a twin's buffers)."""
         return (q, v) if self._twin is None else self._twin.expand(q, v)
 
     def __repr__(self) -> str:
