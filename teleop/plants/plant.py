@@ -136,6 +136,8 @@ class Plant(ABC):
         ``start`` reaches the first step only. The works are summed over the steps [J].
         """
         out = self.step(t, tau, h, start)
+        if substeps == 1:
+            return out
         w_control, w_external = out.W_control, out.W_external
         for j in range(1, substeps):
             out = self.step(t + j * h, tau, h)

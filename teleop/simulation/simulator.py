@@ -9,11 +9,12 @@ hold). The arms are independent given the held torques, so the pair is two plant
 from __future__ import annotations
 
 import sys
+import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, NamedTuple
+from typing import NamedTuple
 
 import numpy as np
 
@@ -30,7 +31,7 @@ from teleop.simulation.log_layout import log_layout
 from teleop.simulation.run_log import RunLog
 
 #: A stop request checked at every tick: a ``threading.Event`` or a callable returning True.
-StopRequest = Any
+StopRequest = threading.Event | Callable[[], bool] | None
 
 
 @dataclass(frozen=True)
