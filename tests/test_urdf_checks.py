@@ -151,3 +151,14 @@ def test_inspect_refuses_a_hostile_urdf_in_one_line_with_exit_2(case, tmp_path):
 
 def test_errors_are_teleop_errors():
     assert issubclass(RobotModelError, TeleopError)
+
+
+def test_locking_a_mimicked_joint_locks_its_mimic_too():
+    robot = Robot.from_urdf("phantom_omni_3dof", frame="ee", task="xyz", locked_joints=["joint2"])
+    assert robot.joint_names == ["joint1", "joint3"]
+    assert robot.twin is None
+
+
+def test_a_frame_no_joint_moves_is_refused_with_the_frames_that_move(tmp_path):
+    with pytest.raises(RobotModelError, match=r"no joint .* moves frame 'base'.*'l1'"):
+        Robot.from_urdf(write(tmp_path), frame="base", task="xy")

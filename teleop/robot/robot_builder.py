@@ -103,6 +103,8 @@ def build_robot(
     frame_index(twin, frame)
     task = TaskSpace.parse(task)
     lock = joints_off_path(twin, frame) if locked_joints is None else list(locked_joints)
+    lock += [m.joint for m in source.mimics if m.mimicked in lock and m.joint not in lock]
+    _check_some_joint_moves(twin, frame, lock)
     if lock:
         twin = lock_joints(twin, lock)
     mimics = tuple(
@@ -118,11 +120,23 @@ def build_robot(
         for m in {id(model): model, id(twin): twin}.values():
             m.gravity.linear[:] = 0.0
     names = _dof_names(model)
-    check_moving_mass(twin, None if expansion is None else expansion.G, names)
+    G = None if expansion is None else expansion.G
+    check_moving_mass(twin, G, names, str(source.path))
     reference = reference_configuration(model, source.reference_q)
     return Robot(
         model, frame, task, source=source, twin=expansion, name=name, reference_q=reference
     )
+
+
+def _check_some_joint_moves(model: pin.Model, frame: str, lock: list[str]) -> None:
+    """Refuse a robot whose every joint is locked: nothing would move ``frame``."""
+    free = [model.names[j] for j in range(1, model.njoints) if model.joints[j].nv > 0]
+    if not set(free) - set(lock):
+        moving = [f.name for f in model.frames if f.parentJoint > 0]
+        raise RobotModelError(
+            f"no joint of robot {model.name!r} moves frame {frame!r} (joints locked: "
+            f"{listing(lock, 8)}); choose a frame on a moving link: {listing(moving, 12)}"
+        )
 
 
 def _dof_names(model: pin.Model) -> list[str]:

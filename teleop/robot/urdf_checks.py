@@ -77,7 +77,7 @@ def check_physics(root: ET.Element, name: str) -> None:
             _check_inertial(links[link_name], link_name, name)
 
 
-def check_moving_mass(model: pin.Model, G: np.ndarray | None, names: list[str]) -> None:
+def check_moving_mass(model: pin.Model, G: np.ndarray | None, names: list[str], name: str) -> None:
     """Refuse a model with a degree of freedom that moves no mass: M would be singular.
 
     Degree of freedom k moves the subtrees of the model's joints i with G[i, k] != 0 (the
@@ -87,6 +87,7 @@ def check_moving_mass(model: pin.Model, G: np.ndarray | None, names: list[str]) 
         model: The model the dynamics run on (a mimic model's independent twin).
         G: Velocity map (model.nv, dofs) of a mimic twin; None for the identity.
         names: The degrees of freedom's joint names, for the message.
+        name: The file, for the message.
 
     Raises:
         RobotModelError: naming the joint and its first link.
@@ -105,7 +106,7 @@ def check_moving_mass(model: pin.Model, G: np.ndarray | None, names: list[str]) 
         bodies = (f for f in model.frames if f.type == pin.FrameType.BODY)
         link = next((f.name for f in bodies if f.parentJoint == jid), "?")
         raise RobotModelError(
-            f"joint {names[k]!r} of robot {model.name!r} moves no mass (link {link!r} and "
+            f"URDF {name!r}: joint {names[k]!r} moves no mass (link {link!r} and "
             "the links it carries are massless), so the inertia matrix is singular; give "
             f"link {link!r} a positive mass and inertia"
         )
