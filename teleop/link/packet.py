@@ -19,7 +19,7 @@ All little-endian, no padding: ``struct`` format ``"<4sBBHQd"`` then ``"<{n}d"``
 from __future__ import annotations
 
 import struct
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import NamedTuple
 
 import numpy as np
@@ -60,6 +60,7 @@ class PacketLayout:
 
     kind: int
     fields: tuple[tuple[str, int], ...]
+    _slices: dict[str, slice] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
         if not 0 <= self.kind <= 255:
@@ -69,11 +70,21 @@ class PacketLayout:
             raise PacketError(f"packet fields {self.fields!r} need unique names, sizes >= 0")
         if self.size > 0xFFFF:
             raise PacketError(f"packet payload of {self.size} values is over 65535")
+        slices, start = {}, 0
+        for name, size in self.fields:
+            slices[name] = slice(start, start + size)
+            start += size
+        object.__setattr__(self, "_slices", slices)
 
     @property
     def size(self) -> int:
         """Number of float64 values in the payload."""
         return sum(size for _, size in self.fields)
+
+    @property
+    def sizes(self) -> dict[str, int]:
+        """The number of values of each named vector."""
+        return dict(self.fields)
 
     @property
     def nbytes(self) -> int:
@@ -82,29 +93,39 @@ class PacketLayout:
 
     def slices(self) -> dict[str, slice]:
         """Where each named vector sits in the payload."""
-        out, start = {}, 0
-        for name, size in self.fields:
-            out[name] = slice(start, start + size)
-            start += size
-        return out
+        return dict(self._slices)
 
     def compose(self, seq: int, stamp: float, **vectors) -> Packet:
-        """A packet from named vectors (every field given, each of its size)."""
+        """A packet from named vectors or arrays (every field given, each of its size).
+
+        Arrays are flattened in C order (a matrix field is its rows one after the other).
+        """
+        if len(vectors) != len(self.fields) or not all(n in vectors for n, _ in self.fields):
+            self._refuse_names(vectors)
+        payload = np.empty(self.size)
+        for name, size in self.fields:
+            value = vectors[name]
+            if np.size(value) != size:
+                shape = np.shape(value)
+                raise PacketError(f"packet field {name!r} has shape {shape}, needs {size} values")
+            payload[self._slices[name]] = np.ravel(value)
+        return Packet(int(seq), float(stamp), payload)
+
+    def packet(self, seq: int, stamp: float, payload: np.ndarray) -> Packet:
+        """A packet from a payload already in the layout's order (only its size is checked)."""
+        if payload.shape != (self.size,):
+            raise PacketError(f"payload of {payload.shape} does not fit ({self.size},)")
+        return Packet(seq, stamp, payload)
+
+    def _refuse_names(self, vectors: dict) -> None:
         missing = [name for name, _ in self.fields if name not in vectors]
         extra = sorted(set(vectors) - {name for name, _ in self.fields})
-        if missing or extra:
-            valid = listing(name for name, _ in self.fields)
-            raise PacketError(f"packet fields missing {missing}, unknown {extra}; fields: {valid}")
-        parts = [np.atleast_1d(np.asarray(vectors[name], dtype=float)) for name, _ in self.fields]
-        for (name, size), part in zip(self.fields, parts, strict=True):
-            if part.shape != (size,):
-                raise PacketError(f"packet field {name!r} has shape {part.shape}, needs ({size},)")
-        payload = np.concatenate(parts) if parts else np.zeros(0)
-        return Packet(int(seq), float(stamp), payload)
+        valid = listing(name for name, _ in self.fields)
+        raise PacketError(f"packet fields missing {missing}, unknown {extra}; fields: {valid}")
 
     def field(self, packet: Packet, name: str) -> np.ndarray:
         """The named vector of a packet (a view into its payload)."""
-        return packet.payload[self.slices()[name]]
+        return packet.payload[self._slices[name]]
 
     def pack(self, packet: Packet) -> bytes:
         """The packet as bytes (layout in the module docstring)."""

@@ -9,7 +9,6 @@ from teleop.link.channel import Link
 from teleop.observer.human_torque_observer import HumanTorqueObserver
 from teleop.passivity.energy_tank import TankParams
 from teleop.passivity.tdpa import TdpaParams
-from teleop.robot.robot import Robot
 from teleop.sites.master_site import MasterSite
 from teleop.sites.site_passivity import passivity_layers
 from teleop.sites.slave_site import SlaveSite
@@ -19,7 +18,6 @@ from teleop.sites.split_controller import SplitController
 def build_split(
     controller: TeleopController,
     observer: HumanTorqueObserver | None,
-    master_view: Robot,
     link: Link,
     passivity: str = "none",
     tdpa: TdpaParams | None = None,
@@ -31,7 +29,6 @@ def build_split(
     Args:
         controller: The decomposed controller; it must have no observer of its own.
         observer: The human-torque observer, run at the master site (None: true torque).
-        master_view: A second instance of the master's model, for the slave site.
         link: The two channels.
         passivity: ``"none"``, ``"tdpa"`` or ``"tank"``.
         tdpa: TDPA clamps (defaults when None).
@@ -43,6 +40,6 @@ def build_split(
     layer_m, layer_s = passivity_layers(passivity, tdpa, tank)
     return SplitController(
         MasterSite(master, observer, layer_m, limit),
-        SlaveSite(controller, master_view, layer_s),
+        SlaveSite(controller, layer_s),
         link,
     )

@@ -16,7 +16,7 @@ from teleop.link.packet import Packet
 from teleop.observer.human_torque_observer import HumanTorqueObserver
 from teleop.robot.robot import Robot
 from teleop.robot.robot_state import RobotState
-from teleop.sites.layouts import force_layout, state_layout
+from teleop.sites.layouts import force_layout, state_layout, state_packet
 from teleop.sites.site_passivity import MasterPassivity
 
 
@@ -55,13 +55,14 @@ class MasterSite:
     ):
         self.robot, self.observer, self.passivity = robot, observer, passivity
         self.effort_limit = None if effort_limit is None else np.array(effort_limit, float)
-        self.state_layout = state_layout(robot.nq, robot.nv)
+        self.state_layout = None
         self.force_layout = force_layout(robot.task_dim)
         self._angles: np.ndarray | None = None
         self._tau_link = np.zeros(robot.nv)
 
     def start(self, s1: RobotState) -> None:
-        """Reset the observer at the initial state."""
+        """Reset the observer at the initial state; the state packets are shaped like s1."""
+        self.state_layout = state_layout(s1)
         if self.observer is not None:
             self.observer.reset(s1.v)
         self._angles, self._tau_link = None, np.zeros(self.robot.nv)
@@ -73,10 +74,8 @@ class MasterSite:
             tau_h = self.observer.update(s1, dt)
         else:
             tau_h = np.zeros(self.robot.nv) if tau_h_true is None else tau_h_true
-        return self.state_layout.compose(
-            seq, t, q1=s1.q, v1=s1.v, tau_h=tau_h, clutch=float(clutch),
-            energy=self.passivity.outgoing(ready),
-        )  # fmt: skip
+        energy = self.passivity.outgoing(ready)
+        return state_packet(self.state_layout, seq, t, s1, tau_h, clutch, energy)
 
     def act(self, s1: RobotState, packet: Packet | None, dt: float) -> MasterAction:
         """The torque from the newest force packet (None before the first)."""

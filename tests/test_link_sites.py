@@ -1,0 +1,81 @@
+"""The split loop: master site, link, slave site (docs/delay.md, section 1)."""
+
+import numpy as np
+import pytest
+
+from teleop.configs import PairConfig
+from teleop.link import ChannelParams, simulated_link
+from teleop.robot.loading import load_robot
+from teleop.simulation import Scenario
+from teleop.sites import build_split
+from teleop.sites.layouts import packet_state, state_layout, state_packet
+
+OMNI_PANDA = {
+    "name": "omni3_panda",
+    "task": {"axes": "xyz"},
+    "master": {"urdf": "phantom_omni_3dof"},
+    "slave": {"urdf": "panda"},
+    "duration_s": 2.0,
+}
+
+
+def _split_scenario(config: PairConfig, channel: ChannelParams, passivity="none", seed=0):
+    """The config's scenario with its controller replaced by the two sites and a link."""
+    scenario = Scenario.from_config(config)
+    controller = scenario.controller
+    observer, controller.observer = controller.observer, None  # the observer moves to the master
+    link = simulated_link(channel, channel, seed)
+    saturate = scenario.config.model.saturate_torques
+    split = build_split(controller, observer, link, passivity, saturate=saturate)
+    scenario.simulator.controller = split
+    return scenario, split
+
+
+def _figures(summary: dict, prefix=""):
+    for key, value in summary.items():
+        if isinstance(value, dict):
+            yield from _figures(value, prefix + key + ".")
+        elif isinstance(value, float) and "wall_clock" not in key and "real_time" not in key:
+            yield prefix + key, value
+
+
+@pytest.mark.parametrize("urdf, axes", [("phantom_omni_2dof", "xy"), ("ur5", "pose")])
+def test_state_packet_carries_the_state_bit_for_bit(urdf, axes):
+    robot = load_robot(urdf, None, axes, gravity=True)
+    rng = np.random.default_rng(1)
+    s = robot.update(robot.integrate(robot.neutral(), rng.normal(size=robot.nv), 0.3),
+                     rng.normal(size=robot.nv))  # fmt: skip
+    layout = state_layout(s)
+    tau_h = rng.normal(size=robot.nv)
+    packet = layout.unpack(layout.pack(state_packet(layout, 7, 0.25, s, tau_h, True, 0.5)))
+    back = packet_state(layout, packet)
+    for name in ("q", "v", "M", "C", "g", "x", "xdot", "J", "Jdot", "R"):
+        a, b = getattr(s, name), getattr(back, name)
+        assert (a is None and b is None) or np.array_equal(a, b), name
+    assert back.potential_energy == s.potential_energy
+    assert np.array_equal(layout.field(packet, "tau_h"), tau_h)
+    assert layout.field(packet, "clutch")[0] == 1.0 and layout.field(packet, "energy")[0] == 0.5
+
+
+@pytest.mark.parametrize("spec", ["paper", OMNI_PANDA], ids=["paper", "omni3_panda"])
+def test_an_ideal_link_at_the_control_rate_gives_todays_run(spec):
+    config = PairConfig.load(spec) if isinstance(spec, str) else PairConfig.from_dict(spec)
+    config = config.with_overrides(duration_s=min(3.0, config.model.duration_s))
+    reference = Scenario.from_config(config)
+    expected = dict(_figures(reference.summary(reference.run())))
+    scenario, split = _split_scenario(config, ChannelParams(rate_hz=config.model.control_rate_hz))
+    got = dict(_figures(scenario.summary(scenario.run())))
+    assert got.keys() == expected.keys()
+    for key, value in expected.items():
+        tol = 1e-15 if "residual" in key else 1e-12 * max(abs(value), 1e-300)
+        assert abs(got[key] - value) <= tol, (key, got[key], value)
+    stats = split.packet_stats()
+    assert stats["lost"] == stats["late_dropped"] == 0 and stats["sent"] > 0
+
+
+def test_without_passivity_a_long_delay_destabilises_the_paper_pair():
+    config = PairConfig.load("paper").with_overrides(duration_s=4.0)
+    scenario, split = _split_scenario(config, ChannelParams(delay_s=0.1))
+    result = scenario.run()
+    assert result.diverged is not None or split.record.W_link < 0
+    assert split.record.W_link < 0  # the link generated energy
