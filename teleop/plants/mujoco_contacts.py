@@ -10,11 +10,9 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-_CONTACT_ROWS = (
-    int(mujoco.mjtConstraint.mjCNSTR_CONTACT_FRICTIONLESS),
-    int(mujoco.mjtConstraint.mjCNSTR_CONTACT_PYRAMIDAL),
-    int(mujoco.mjtConstraint.mjCNSTR_CONTACT_ELLIPTIC),
-)
+#: The contact rows' types (frictionless, pyramidal, elliptic) are the last of mjtConstraint.
+_FIRST_CONTACT = int(mujoco.mjtConstraint.mjCNSTR_CONTACT_FRICTIONLESS)
+assert _FIRST_CONTACT == max(int(c) for c in mujoco.mjtConstraint.__members__.values()) - 2
 
 
 def contact_joint_torque(model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
@@ -22,7 +20,7 @@ def contact_joint_torque(model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarr
     out = np.zeros(model.nv)
     if data.nefc == 0:
         return out
-    force = np.where(np.isin(data.efc_type, _CONTACT_ROWS), data.efc_force, 0.0)
+    force = np.where(data.efc_type >= _FIRST_CONTACT, data.efc_force, 0.0)
     mujoco.mj_mulJacTVec(model, data, out, force)
     return out
 
