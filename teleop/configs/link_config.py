@@ -1,0 +1,84 @@
+"""The ``[link]`` table: a delayed, lossy link between the master and the slave site.
+
+Without the table a run has no link (one controller sees both arms, as in the paper). With
+it the loop is split into two sites (docs/delay.md); a zero-delay lossless link at the
+control rate gives the same run.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import Discriminator, Field, Tag
+
+from teleop.configs.config_types import NonNegative, Positive, Rate, Section, entries
+
+_DIRECTIONS = entries(2, "master_to_slave, slave_to_master")
+Probability = Annotated[float, Field(ge=0.0, lt=1.0, allow_inf_nan=False)]
+
+
+def _shape(value) -> str:
+    return "vector" if isinstance(value, list | tuple) else "scalar"
+
+
+def _per_direction(number):
+    """One number for both directions, or [master_to_slave, slave_to_master]."""
+    return Annotated[
+        Annotated[number, Tag("scalar")] | Annotated[list[number], _DIRECTIONS, Tag("vector")],
+        Discriminator(_shape),
+    ]
+
+
+PerDirection = _per_direction(NonNegative)
+LossPerDirection = _per_direction(Probability)
+
+
+class BurstLossConfig(Section):
+    """Gilbert-Elliott burst loss: per packet, good -> bad with ``enter``, bad -> good ``leave``."""
+
+    enter: Probability = Field(description="probability good -> bad per packet")
+    leave: Annotated[float, Field(gt=0.0, le=1.0, allow_inf_nan=False)] = Field(
+        description="probability bad -> good per packet (mean burst 1 / leave packets)"
+    )
+
+
+class TankConfig(Section):
+    """Energy tank levels [J] and transfer rate (docs/delay.md, section 5)."""
+
+    initial_J: NonNegative = 0.1
+    low_J: NonNegative = 0.01
+    band_J: NonNegative = 0.02
+    max_J: Positive = 1.0
+    desired_J: NonNegative = 0.1
+    transfer_fraction: Annotated[float, Field(ge=0.0, le=1.0, allow_inf_nan=False)] = 0.05
+
+
+class TdpaConfig(Section):
+    """TDPA clamps and thresholds (docs/delay.md, section 4)."""
+
+    damping_max: NonNegative = Field(500.0, description="largest adaptive damping [N s/m]")
+    velocity_min: NonNegative = Field(1e-4, description="no damping below this speed [m/s]")
+    force_min: NonNegative = Field(1e-3, description="no correction below this force [N]")
+    correction_max: NonNegative = Field(0.5, description="largest velocity correction [m/s]")
+    drift_time_s: Positive | None = Field(1.0, description="drift recovery time [s] or None")
+
+
+class LinkConfig(Section):
+    """The link between the sites."""
+
+    delay_ms: PerDirection = Field(0.0, description="mean one-way delay [ms]")
+    jitter_ms: PerDirection = Field(0.0, description="standard deviation of the delay [ms]")
+    jitter: Literal["uniform", "normal", "exponential"] = "uniform"
+    loss: LossPerDirection = Field(0.0, description="independent loss probability")
+    burst_loss: BurstLossConfig | None = None
+    rate_hz: Rate | None = Field(None, description="packet rate [Hz] (None: control rate)")
+    seed: Annotated[int, Field(ge=0)] = 0
+    controller_site: Literal["slave"] = "slave"
+    passivity: Literal["none", "tdpa", "tank"] = "none"
+    tank: TankConfig = TankConfig()
+    tdpa: TdpaConfig = TdpaConfig()
+
+    def direction(self, key: str, index: int) -> float:
+        """A per-direction value (index 0: master -> slave, 1: slave -> master)."""
+        value = getattr(self, key)
+        return float(value[index] if isinstance(value, list) else value)

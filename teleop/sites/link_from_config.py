@@ -1,0 +1,40 @@
+"""The simulated link and the passivity parameters of a ``[link]`` table."""
+
+from __future__ import annotations
+
+from teleop.configs.link_config import LinkConfig
+from teleop.link.channel import Link
+from teleop.link.simulated_channel import ChannelParams, simulated_link
+from teleop.passivity.energy_tank import TankParams
+from teleop.passivity.tdpa import TdpaParams
+
+
+def channel_params(cfg: LinkConfig, index: int, control_rate_hz: float) -> ChannelParams:
+    """One direction's channel (index 0: master -> slave, 1: slave -> master), in SI units."""
+    burst = cfg.burst_loss
+    return ChannelParams(
+        delay_s=1e-3 * cfg.direction("delay_ms", index),
+        jitter_s=1e-3 * cfg.direction("jitter_ms", index),
+        jitter=cfg.jitter,
+        loss=cfg.direction("loss", index),
+        burst_enter=0.0 if burst is None else burst.enter,
+        burst_leave=1.0 if burst is None else burst.leave,
+        rate_hz=control_rate_hz if cfg.rate_hz is None else cfg.rate_hz,
+    )
+
+
+def link_from_config(cfg: LinkConfig, control_rate_hz: float) -> Link:
+    """The two simulated channels of the table, seeded by its ``seed``."""
+    return simulated_link(
+        channel_params(cfg, 0, control_rate_hz), channel_params(cfg, 1, control_rate_hz), cfg.seed
+    )
+
+
+def tank_params(cfg: LinkConfig) -> TankParams:
+    """The table's tank levels."""
+    return TankParams(**cfg.tank.model_dump())
+
+
+def tdpa_params(cfg: LinkConfig) -> TdpaParams:
+    """The table's TDPA clamps."""
+    return TdpaParams(**cfg.tdpa.model_dump())
