@@ -84,13 +84,15 @@ class MasterSite:
         else:
             f_rx = self.force_layout.field(packet, "f1")
             energy, seq = float(self.force_layout.field(packet, "energy")[0]), packet.seq
-        f = self.passivity.force(s1, f_rx, energy, seq, self._sample_work(s1), dt)
+        work = self._sample_work(s1) if self.passivity.books_work else 0.0
+        f = self.passivity.force(s1, f_rx, energy, seq, work, dt)
         tau1 = s1.J.T @ f
         if self.robot.has_gravity:
             tau1 += s1.g
         limit = self.effort_limit
         saturated = bool(clip_in_place(tau1, limit)) if limit is not None else False
-        self._tau_link = tau1 - s1.g if self.robot.has_gravity else tau1.copy()
+        if self.passivity.books_work:
+            self._tau_link = tau1 - s1.g if self.robot.has_gravity else tau1.copy()
         if self.observer is not None:
             self.observer.commit(tau1)
         return MasterAction(tau1, f_rx, f, saturated)

@@ -37,6 +37,7 @@ class MasterPassivity:
 
     E_pc = 0.0
     level = float("nan")
+    books_work = False  # whether ``force`` needs the last sample's work
 
     def outgoing(self, ready: bool) -> float:
         """The energy value of the next state packet [J] (``ready``: it will go out)."""
@@ -70,6 +71,8 @@ class TdpaMaster(MasterPassivity):
 class TankMaster(MasterPassivity):
     """The master's tank pays for the force it applies; energy packets to and from the slave."""
 
+    books_work = True
+
     def __init__(self, params: TankParams | None = None):
         self.tank = EnergyTank(params)
         self.inbox = TankInbox(self.tank)
@@ -96,6 +99,7 @@ class SlavePassivity:
 
     E_pc = 0.0
     level = float("nan")
+    books_work = False  # whether ``torque_scale`` needs the last sample's work
 
     def outgoing(self, ready: bool) -> float:
         """The energy value of the next force packet [J]."""
@@ -133,6 +137,8 @@ class TdpaSlave(SlavePassivity):
 
 class TankSlave(SlavePassivity):
     """The slave site's tank pays for the slave's controller torque."""
+
+    books_work = True
 
     def __init__(self, params: TankParams | None = None):
         self.tank = EnergyTank(params)

@@ -91,6 +91,8 @@ class SlaveSite:
 
     def _scaled(self, out: ControlOutput, s2: RobotState, dt: float) -> ControlOutput:
         """tau2 with its controller part scaled by the layer (tanks), gravity kept."""
+        if not self.passivity.books_work:
+            return out
         g2 = s2.g if self.controller.slave.has_gravity else 0.0
         tau2_ctrl = out.tau2 - g2
         angles = self.controller.slave.angles(s2.q)

@@ -17,6 +17,7 @@ import numpy as np
 from teleop.control.teleop_controller import ControlOutput
 from teleop.link.channel import Link
 from teleop.robot.robot_state import RobotState
+from teleop.robot.task_space import task_error
 from teleop.sites.master_site import MasterSite
 from teleop.sites.slave_site import SlaveSite
 
@@ -32,6 +33,8 @@ class LinkRecord(NamedTuple):
         H_master: Master tank level [J] (nan without tanks).
         H_slave: Slave tank level [J] (nan without tanks).
         f1_k: Task force the master applied (m,) [N].
+        xE_delayed: The coordination error the controller saw, x1(t - delay) - x2(t) (m,)
+            [m] (mapped; the output's xE is the true x1(t) - x2(t)).
     """
 
     W_link: float
@@ -39,6 +42,7 @@ class LinkRecord(NamedTuple):
     H_master: float
     H_slave: float
     f1_k: np.ndarray
+    xE_delayed: np.ndarray
 
 
 class SplitController:
@@ -85,19 +89,20 @@ class SplitController:
         s2m.send(t, self.slave_site.packet(t, k, step.f1, s2m.ready(t)))
         act = self.master_site.act(s1, s2m.receive(t), dt)
         self._W += (np.dot(step.f1_held, step.xdot1_used) - np.dot(act.f1, s1.xdot)) * dt
-        self.record = self._record(act.f1)
         out: ControlOutput = step.out
-        return dataclasses.replace(
-            out, tau1=act.tau1, master=s1, saturated=out.saturated or act.saturated
-        )
+        self.record = self._record(act.f1, out.xE)
+        s1m = self.slave_site.controller.mapping.apply(s1)
+        xE = task_error(s1m.x, s1m.R, s2.x, s2.R)
+        saturated = out.saturated or act.saturated
+        return dataclasses.replace(out, tau1=act.tau1, master=s1, xE=xE, saturated=saturated)
 
-    def _record(self, f1: np.ndarray) -> LinkRecord:
+    def _record(self, f1: np.ndarray, xE_delayed: np.ndarray) -> LinkRecord:
         mp, sp = self.master_site.passivity, self.slave_site.passivity
         E_pc = mp.E_pc + sp.E_pc
         tanks = [getattr(p, "tank", None) for p in (mp, sp)]
         if all(tank is not None for tank in tanks):
             E_pc += sum(t.overflow_J + t.sent_J - t.received_J for t in tanks)
-        return LinkRecord(self._W, E_pc, mp.level, sp.level, f1)
+        return LinkRecord(self._W, E_pc, mp.level, sp.level, f1, xE_delayed)
 
     def packet_stats(self) -> dict:
         """Packets sent, lost and late-dropped over both channels."""
