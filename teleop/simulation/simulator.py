@@ -59,6 +59,14 @@ class RunResult:
     interrupted: bool = False
 
 
+class Works(NamedTuple):
+    """Cumulative works int tau^T v dt since the start [J]."""
+
+    W_ctrl: float
+    W_human: float
+    W_env: float
+
+
 class Tick(NamedTuple):
     """What a control tick hands on: the held torques, the plants' starts, a divergence."""
 
@@ -181,7 +189,7 @@ class Simulator:
             self.operator.start(self.controller.master_state.R)
         self.master_plant.reset(q1, v1)
         self.slave_plant.reset(q2, v2)
-        works = np.zeros(3)  # (W_ctrl, W_human, W_env) [J], a new array per interval
+        works = Works(0.0, 0.0, 0.0)
         diverged, interrupted = None, False
         start = time.perf_counter()
         for k in range(ticks + 1):
@@ -205,13 +213,14 @@ class Simulator:
         log.flush()
         return RunResult(log, diverged, time.perf_counter() - start, interrupted)
 
-    def _interval(self, t: float, tick: Tick, works: np.ndarray):
+    def _interval(self, t: float, tick: Tick, works: Works):
         """Both plants over one control interval: the new state and the new works."""
         h, n = self.physics_dt, self.substeps
         a = self.master_plant.advance(t, tick.tau1, h, n, tick.start1)
         b = self.slave_plant.advance(t, tick.tau2, h, n, tick.start2)
-        step_works = np.array([a.W_control + b.W_control, a.W_external, b.W_external])
-        return (a.q, a.v, b.q, b.v), works + step_works
+        ctrl, human, env = works
+        works = Works(ctrl + (a.W_control + b.W_control), human + a.W_external, env + b.W_external)
+        return (a.q, a.v, b.q, b.v), works
 
     def _tick(self, t, q1, v1, q2, v2, works, log: RunLog) -> Tick:
         """Sense, control, log: one control tick at time t [s]."""
@@ -224,8 +233,8 @@ class Simulator:
         out = self.controller.control(s1, s2, load2.tau, self.control_dt, true_h)
         e1, e2 = self.master_plant.energy(s1), self.slave_plant.energy(s2)
         e_kin = e1.kinetic + e2.kinetic
-        flags_and_energies = np.array(
-            [out.clutched, out.saturated, out.damped, e_kin, e1.potential + e2.potential],
+        scalars = np.array(
+            [out.clutched, out.saturated, out.damped, e_kin, e1.potential + e2.potential, *works],
             dtype=float,
         )
         f_e = np.zeros(len(s2.x)) if load2.f is None else load2.f
@@ -244,8 +253,7 @@ class Simulator:
             load2.tau,
             f_e,
             out.xE,
-            flags_and_energies,
-            works,
+            scalars,
         )
         cause = None
         if not all_finite(out.tau1, out.tau2):
