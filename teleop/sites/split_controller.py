@@ -104,6 +104,23 @@ class SplitController:
             E_pc += sum(t.overflow_J + t.sent_J - t.received_J for t in tanks)
         return LinkRecord(self._W, E_pc, mp.level, sp.level, f1, xE_delayed)
 
+    def log_groups(self) -> tuple[tuple[str, int, str, bool], ...]:
+        """The log columns a split run adds: (name, size, unit, scalar) in :meth:`log_row` order."""
+        robot = self.master_site.robot
+        m = robot.task_dim
+        task = "m, rad" if m > len(robot.task.position_rows) else "m"
+        scalars = [(name, 1, "J", True) for name in ("W_link", "E_pc", "H_master", "H_slave")]
+        return (
+            *scalars,
+            ("f1_k", m, "N" if task == "m" else "N, N m", False),
+            ("xE_delayed", m, task, False),
+        )
+
+    def log_row(self) -> np.ndarray:
+        """This tick's link columns (after :meth:`control`)."""
+        r = self.record
+        return np.concatenate(((r.W_link, r.E_pc, r.H_master, r.H_slave), r.f1_k, r.xE_delayed))
+
     def packet_stats(self) -> dict:
         """Packets sent, lost and late-dropped over both channels."""
         a, b = self.link.master_to_slave.stats(), self.link.slave_to_master.stats()
