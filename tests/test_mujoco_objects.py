@@ -5,10 +5,13 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 import pytest
+from pydantic import ValidationError
 
+from teleop.configs.config_errors import config_error
 from teleop.environment.wall import Wall
 from teleop.errors import ConfigError
 from teleop.plants.objects import SceneObject, wall_box
+from teleop.plants.objects_config import ObjectConfig
 
 RADIUS = 0.01
 PAPER_WALL = Wall([((0.0, 0.0), (-1.0, 0.0)), ((0.0, -0.2), (0.0, 1.0))], 15.0, 5.0)
@@ -57,27 +60,29 @@ def test_walls_whose_faces_are_not_orthogonal_are_refused_with_the_way_out():
 
 
 def test_object_from_config_reads_sizes_friction_and_mass():
-    obj = SceneObject.from_config(
-        {"type": "box", "size": [0.1, 0.2, 0.3], "pos": [1, 2, 3], "friction": 0.5, "mass_kg": 2}
-    )
-    assert obj.loose and obj.mass_kg == 2.0
+    entry = {"type": "box", "size": [0.1, 0.2, 0.3], "pos": [1.0, 2.0, 3.0], "friction": 0.5}
+    obj = SceneObject.from_config(ObjectConfig(**entry, mass_kg=2.0), index=4)
+    assert obj.loose and obj.mass_kg == 2.0 and obj.name == "box4"
     assert obj.half_sizes() == [0.05, 0.1, 0.15]
-    assert obj.friction[0] == 0.5 and len(obj.friction) == 3
+    assert obj.friction == (0.5, 0.005, 0.0001)  # torsional and rolling: MuJoCo's defaults
 
 
 @pytest.mark.parametrize(
     ("entry", "message"),
     [
-        ({"type": "cone"}, r"objects\[0\]\.type = 'cone'; types: 'box'"),
-        ({"type": "box", "size": [1, 2]}, r"objects\[0\]\.size .*3 positive numbers"),
-        ({"type": "sphere", "size": [0.1], "colour": 1}, r"unknown key\(s\) 'colour'"),
-        ({"type": "plane", "mass_kg": 1.0}, r"a plane cannot be loose"),
-        ({"type": "sphere", "size": [0.1], "mass_kg": -1}, r"mass_kg = -1"),
+        ({"type": "cone"}, r"objects\[0\]\.type"),
+        ({"type": "box", "size": [1.0, 2.0]}, r"objects\[0\]\.size must have 3 entries for a box"),
+        ({"type": "sphere", "size": [0.1], "colour": 1}, r"unknown key 'colour'"),
+        ({"type": "plane", "mass_kg": 1.0}, r"objects\[0\]\.mass_kg must be left out"),
+        ({"type": "sphere", "size": [0.1], "mass_kg": -1.0}, r"objects\[0\]\.mass_kg must be > 0"),
     ],
 )
-def test_bad_object_entries_name_the_key_and_the_valid_choices(entry, message):
-    with pytest.raises(ConfigError, match=message):
-        SceneObject.from_config(entry)
+def test_bad_object_entries_name_the_key_and_the_way_out(entry, message):
+    with pytest.raises(ConfigError, match=message.replace(r"objects\[0\]\.", "")):
+        try:
+            ObjectConfig.model_validate(entry)
+        except ValidationError as err:
+            raise config_error(err) from None
 
 
 def test_a_loose_object_falls_and_a_fixed_one_does_not():

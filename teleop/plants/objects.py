@@ -8,7 +8,7 @@ one box geom whose faces lie on the wall's planes (``docs/mujoco.md``).
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import mujoco
@@ -16,17 +16,15 @@ import numpy as np
 import pinocchio as pin
 
 from teleop.environment.wall import Wall
-from teleop.errors import ConfigError, listing
+from teleop.errors import ConfigError
+from teleop.plants.objects_config import ObjectConfig
 
-#: Size entries per kind [m]: box edge lengths, sphere radius, cylinder radius and length.
-SIZES = {"box": 3, "sphere": 1, "cylinder": 2, "plane": 0}
 _GEOM = {
     "box": mujoco.mjtGeom.mjGEOM_BOX,
     "sphere": mujoco.mjtGeom.mjGEOM_SPHERE,
     "cylinder": mujoco.mjtGeom.mjGEOM_CYLINDER,
     "plane": mujoco.mjtGeom.mjGEOM_PLANE,
 }
-OBJECT_KEYS = ("type", "name", "size", "pos", "rpy", "friction", "mass_kg", "rgba")
 #: Half-depth [m] of the box that stands for a wall, behind its faces.
 WALL_DEPTH_M = 1.0
 
@@ -57,37 +55,18 @@ class SceneObject:
     rgba: tuple[float, float, float, float] = (0.6, 0.6, 0.6, 1.0)
 
     @classmethod
-    def from_config(cls, entry: Mapping, index: int = 0) -> SceneObject:
-        """Build from one ``[[objects]]`` table; bad keys or values raise ConfigError."""
-        where = f"objects[{index}]"
-        unknown = sorted(set(entry) - set(OBJECT_KEYS))
-        if unknown:
-            raise ConfigError(
-                f"{where}: unknown key(s) {listing(unknown)}; keys: {listing(OBJECT_KEYS)}"
-            )
-        kind = entry.get("type")
-        if kind not in SIZES:
-            raise ConfigError(f"{where}.type = {kind!r}; types: {listing(SIZES)}")
-        size = _floats(entry.get("size", []), f"{where}.size", SIZES[kind], positive=True)
-        friction = entry.get("friction", cls.friction)
-        friction = [friction] if isinstance(friction, int | float) else list(friction)
-        friction = friction + list(cls.friction[len(friction) :])
-        mass = entry.get("mass_kg")
-        if mass is not None and (not isinstance(mass, int | float) or mass <= 0):
-            raise ConfigError(
-                f"{where}.mass_kg = {mass!r}: give a positive mass [kg] or leave it out"
-            )
-        if mass is not None and kind == "plane":
-            raise ConfigError(f"{where}: a plane cannot be loose; remove mass_kg")
+    def from_config(cls, entry: ObjectConfig, index: int = 0) -> SceneObject:
+        """Build from one checked ``[[objects]]`` table (the ``index``-th: its default name)."""
+        friction = entry.friction if isinstance(entry.friction, list) else [entry.friction]
         return cls(
-            kind=kind,
-            size=tuple(size),
-            pos=tuple(_floats(entry.get("pos", [0, 0, 0]), f"{where}.pos", 3)),
-            rpy=tuple(_floats(entry.get("rpy", [0, 0, 0]), f"{where}.rpy", 3)),
-            friction=tuple(_floats(friction, f"{where}.friction", 3, positive=True)),
-            mass_kg=None if mass is None else float(mass),
-            name=str(entry.get("name", f"{kind}{index}")),
-            rgba=tuple(_floats(entry.get("rgba", cls.rgba), f"{where}.rgba", 4)),
+            kind=entry.type,
+            size=tuple(entry.size),
+            pos=tuple(entry.pos),
+            rpy=tuple(entry.rpy),
+            friction=tuple(friction) + cls.friction[len(friction) :],
+            mass_kg=entry.mass_kg,
+            name=entry.name or f"{entry.type}{index}",
+            rgba=tuple(entry.rgba),
         )
 
     @property
@@ -181,14 +160,3 @@ def mj_quat(rotation: np.ndarray) -> list[float]:
     """MuJoCo's (w, x, y, z) quaternion of a rotation matrix."""
     x, y, z, w = pin.Quaternion(rotation).coeffs()
     return [w, x, y, z]
-
-
-def _floats(values, key: str, count: int, positive: bool = False) -> list[float]:
-    try:
-        out = [float(v) for v in values]
-    except (TypeError, ValueError):
-        raise ConfigError(f"{key} = {values!r}: give {count} numbers") from None
-    if len(out) != count or (positive and any(v <= 0 for v in out)):
-        what = "positive numbers" if positive else "numbers"
-        raise ConfigError(f"{key} = {values!r}: give {count} {what}")
-    return out
