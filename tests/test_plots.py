@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 
@@ -36,5 +37,8 @@ def test_importing_the_plots_selects_no_backend_and_no_pyplot():
         "print('matplotlib.pyplot' in sys.modules, "
         "matplotlib.rcParams._get_backend_or_none())"
     )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    env = {k: v for k, v in os.environ.items() if k != "MPLBACKEND"}  # no backend asked for
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env
+    )
     assert out.stdout.split() == ["False", "None"]

@@ -12,7 +12,6 @@ import sys
 import threading
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
 from pathlib import Path
 from typing import NamedTuple
 
@@ -29,34 +28,10 @@ from teleop.plants.plant import ExternalLoad, Plant, StepStart
 from teleop.robot.robot import Robot
 from teleop.simulation.log_layout import log_layout
 from teleop.simulation.run_log import RunLog
+from teleop.simulation.run_result import Divergence, RunResult
 
 #: A stop request checked at every tick: a ``threading.Event`` or a callable returning True.
 StopRequest = threading.Event | Callable[[], bool] | None
-
-
-@dataclass(frozen=True)
-class Divergence:
-    """Why and when a run stopped early."""
-
-    time_s: float
-    cause: str
-
-
-@dataclass(frozen=True)
-class RunResult:
-    """A finished (or stopped) run; the log holds every tick up to the end or the stop.
-
-    Attributes:
-        log: One row per control tick.
-        diverged: None, or when and why the run stopped.
-        wall_clock_s: Time the run took [s].
-        interrupted: The run was stopped on request before its duration.
-    """
-
-    log: RunLog
-    diverged: Divergence | None
-    wall_clock_s: float
-    interrupted: bool = False
 
 
 class Works(NamedTuple):
@@ -177,18 +152,10 @@ class Simulator:
                 when set, the run ends there with ``interrupted=True``, its log intact.
             log_folder: Where the log streams its rows (None: a temporary folder).
         """
-        m, s = self.master, self.slave
-        q1, q2 = m.check_q(q1).copy(), s.check_q(q2).copy()
-        v1 = np.zeros(m.nv) if v1 is None else m.check_v(v1).copy()
-        v2 = np.zeros(s.nv) if v2 is None else s.check_v(v2).copy()
+        q1, v1, q2, v2 = self._start(q1, q2, v1, v2)
         stopped = _stop_check(stop)
         ticks = int(round(duration_s / self.control_dt))
         log = RunLog(self.log_layout(), log_folder)
-        self.controller.start(q1, v1, q2, v2)
-        if self.operator is not None:
-            self.operator.start(self.controller.master_state.R)
-        self.master_plant.reset(q1, v1)
-        self.slave_plant.reset(q2, v2)
         works = Works(0.0, 0.0, 0.0)
         diverged, interrupted = None, False
         start = time.perf_counter()
@@ -212,6 +179,19 @@ class Simulator:
                 progress(t / max(duration_s, 1e-12))
         log.flush()
         return RunResult(log, diverged, time.perf_counter() - start, interrupted)
+
+    def _start(self, q1, q2, v1, v2):
+        """Checked initial states; controller, operator and plants started there."""
+        m, s = self.master, self.slave
+        q1, q2 = m.check_q(q1).copy(), s.check_q(q2).copy()
+        v1 = np.zeros(m.nv) if v1 is None else m.check_v(v1).copy()
+        v2 = np.zeros(s.nv) if v2 is None else s.check_v(v2).copy()
+        self.controller.start(q1, v1, q2, v2)
+        if self.operator is not None:
+            self.operator.start(self.controller.master_state.R)
+        self.master_plant.reset(q1, v1)
+        self.slave_plant.reset(q2, v2)
+        return q1, v1, q2, v2
 
     def _interval(self, t: float, tick: Tick, works: Works):
         """Both plants over one control interval: the new state and the new works."""
