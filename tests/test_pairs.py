@@ -72,9 +72,9 @@ def test_square_pair_gives_the_same_run_in_both_modes(pinned_runs):
         assert (summary["mode"], summary["n1"], summary["n2"]) == (mode, 3, 3)
         assert summary["coordination_error_m"]["settled"] < 1e-3
         logs.append(result.log)
-    for column in ("x2_0", "x2_1", "x2_2", "tau1_0", "tau2_2", "W_ctrl"):
+    for group in ("x2", "tau1", "tau2", "W_ctrl"):
         np.testing.assert_allclose(
-            logs[0].column(column), logs[1].column(column), rtol=1e-6, atol=1e-9
+            logs[0].block(group), logs[1].block(group), rtol=1e-6, atol=1e-9, err_msg=group
         )
 
 
