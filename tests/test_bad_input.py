@@ -127,5 +127,7 @@ def test_unknown_key_in_an_arm_names_the_valid_keys():
 
 
 def test_unknown_anchoring_lists_the_valid_ones():
-    with pytest.raises(ConfigError, match="'absolute', 'relative'"):
+    with pytest.raises(
+        ConfigError, match="mapping.anchoring must be one of 'relative', 'absolute', got 'floating'"
+    ):
         Scenario.from_config(pair(mapping={"anchoring": "floating"}))

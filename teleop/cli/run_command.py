@@ -142,7 +142,7 @@ def run(args: argparse.Namespace) -> int:
     finally:
         discard(staging)
     print(headline(summary, out))
-    return _report(result, out, stop.signal is not None)
+    return _report(result, out, stop())
 
 
 def _simulate(scenario: Scenario, args, stop: StopRequest) -> RunResult:
@@ -159,19 +159,28 @@ def _simulate(scenario: Scenario, args, stop: StopRequest) -> RunResult:
 def _write(scenario: Scenario, result: RunResult, folder: Path, no_plots: bool) -> dict:
     """Log, layout, summary and config (and the plots) into the staging folder."""
     summary = scenario.summary(result)
-    result.log.write(folder)
-    (folder / SUMMARY_FILE).write_text(json.dumps(summary, indent=2) + "\n")
-    (folder / CONFIG_FILE).write_text(scenario.config.to_toml())
-    if not no_plots:
-        write_plots(result.log, folder / "plots")
+    try:
+        result.log.write(folder)
+        (folder / SUMMARY_FILE).write_text(json.dumps(summary, indent=2) + "\n")
+        (folder / CONFIG_FILE).write_text(scenario.config.to_toml())
+        if not no_plots:
+            write_plots(result.log, folder / "plots")
+    except OSError as err:
+        raise ConfigError(f"cannot write the run into {str(folder)!r}: {err.strerror}") from None
     return summary
 
 
 def _report(result: RunResult, out: Path, signalled: bool) -> int:
-    if result.interrupted or signalled:
-        t = result.log.last_row()[0] if result.log.rows else 0.0
+    if result.interrupted:
+        t = result.log.last_row()[result.log.layout.slice("t").start] if result.log.rows else 0.0
         print(
             f"teleop run: interrupted at t = {t:.3f} s; the log so far is in {out}",
+            file=sys.stderr,
+        )
+        return EXIT_INTERRUPTED
+    if signalled:
+        print(
+            f"teleop run: a stop signal came while the run was written; it is complete in {out}",
             file=sys.stderr,
         )
         return EXIT_INTERRUPTED

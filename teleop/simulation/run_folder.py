@@ -56,6 +56,8 @@ def load_run(folder: str | Path) -> RunFolder:
             f"{str(path)!r} is not a complete run: it holds no {' and no '.join(missing)}; "
             "give a folder written by 'teleop run' (or run it again)"
         )
+    if (path / LOG_FILE).stat().st_size == 0:
+        raise ConfigError(f"{str(path / LOG_FILE)!r} is empty: the run was not written")
     summary = read_summary(path / SUMMARY_FILE)
     config = PairConfig.load(path / CONFIG_FILE)
     log = RunLog.read(path)

@@ -1,0 +1,115 @@
+"""A real ``teleop run`` stopped by SIGINT or SIGTERM keeps what it computed, and a
+``--force`` run stopped while it writes leaves the earlier run or the new one, never a mix.
+
+Each test drives a ``python -m teleop run`` subprocess from a temporary folder; every
+wait is bounded and the process is killed by its PID in a ``finally``.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from cli_helpers import snapshot
+
+from teleop.cli.main import main
+from teleop.simulation.run_folder import load_run
+
+TIMEOUT_S = 120.0
+
+
+def start(cwd: Path, *args: str) -> subprocess.Popen:
+    return subprocess.Popen(
+        [sys.executable, "-m", "teleop", "run", *args],
+        cwd=cwd,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+
+
+def wait_for(condition, proc: subprocess.Popen, poll_s: float = 0.02) -> None:
+    """Poll until ``condition()`` holds; fail if the process ends first or time runs out."""
+    deadline = time.monotonic() + TIMEOUT_S
+    while not condition():
+        assert proc.poll() is None, proc.communicate()
+        assert time.monotonic() < deadline, "timed out"
+        time.sleep(poll_s)
+
+
+def staged(parent: Path, name: str) -> list[Path]:
+    return list(parent.glob(f".{name}.partial-*"))
+
+
+def finish(proc: subprocess.Popen) -> tuple[int, str]:
+    _, err = proc.communicate(timeout=TIMEOUT_S)
+    return proc.returncode, err
+
+
+def kill(proc: subprocess.Popen) -> None:
+    if proc.poll() is None:
+        os.kill(proc.pid, signal.SIGKILL)
+        proc.wait(timeout=TIMEOUT_S)
+
+
+@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM])
+def test_a_signalled_run_keeps_its_log_summary_and_config(tmp_path, signum):
+    proc = start(tmp_path, "paper", "--duration", "60", "--no-plots", "--out", "run")
+    try:
+        wait_for(lambda: staged(tmp_path, "run"), proc)  # simulating now
+        time.sleep(1.0)
+        os.kill(proc.pid, signum)
+        code, err = finish(proc)
+    finally:
+        kill(proc)
+    assert code == 130, err
+    assert err.strip().splitlines() == [err.strip()] and "interrupted at t =" in err
+    run = load_run(tmp_path / "run")  # complete and consistent: log, layout, summary, config
+    assert run.summary["interrupted"] is True
+    stopped_at = run.summary["duration_s"]
+    assert 0.0 < stopped_at < 60.0
+    assert run.log.rows == round(stopped_at * 1000) + 1
+    assert run.config["duration_s"] == 60.0  # the config repeats the whole run
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run"]  # no staging left
+
+
+def _earlier_run(tmp_path: Path, monkeypatch) -> dict[str, str]:
+    monkeypatch.chdir(tmp_path)
+    sigterm = signal.getsignal(signal.SIGTERM)
+    try:
+        assert main(["run", "paper", "--duration", "0.1", "--out", "run"]) == 0
+    finally:
+        signal.signal(signal.SIGTERM, sigterm)
+    return snapshot(tmp_path / "run")
+
+
+@pytest.mark.parametrize("signals", [[signal.SIGTERM], [signal.SIGINT, signal.SIGINT], ["KILL"]])
+def test_a_force_run_stopped_while_writing_leaves_one_whole_run(tmp_path, monkeypatch, signals):
+    old = _earlier_run(tmp_path, monkeypatch)
+    proc = start(tmp_path, "paper", "--duration", "1.0", "--out", "run", "--force")
+    try:
+        wait_for(lambda: any((s / "log.csv").exists() for s in staged(tmp_path, "run")), proc)
+        for signum in signals:
+            os.kill(proc.pid, signal.SIGKILL if signum == "KILL" else signum)
+            time.sleep(0.2)  # a second signal while the first one's writing goes on
+        code, err = finish(proc)
+    finally:
+        kill(proc)
+    now = snapshot(tmp_path / "run")
+    if now != old:  # then it is the new run, whole
+        run = load_run(tmp_path / "run")
+        assert run.summary["duration_s"] == pytest.approx(1.0) and run.log.rows == 1001
+        assert run.config["duration_s"] == 1.0
+        assert set(now) >= {"log.csv", "layout.json", "summary.json", "config.toml"}
+    if signals == ["KILL"]:
+        assert now == old  # killed: the staging folder is left aside, the old run whole
+    else:
+        if len(signals) == 1:  # one signal while writing: the writing is finished first
+            assert now != old and "stop signal came while the run was written" in err
+        assert code == 130, err
+        assert "Traceback" not in err
