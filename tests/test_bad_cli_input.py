@@ -75,6 +75,7 @@ CONFIG_CASES = {
     "scale-nan": (paper_with(mapping__scale=math.nan), "mapping.scale must be a finite"),
     "scale-zero": (paper_with(mapping__scale=0.0), "mapping.scale must be > 0"),
     "anchoring-unknown": (paper_with(mapping__anchoring="float"), "mapping.anchoring must be"),
+    "offset-length": (paper_with(mapping__offset=[0.0]), "mapping.offset must have 2 entries"),
     "base-two": (paper_with(slave__base_xyz=[0.0, 0.0]), "slave.base_xyz must have 3 entries"),
     "axes-unknown": (paper_with(task={"axes": "xq"}), "task.axes must be one of"),
     "clutch-single": (paper_with(operator__clutch=[[0.2]]), "operator.clutch[0] must have 2"),

@@ -98,6 +98,7 @@ def check_lengths(c: PairConfigModel, master: Robot, slave: Robot, source: str) 
     sized += [("null_space.gain", c.null_space.gain, "n2")]
     sized += [("null_space.damping", c.null_space.damping, "n2")]
     sized += [("observer.kf", c.observer.kf, "n1"), ("observer.kl", c.observer.kl, "n1")]
+    sized += [("mapping.offset", c.mapping.offset, "k")]
     sized += [("operator.stiffness", c.operator.stiffness, "k")]
     sized += [("operator.damping", c.operator.damping, "k")]
     for n, wall in enumerate(c.walls):
@@ -115,7 +116,8 @@ def check_lengths(c: PairConfigModel, master: Robot, slave: Robot, source: str) 
                 raise bad_value(f"{where}.joints", need, task.joints, source)
     for path, value, size in sized:
         if isinstance(value, list):
-            _exact(path, value, *per[size], source, scalar_ok=not path.endswith("q_ref"))
+            scalar_ok = not path.endswith(("q_ref", "offset"))
+            _exact(path, value, *per[size], source, scalar_ok=scalar_ok)
     _check_path(c, k, source)
 
 
