@@ -1,25 +1,24 @@
-"""Seeing a run: PNG figures, the meshcat scene, and a replay in headless Chromium."""
+"""Seeing a run: PNG figures, the meshcat scene (meshes, camera, trails, force), its HTML export."""
 
 from __future__ import annotations
 
-import os
-import shutil
-import signal
 import subprocess
 import sys
-import time
 
 import matplotlib.image as mpimg
 import numpy as np
 import pytest
+import umsgpack
 
 from teleop.configs import PairConfig
 from teleop.simulation import Scenario
+from teleop.viz.animation import animate_run, frame_rows, write_html
+from teleop.viz.camera import FOV_DEG, UP, side_view
+from teleop.viz.meshes import cluster_mesh
 from teleop.viz.plots import FIGURES
-from teleop.viz.replay import scene_for, show_row
-from teleop.viz.scene import close_viewer
-
-CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+from teleop.viz.replay import load_run, scene_for, show_row
+from teleop.viz.scene import FORCE_SCALE_M_PER_N, GHOST_TRAIL, static_viewer
+from teleop.viz.static_window import StaticWindow
 
 
 @pytest.fixture(scope="module")
@@ -35,6 +34,12 @@ def short_run(tmp_path_factory):
     )
     assert proc.returncode == 0, proc.stderr
     return out
+
+
+def scene_paths(window: StaticWindow) -> dict[str, dict]:
+    """The recorded scene's commands by node path (decoded from the window's msgpack)."""
+    decoded = [umsgpack.unpackb(c) for c in window.commands()]
+    return {c["path"]: c for c in decoded if c["type"] == "set_object"}
 
 
 def test_run_writes_one_real_figure_per_plot(short_run):
@@ -56,88 +61,176 @@ def test_plot_command_rewrites_the_figures(short_run, tmp_path):
 
 
 def test_scene_holds_both_robots_walls_and_trails(short_run):
-    from teleop.viz.replay import load_run
-
     scenario, log = load_run(short_run)
-    with scene_for(scenario) as scene:
-        for k in range(0, log.rows, 400):
-            show_row(scene, log, k)
-        paths = scene.served_paths()
-        for node in scene.node_paths():
-            assert any(p.startswith(node + "/") for p in paths), node
-        assert any(p.startswith("/meshcat/walls/") for p in paths)
-        assert any(p.startswith("/meshcat/trails/master") for p in paths)
-        assert any(p.startswith("/meshcat/trails/slave") for p in paths)
+    scene = scene_for(scenario, viewer=static_viewer())
+    for k in range(0, log.rows, 400):
+        show_row(scene, log, k)
+    paths = scene_paths(scene.viewer.window)
+    for node in ("master", "slave"):
+        shapes = [p for p in paths if p.startswith(f"/meshcat/{node}/")]
+        assert len(shapes) == len(scene.arms[node].shapes) > 0, node
+    assert any(p.startswith("/meshcat/walls/") for p in paths)
+    assert "/meshcat/trails/master" in paths and "/meshcat/trails/slave" in paths
 
 
 def test_arms_stand_side_by_side():
     scenario = Scenario.from_config(PairConfig.load("paper").with_overrides(duration_s=0.1))
-    with scene_for(scenario) as scene:
-        assert np.linalg.norm(scene.bases["master"][:3, 3] - scene.bases["slave"][:3, 3]) > 0.3
+    scene = scene_for(scenario, viewer=static_viewer())
+    assert np.linalg.norm(scene.bases["master"][:3, 3] - scene.bases["slave"][:3, 3]) > 0.3
 
 
-def screenshot(url: str, path, profile) -> np.ndarray:
-    subprocess.run(
-        [
-            CHROMIUM,
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--use-angle=swiftshader",
-            "--enable-unsafe-swiftshader",
-            "--disable-background-networking",
-            "--disable-component-update",
-            "--disable-sync",
-            "--no-first-run",
-            "--disable-quic",
-            f"--user-data-dir={profile}",
-            "--window-size=800,600",
-            "--virtual-time-budget=8000",
-            f"--screenshot={path}",
-            url,
-        ],
-        capture_output=True,
-        timeout=120,
-        check=True,
-    )
-    return mpimg.imread(path)[..., :3]
+def test_arms_have_two_distinct_colours():
+    scenario = Scenario.from_config(PairConfig.load("paper").with_overrides(duration_s=0.1))
+    paths = scene_paths(scene_for(scenario, viewer=static_viewer()).viewer.window)
+    colours = {
+        node: {c["object"]["materials"][0]["color"] for p, c in paths.items() if f"/{node}/" in p}
+        for node in ("master", "slave")
+    }
+    assert len(colours["master"]) == len(colours["slave"]) == 1
+    assert colours["master"] != colours["slave"]
 
 
-@pytest.mark.skipif(
-    CHROMIUM is None and not os.environ.get("TELEOP_REQUIRE_BROWSER"),
-    reason="Chromium is not installed (apt-get install chromium); .ci/run installs it",
-)
-def test_browser_shows_the_arms_of_a_replay(short_run, tmp_path):
-    import meshcat
+def test_mesh_thinning_keeps_the_outline_and_drops_collapsed_triangles(rng):
+    # a finely tessellated unit sphere: 2 * 60 * 120 triangles
+    th, ph = np.meshgrid(np.linspace(0, np.pi, 61), np.linspace(0, 2 * np.pi, 121), indexing="ij")
+    v = np.stack([np.sin(th) * np.cos(ph), np.sin(th) * np.sin(ph), np.cos(th)], -1).reshape(-1, 3)
+    idx = np.arange(61 * 121).reshape(61, 121)
+    a, b, c, d = idx[:-1, :-1], idx[1:, :-1], idx[1:, 1:], idx[:-1, 1:]
+    faces = np.concatenate([np.stack([a, b, c], -1), np.stack([a, c, d], -1)]).reshape(-1, 3)
+    cell = 0.1
+    thin_v, thin_f = cluster_mesh(v, faces, cell)
+    assert len(thin_f) < 0.3 * len(faces)
+    assert np.all(thin_f[:, 0] != thin_f[:, 1]) and np.all(thin_f[:, 1] != thin_f[:, 2])
+    assert len(np.unique(np.sort(thin_f, axis=1), axis=0)) == len(thin_f)
+    radius = np.linalg.norm(thin_v, axis=1)  # merged vertices stay within a cell of the surface
+    assert radius.max() <= 1.0 + 1e-12 and radius.min() > 1.0 - np.sqrt(3) * cell
+    assert np.allclose(thin_v.min(axis=0), -1, atol=cell)
+    assert np.allclose(thin_v.max(axis=0), 1, atol=cell)
+    same_v, same_f = cluster_mesh(v, faces, 0.0)
+    assert same_f.shape == faces.shape
 
-    assert CHROMIUM is not None, "TELEOP_REQUIRE_BROWSER is set but Chromium is missing"
 
-    replay = subprocess.Popen(
-        [sys.executable, "-m", "teleop", "replay", str(short_run), "--speed", "20", "--hold"],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-        start_new_session=True,
-    )
-    blank = meshcat.Visualizer()
-    try:
-        url, held = None, False
-        deadline = time.time() + 120
-        while not held and time.time() < deadline:
-            line = replay.stdout.readline()
-            if line.startswith("viewer: "):
-                url = line.split(" ", 1)[1].strip()
-            held = line.startswith("holding the viewer open")
-        assert url and held, "teleop replay printed no viewer URL or did not finish playing"
-        shown = screenshot(url, tmp_path / "replay.png", tmp_path / "profile1")
-        empty = screenshot(blank.url(), tmp_path / "blank.png", tmp_path / "profile2")
-    finally:
-        os.killpg(replay.pid, signal.SIGTERM)
-        replay.wait(timeout=30)
-        close_viewer(blank)
-    assert shown.shape == empty.shape
-    changed = np.abs(shown - empty).max(axis=2) > 0.1
-    assert changed.mean() > 0.002, "the replay looks like an empty scene"
-    warm = shown[..., 0] - shown[..., 2] > 0.2  # the slave's orange links; the sky is blue
-    warm_empty = empty[..., 0] - empty[..., 2] > 0.2  # the red axis of the origin triad
-    assert warm.sum() > warm_empty.sum() + 20, "the slave's orange links are not in the picture"
+def _projected(view, points, aspect):
+    """Normalised picture coordinates (-1..1 inside) of points seen from the view."""
+    back = view.position - view.target
+    back /= np.linalg.norm(back)
+    right = np.cross(-back, UP)
+    right /= np.linalg.norm(right)
+    up = np.cross(right, -back)
+    rel = points - view.position
+    depth = rel @ -back
+    half = np.tan(np.radians(FOV_DEG) / 2)
+    return np.column_stack([(rel @ right) / depth / (aspect * half), (rel @ up) / depth / half])
+
+
+@pytest.mark.parametrize("aspect", [4 / 3, 1.0, 2.0])
+def test_camera_faces_a_flat_pair_from_above_and_holds_every_point(rng, aspect):
+    bases = np.array([[0.0, -0.4, 0.0], [0.0, 0.4, 0.0]])
+    points = np.vstack([bases, rng.uniform([-0.1, -0.6, 0], [0.4, 0.6, 0], (200, 3))])
+    view = side_view(points, bases, hands=points[-10:], aspect=aspect)
+    back = (view.position - view.target) / np.linalg.norm(view.position - view.target)
+    assert back @ UP > np.cos(np.radians(30))  # from above, tilted by 25 deg
+    xy = _projected(view, points, aspect)
+    assert np.abs(xy).max() <= 1.0 + 1e-9  # every point in view...
+    assert np.abs(xy).max(axis=0).max() > 0.9  # ...and the picture filled along one axis
+
+
+def test_camera_looks_at_standing_arms_from_the_side_they_reach_to(rng):
+    bases = np.array([[0.0, -0.5, 0.0], [0.0, 0.5, 0.0]])
+    points = np.vstack([bases, rng.uniform([-0.05, -0.7, 0], [0.3, 0.7, 1.0], (300, 3))])
+    hands = np.array([[0.3, -0.5, 0.4], [0.3, 0.5, 0.4]])
+    view = side_view(points, bases, hands)
+    back = (view.position - view.target) / np.linalg.norm(view.position - view.target)
+    assert back[0] > 0.8 and abs(back[1]) < 1e-9  # in front, across the base line
+    assert 15.0 < np.degrees(np.arcsin(back @ UP)) < 35.0  # a little above
+    left_right = _projected(view, bases, 4 / 3)[:, 0]
+    assert left_right[0] * left_right[1] < 0  # one arm on each side of the picture
+
+
+def test_wall_force_bar_is_the_force_times_its_scale(short_run):
+    scenario, log = load_run(short_run)
+    scene = scene_for(scenario, viewer=static_viewer())
+    x2, f = np.array([0.3, 0.1]), np.array([-2.0, 0.5])
+    T, length = scene.force_arrow(x2, f)
+    assert np.isclose(length, FORCE_SCALE_M_PER_N * np.linalg.norm(f))
+    f_world = scene.bases["slave"][:3, :3] @ np.array([f[0], f[1], 0.0])
+    assert np.allclose(T[:3, 2], f_world / np.linalg.norm(f_world))
+    assert np.allclose(T[:3, 3], scene.embed("slave", x2))
+    assert scene.force_arrow(x2, np.zeros(2))[1] < 1e-5  # no contact: a dot
+
+
+def test_ghost_trail_is_translucent_and_trails_clear(short_run):
+    scenario, log = load_run(short_run)
+    scene = scene_for(scenario, viewer=static_viewer())
+    for k in range(0, 400, 100):
+        show_row(scene, log, k)
+        scene.show_ghost(log.block("x1")[max(0, k - 100)])
+    ghost = scene.trails[GHOST_TRAIL]
+    assert len(ghost.points) == 4 and ghost.opacity < 1
+    material = scene_paths(scene.viewer.window)["/meshcat/trails/ghost"]["object"]["materials"][0]
+    assert material["transparent"] and material["opacity"] == ghost.opacity
+    scene.clear_trails()
+    assert all(len(t.points) == 0 for t in scene.trails.values())
+    assert not any(p.startswith("/meshcat/trails/") for p in scene_paths(scene.viewer.window))
+
+
+def test_static_window_keeps_the_latest_state_of_each_node():
+    viewer = static_viewer()
+    viewer["a"]["b"].set_property("visible", False)
+    viewer["a"]["b"].set_property("visible", True)
+    viewer["a"]["c"].set_transform(np.eye(4))
+    viewer["a"].delete()
+    viewer["d"].set_transform(np.eye(4))
+    decoded = [umsgpack.unpackb(c) for c in viewer.window.commands()]
+    assert [c["path"] for c in decoded] == ["/meshcat/d"]
+    viewer["e"].set_property("visible", False)
+    viewer["e"].set_property("visible", True)
+    values = [umsgpack.unpackb(c)["value"] for c in viewer.window.commands()[1:]]
+    assert values == [True]
+
+
+def test_animation_has_one_keyframe_per_frame_for_every_shape(short_run):
+    scenario, log = load_run(short_run)
+    scene = scene_for(scenario, viewer=static_viewer())
+    frames = animate_run(scene, log, fps=10.0)
+    t = log.column("t")
+    assert frames == len(frame_rows(t, 10.0)) and abs(frames - 10.0 * (t[-1] - t[0])) <= 2
+    animation = [umsgpack.unpackb(c) for c in scene.viewer.window.commands()][-1]
+    assert animation["type"] == "set_animation"
+    tracks = {a["path"]: a["clip"]["tracks"] for a in animation["animations"]}
+    shapes = [f"/meshcat/{n}/{s}" for n, arm in scene.arms.items() for s in arm.shapes]
+    assert set(shapes) | {"/meshcat/wall_force"} == set(tracks)
+    for path in shapes:
+        assert all(len(track["keys"]) == frames for track in tracks[path])
+    scale = next(tr for tr in tracks["/meshcat/wall_force"] if tr["name"] == ".scale")
+    lengths = np.array([k["value"][2] for k in scale["keys"]])
+    expected = FORCE_SCALE_M_PER_N * np.linalg.norm(log.block("f_e")[frame_rows(t, 10.0)], axis=1)
+    assert np.allclose(np.maximum(lengths, 1e-6), np.maximum(expected, 1e-6))
+    assert lengths.max() > 0.02  # the run presses on the wall
+
+
+def test_replay_html_writes_one_self_contained_page(short_run, tmp_path):
+    from teleop.cli.main import main
+
+    page = tmp_path / "run.html"
+    assert main(["replay", str(short_run), "--html", str(page)]) == 0
+    text = page.read_text()
+    assert "MeshCat.Viewer" in text and "teleopCommandsLoaded" in text
+    assert "<script src" not in text and "<link" not in text  # nothing fetched
+    assert page.stat().st_size < 5e6
+
+
+def test_replay_html_into_a_missing_folder_is_refused(short_run, tmp_path, capsys):
+    from teleop.cli.main import main
+
+    target = tmp_path / "missing" / "run.html"
+    assert main(["replay", str(short_run), "--html", str(target)]) == 2
+    err = capsys.readouterr().err
+    assert "--html" in err and "folder does not exist" in err and len(err.splitlines()) == 1
+    assert not target.exists()
+
+
+def test_write_html_returns_the_page(short_run, tmp_path):
+    scenario, log = load_run(short_run)
+    path = write_html(scenario, log, tmp_path / "a.html", fps=5.0)
+    assert path.read_text().startswith("<!DOCTYPE html>")

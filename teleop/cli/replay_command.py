@@ -1,10 +1,14 @@
-"""``teleop replay DIR``: play a saved run back in the meshcat viewer."""
+"""``teleop replay DIR``: play a saved run in the meshcat viewer, or write it as one HTML file."""
 
 from __future__ import annotations
 
 import argparse
+import sys
 import time
 import webbrowser
+from pathlib import Path
+
+EXIT_BAD_INPUT = 2
 
 
 def add_parser(sub) -> None:
@@ -19,14 +23,39 @@ def add_parser(sub) -> None:
         action="store_true",
         help="after playing, keep the viewer open on the last frame until Ctrl-C",
     )
+    p.add_argument(
+        "--html",
+        metavar="FILE",
+        help="write the run as one self-contained HTML animation (play, pause, scrub) and exit",
+    )
     p.set_defaults(handler=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    """Load the run, print the viewer's URL, play it."""
-    from teleop.viz.replay import load_run, replay, scene_for
+    """Load the run; write it as HTML, or print the viewer's URL and play it."""
+    from teleop.viz.replay import load_run
 
+    if args.html is not None and not Path(args.html).resolve().parent.is_dir():
+        print(
+            f"teleop replay: --html {args.html!r}: its folder does not exist; "
+            "give a file in an existing folder",
+            file=sys.stderr,
+        )
+        return EXIT_BAD_INPUT
     scenario, log = load_run(args.run_dir)
+    if args.html is not None:
+        from teleop.viz.animation import write_html
+
+        path = write_html(scenario, log, args.html)
+        size_mb = path.stat().st_size / 1e6
+        print(f"wrote {path} ({size_mb:.1f} MB): open it in a browser, no server needed")
+        return 0
+    return _play(scenario, log, args)
+
+
+def _play(scenario, log, args: argparse.Namespace) -> int:
+    from teleop.viz.replay import replay, scene_for
+
     scene = scene_for(scenario)
     print(f"viewer: {scene.url}", flush=True)
     if args.open:

@@ -12,15 +12,20 @@ from teleop.configs.pair_config import PairConfig
 from teleop.errors import ConfigError
 from teleop.simulation.run_log import RunLog
 from teleop.simulation.scenario import Scenario
-from teleop.viz.scene import TeleopScene, _reach, base_transform
+from teleop.viz.arm_nodes import reach
+from teleop.viz.scene import TeleopScene, base_transform
 
 
 def scene_for(scenario: Scenario, viewer=None) -> TeleopScene:
-    """The scene of a scenario: bases from the config, side by side when both are at 0."""
+    """The scene of a scenario: bases from the config, side by side when both are at 0.
+
+    Side by side: the bases move apart along y until their reaches (r1, r2 [m]) are 0.1 m
+    apart, so the arms cannot meet.
+    """
     c = scenario.config
     bases = [base_transform(c[arm]["base_xyz"], c[arm]["base_rpy"]) for arm in ("master", "slave")]
     if np.allclose(bases[0], bases[1]):
-        gap = 0.5 * (_reach(scenario.master) + _reach(scenario.slave)) + 0.1
+        gap = 0.5 * (reach(scenario.master) + reach(scenario.slave)) + 0.05
         bases[0][1, 3] -= gap
         bases[1][1, 3] += gap
     env = scenario.simulator.environment
@@ -54,8 +59,8 @@ class LiveView:
 
 def show_row(scene: TeleopScene, log: RunLog, k: int) -> None:
     """Display row k of a run's log."""
-    row = log.data[k]
-    q1, q2, x1, x2, f_e = (row[log.indices(p)] for p in ("q1", "q2", "x1", "x2", "f_e"))
+    row = log.last_row() if k == log.rows - 1 else log.data[k]
+    q1, q2, x1, x2, f_e = (row[log.layout.slice(p)] for p in ("q1", "q2", "x1", "x2", "f_e"))
     scene.show(q1, q2, x1, x2, f_e)
 
 
@@ -67,9 +72,7 @@ def load_run(run_dir: str | Path) -> tuple[Scenario, RunLog]:
             raise ConfigError(
                 f"{str(run_dir)!r} holds no {name}: give a folder written by 'teleop run'"
             )
-    return Scenario.from_config(PairConfig.load(run_dir / "config.toml")), RunLog.read_csv(
-        run_dir / "log.csv"
-    )
+    return Scenario.from_config(PairConfig.load(run_dir / "config.toml")), RunLog.read(run_dir)
 
 
 def replay(
@@ -98,4 +101,4 @@ def replay(
                 return frames
         if not loop:
             return frames
-        scene._trails = {node: [] for node in scene.robots}
+        scene.clear_trails()

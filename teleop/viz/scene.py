@@ -3,23 +3,27 @@
 from __future__ import annotations
 
 import atexit
-import base64
-import re
+import html
 from collections.abc import Sequence
 
 import meshcat
 import meshcat.geometry as g
-import meshcat.transformations as tf
 import numpy as np
 import pinocchio as pin
-from pinocchio.visualize import MeshcatVisualizer
 
 from teleop.environment.wall import Wall
 from teleop.mapping.workspace_mapping import rotation_from_rpy
 from teleop.robot.robot import Robot
+from teleop.viz.arm_nodes import ArmNodes
+from teleop.viz.camera import camera_position_property, side_view
+from teleop.viz.static_window import StaticWindow
+from teleop.viz.trails import Trail
 
-MASTER_NODE, SLAVE_NODE = "master", "slave"
-TRAIL_POINTS = 2000
+MASTER_NODE, SLAVE_NODE, GHOST_TRAIL = "master", "slave", "ghost"
+COLORS = {MASTER_NODE: 0x3366CC, SLAVE_NODE: 0xE67E22}  # blue master, orange slave
+FORCE_COLOR = 0xFF0000
+FORCE_SCALE_M_PER_N = 0.2  # length of the wall-force arrow per newton [m/N]
+BACKGROUND = [0.96, 0.96, 0.96]  # light grey: neither arm's colour
 
 
 def base_transform(xyz: Sequence[float], rpy: Sequence[float]) -> np.ndarray:
@@ -30,18 +34,26 @@ def base_transform(xyz: Sequence[float], rpy: Sequence[float]) -> np.ndarray:
     return T
 
 
-class TeleopScene:
-    """One meshcat scene holding the master and the slave side by side.
+def static_viewer(title: str = "teleop") -> meshcat.Visualizer:
+    """A meshcat viewer that starts no server and renders to one HTML page (``static_html``)."""
+    return meshcat.Visualizer(window=StaticWindow(title))
 
-    Each arm is a Pinocchio ``MeshcatVisualizer`` (its own ``rootNodeName``) on one shared
-    viewer; each end-effector leaves a trail; walls are drawn where they are in the slave's
-    task space; the wall force is an arrow (a red segment) while in contact.
+
+class TeleopScene:
+    """One meshcat scene holding the master (blue) and the slave (orange) side by side.
+
+    Each arm is an :class:`~teleop.viz.arm_nodes.ArmNodes`; each end-effector leaves a
+    :class:`~teleop.viz.trails.Trail` (``trails["master"]``, ``trails["slave"]``), and
+    ``trails["ghost"]`` is a translucent trail of the master as another site sees it (fed by
+    :meth:`show_ghost`, e.g. with the delayed master position a link delivers). Walls are drawn
+    where they are in the slave's task space; the wall force is a red bar while in contact.
 
     Args:
         master, slave: The arms.
         master_base, slave_base: 4x4 placements of the bases in the scene.
         walls: The slave's walls, drawn in its base frame.
-        viewer: An existing ``meshcat.Visualizer`` (default: start a server in this process).
+        viewer: A ``meshcat.Visualizer`` (default: start a server in this process; see
+            :func:`static_viewer` for one that writes an HTML page instead).
     """
 
     def __init__(
@@ -59,33 +71,64 @@ class TeleopScene:
             atexit.register(close_viewer, self.viewer)
         self.robots = {MASTER_NODE: master, SLAVE_NODE: slave}
         self.bases = {
-            MASTER_NODE: np.eye(4) if master_base is None else master_base,
-            SLAVE_NODE: np.eye(4) if slave_base is None else slave_base,
+            MASTER_NODE: np.eye(4) if master_base is None else np.asarray(master_base, float),
+            SLAVE_NODE: np.eye(4) if slave_base is None else np.asarray(slave_base, float),
         }
-        self.visualizers = {}
-        for node, robot in self.robots.items():
-            full, visual = robot.display_models()
-            viz = MeshcatVisualizer(full, visual.copy(), visual)
-            viz.initViewer(viewer=self.viewer)
-            viz.loadViewerModel(rootNodeName=node)
-            self.viewer[node].set_transform(self.bases[node])
-            self.visualizers[node] = viz
-        self._trails = {node: [] for node in self.robots}
+        self._style_viewer()
+        self.arms = {node: ArmNodes(arm, node, COLORS[node]) for node, arm in self.robots.items()}
+        for node, arm in self.arms.items():
+            arm.load(self.viewer, self.bases[node])
+        self.trails = {node: Trail(self.viewer["trails"][node], COLORS[node]) for node in self.arms}
+        self.trails[GHOST_TRAIL] = Trail(
+            self.viewer["trails"][GHOST_TRAIL], COLORS[MASTER_NODE], opacity=0.35
+        )
         for k, wall in enumerate(walls):
             self._draw_wall(k, wall)
+        arrow = self.viewer["wall_force"]["shaft"]  # a unit bar along +z from the origin
+        arrow.set_object(g.Box([0.008, 0.008, 1.0]), g.MeshLambertMaterial(color=FORCE_COLOR))
+        arrow.set_transform(np.array([[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0.5], [0, 0, 0, 1.0]]))
+        self.viewer["wall_force"].set_transform(np.diag([1.0, 1.0, 1e-6, 1.0]))  # no force yet
+        self.show(master.reference_q, slave.reference_q, trail=False)
         self.frame_camera()
 
-    def frame_camera(self, distance: float | None = None) -> None:
-        """Look at both bases from above and in front, from ``distance`` [m] (default: fit)."""
-        centre = 0.5 * (self.bases[MASTER_NODE][:3, 3] + self.bases[SLAVE_NODE][:3, 3])
-        if distance is None:
-            spread = np.linalg.norm(self.bases[MASTER_NODE][:3, 3] - centre)
-            reach = max(_reach(r) for r in self.robots.values())
-            distance = 1.2 * (spread + reach) + 0.1
-        self.viewer["/Cameras/default"].set_transform(tf.translation_matrix(centre))
-        # the camera's own frame is y-up: x right, y up, z towards the viewer (-y in the world)
+    def _style_viewer(self) -> None:
+        """A plain light background; no origin triad (its red and blue axes look like arms)."""
+        self.viewer["/Background"].set_property("top_color", BACKGROUND)
+        self.viewer["/Background"].set_property("bottom_color", BACKGROUND)
+        self.viewer["/Axes"].set_property("visible", False)
+
+    def arm_points(self, q1=None, q2=None) -> np.ndarray:
+        """(n, 3) joints and shape box corners of both arms at q1, q2 (default: reference) [m]."""
+        out = []
+        for node, q in ((MASTER_NODE, q1), (SLAVE_NODE, q2)):
+            robot = self.robots[node]
+            local = self.arms[node].outline(robot.reference_q if q is None else q)
+            out.append(local @ self.bases[node][:3, :3].T + self.bases[node][:3, 3])
+        return np.vstack(out)
+
+    def frame_camera(
+        self, points: np.ndarray | None = None, hands: np.ndarray | None = None, aspect=4 / 3
+    ) -> None:
+        """Face the plane both arms share and hold ``points`` (default: :meth:`arm_points`).
+
+        ``hands`` (k, 3) are end-effector positions [m] (default: both at the reference
+        posture); the camera stands on the side they reach to (see :mod:`teleop.viz.camera`).
+
+        meshcat's orbit controls always look at the world's origin, so the scene (and the
+        grid) is shifted to put the view's target there.
+        """
+        points = self.arm_points() if points is None else points
+        if hands is None:
+            hands = [self.embed(n, r.task_position(r.reference_q)) for n, r in self.robots.items()]
+        bases = np.array([self.bases[MASTER_NODE][:3, 3], self.bases[SLAVE_NODE][:3, 3]])
+        view = side_view(points, bases, np.array(hands), aspect=aspect)
+        shift = np.eye(4)
+        shift[:3, 3] = -view.target
+        self.viewer.set_transform(shift)
+        self.viewer["/Grid"].set_transform(shift)
+        self.viewer["/Cameras/default"].set_transform(np.eye(4))
         self.viewer["/Cameras/default/rotated/<object>"].set_property(
-            "position", [0.0, 0.8 * distance, 0.9 * distance]
+            "position", camera_position_property(view)
         )
 
     def close(self) -> None:
@@ -99,36 +142,50 @@ class TeleopScene:
     def __exit__(self, *exc) -> None:
         self.close()
 
-    def jupyter_cell(self, height: int = 400):
-        """The scene as an inline cell for Jupyter (an iframe on the viewer)."""
-        return self.viewer.jupyter_cell(height=height)
+    def static_html(self) -> str:
+        """The scene as it is now (animation included, if one is set) as one HTML page."""
+        return self.viewer.static_html()
+
+    def jupyter_cell(self, height: int = 480):
+        """The scene inline in Jupyter, self-contained: a saved notebook still shows it."""
+        from IPython.display import HTML
+
+        doc = html.escape(self.static_html(), quote=True)
+        return HTML(
+            f'<iframe srcdoc="{doc}" style="width: 100%; height: {height}px; border: none">'
+            "</iframe>"
+        )
 
     @property
-    def url(self) -> str:
-        """The viewer's URL, to open in a browser."""
+    def url(self) -> str | None:
+        """The viewer's URL, to open in a browser (None for a static viewer)."""
         return self.viewer.url()
 
-    def _embed(self, robot: Robot, x: np.ndarray) -> np.ndarray:
-        """A task position (k,) [m] as a 3-D point in the robot's base frame."""
+    def embed(self, node: str, x: np.ndarray) -> np.ndarray:
+        """A task position (k,) [m] of arm ``node`` as a 3-D point in the scene [m]."""
+        robot = self.robots[node]
         p = np.zeros(3)
-        p[robot.task.position_rows] = x[: len(robot.task.position_rows)]
-        return p
-
-    def _world(self, node: str, p: np.ndarray) -> np.ndarray:
+        p[robot.task.position_rows] = np.asarray(x)[: len(robot.task.position_rows)]
         T = self.bases[node]
         return T[:3, :3] @ p + T[:3, 3]
 
     def _draw_wall(self, k: int, wall: Wall) -> None:
+        """Each face as a translucent slab: 0.6 m across the task's axes, 0.06 m out of them."""
         slave = self.robots[SLAVE_NODE]
+        rows = slave.task.position_rows
+        R_base = self.bases[SLAVE_NODE][:3, :3]
         for f, (point, normal) in enumerate(zip(wall.points, wall.normals, strict=True)):
-            p, n = self._embed(slave, point), self._embed(slave, normal)
-            R = _rotation_z_to(n)
+            n = np.zeros(3)
+            n[rows] = np.asarray(normal)[: len(rows)]
+            n /= np.linalg.norm(n)
+            R = _face_frame(n, rows)
             T = np.eye(4)
-            T[:3, :3] = self.bases[SLAVE_NODE][:3, :3] @ R
-            T[:3, 3] = self._world(SLAVE_NODE, p - 0.005 * n)
+            T[:3, :3] = R_base @ R
+            T[:3, 3] = self.embed(SLAVE_NODE, point) - 0.005 * (R_base @ n)
+            height = 0.6 if len(rows) == 3 else 0.06
             node = self.viewer["walls"][f"wall{k}_face{f}"]
             node.set_object(
-                g.Box([0.6, 0.6, 0.01]),
+                g.Box([0.6, height, 0.01]),
                 g.MeshLambertMaterial(color=0x888888, opacity=0.35, transparent=True),
             )
             node.set_transform(T)
@@ -143,58 +200,54 @@ class TeleopScene:
             q2: Slave joint coordinates [rad].
             x1: Master task position [m], for its trail.
             x2: Slave task position [m], for its trail and the force arrow.
-            f_e: Wall force [N] (an arrow of 0.2 m/N while non-zero).
+            f_e: Wall force on the slave [N] (an arrow of ``FORCE_SCALE_M_PER_N``).
             trail: Extend the trails.
         """
-        for node, q, x in ((MASTER_NODE, q1, x1), (SLAVE_NODE, q2, x2)):
-            robot = self.robots[node]
-            if robot.nq != robot.nv and len(q) == robot.nv:
-                q = robot.configuration(q)
-            self.visualizers[node].display(robot.display_q(q))
+        self.arms[MASTER_NODE].draw(self.viewer, q1)
+        self.arms[SLAVE_NODE].draw(self.viewer, q2)
+        for node, x in ((MASTER_NODE, x1), (SLAVE_NODE, x2)):
             if trail and x is not None:
-                self._extend_trail(node, self._world(node, self._embed(robot, x)))
+                self.trails[node].extend(self.embed(node, x))
         if x2 is not None:
-            self._draw_force(x2, f_e)
+            self.draw_force(self.viewer, x2, f_e)
 
-    def _extend_trail(self, node: str, point: np.ndarray) -> None:
-        points = self._trails[node]
-        points.append(point)
-        del points[:-TRAIL_POINTS]
-        if len(points) >= 2:
-            color = 0x3366CC if node == MASTER_NODE else 0xE67E22
-            self.viewer["trails"][node].set_object(
-                g.Line(g.PointsGeometry(np.array(points).T), g.LineBasicMaterial(color=color))
-            )
+    def show_ghost(self, x1: np.ndarray) -> None:
+        """Extend the ghost trail with a master task position [m] as another site sees it."""
+        self.trails[GHOST_TRAIL].extend(self.embed(MASTER_NODE, x1))
 
-    def _draw_force(self, x2: np.ndarray, f_e) -> None:
-        node = self.viewer["wall_force"]
-        if f_e is None or not np.any(f_e):
-            node.set_property("visible", False)
-            return
+    def clear_trails(self) -> None:
+        """Empty every trail (e.g. before a replay starts again)."""
+        for trail in self.trails.values():
+            trail.clear()
+
+    def draw_force(self, viewer, x2: np.ndarray, f_e) -> None:
+        """Place the wall-force bar; ``viewer`` is a meshcat viewer or an animation frame."""
+        T, length = self.force_arrow(x2, f_e)
+        node = viewer["wall_force"]
+        if isinstance(viewer, meshcat.Visualizer):
+            node.set_transform(T @ np.diag([1.0, 1.0, length, 1.0]))
+        else:  # an animation frame carries position and rotation; the scale is a track
+            node.set_transform(T)
+            node.set_property("scale", "vector3", [1.0, 1.0, length])
+
+    def force_arrow(self, x2: np.ndarray, f_e) -> tuple[np.ndarray, float]:
+        """Rigid 4x4 placement of the force bar (+z along the force) and its length [m].
+
+        The bar starts at the slave's end-effector; its length is |f_e| times
+        ``FORCE_SCALE_M_PER_N`` (1e-6 m, a dot hidden in the hand, without contact).
+        """
         slave = self.robots[SLAVE_NODE]
-        start = self._world(SLAVE_NODE, self._embed(slave, x2))
-        end = start + self.bases[SLAVE_NODE][:3, :3] @ self._embed(slave, 0.2 * np.asarray(f_e))
-        node.set_object(
-            g.Line(
-                g.PointsGeometry(np.array([start, end]).T),
-                g.LineBasicMaterial(color=0xFF0000, linewidth=4),
-            )
-        )
-        node.set_property("visible", True)
-
-    def node_paths(self) -> list[str]:
-        """Paths of the scene's top-level nodes that hold the robots."""
-        return [f"/meshcat/{node}" for node in self.robots]
-
-    def served_paths(self) -> set[str]:
-        """Node paths the meshcat server holds (read back from the server's scene)."""
-        html = self.viewer.static_html()
-        found = set()
-        for blob in re.findall(r"base64,([A-Za-z0-9+/=]+)", html):
-            raw = base64.b64decode(blob)
-            for path in re.findall(rb"/meshcat/[A-Za-z0-9_/.\-]+", raw):
-                found.add(path.decode())
-        return found
+        f = np.zeros(3)
+        if f_e is not None:
+            f[slave.task.position_rows] = np.asarray(f_e)[: len(slave.task.position_rows)]
+        arrow = self.bases[SLAVE_NODE][:3, :3] @ (FORCE_SCALE_M_PER_N * f)
+        length = float(np.linalg.norm(arrow))
+        T = np.eye(4)
+        T[:3, 3] = self.embed(SLAVE_NODE, x2)
+        if length < 1e-9:
+            return T, 1e-6
+        T[:3, :3] = _rotation_z_to(arrow)
+        return T, length
 
 
 def close_viewer(viewer: meshcat.Visualizer) -> None:
@@ -211,12 +264,12 @@ def close_viewer(viewer: meshcat.Visualizer) -> None:
             proc.kill()
 
 
-def _reach(robot: Robot) -> float:
-    """Distance from the base to the end-effector frame at the reference posture [m]."""
-    full, _ = robot.display_models()
-    data = full.createData()
-    pin.framesForwardKinematics(full, data, robot.display_q(robot.reference_q))
-    return max(float(np.linalg.norm(data.oMf[k].translation)) for k in range(full.nframes))
+def _face_frame(n: np.ndarray, rows) -> np.ndarray:
+    """Columns: x along the face within the task's axes, y = z x x, z the unit normal n."""
+    tangents = [np.eye(3)[r] - n * n[r] for r in rows]
+    x = max(tangents, key=np.linalg.norm)
+    x /= np.linalg.norm(x)
+    return np.column_stack([x, np.cross(n, x), n])
 
 
 def _rotation_z_to(n: np.ndarray) -> np.ndarray:
@@ -230,4 +283,13 @@ def _rotation_z_to(n: np.ndarray) -> np.ndarray:
     return pin.exp3(axis / s * np.arctan2(s, c))
 
 
-__all__ = ["MASTER_NODE", "SLAVE_NODE", "TeleopScene", "base_transform", "tf"]
+__all__ = [
+    "COLORS",
+    "GHOST_TRAIL",
+    "MASTER_NODE",
+    "SLAVE_NODE",
+    "TeleopScene",
+    "base_transform",
+    "close_viewer",
+    "static_viewer",
+]
