@@ -35,12 +35,16 @@ _NEEDS = {
 
 
 def key_path(loc: tuple, sub: str = "") -> str:
-    """``('walls', 0, 'stiffness')`` as ``walls[0].stiffness`` (union tags dropped)."""
+    """``('walls', 0, 'stiffness')`` as ``walls[0].stiffness``.
+
+    Union tags are dropped: ours (``scalar``, ``vector``, task types) and pydantic's own
+    member labels (``constrained-float``, ``list[...]``), which are not identifiers.
+    """
     path = ""
     for part in loc:
         if isinstance(part, int):
             path += f"[{part}]"
-        elif part not in UNION_TAGS and part not in TASK_TAGS:
+        elif part.isidentifier() and part not in UNION_TAGS and part not in TASK_TAGS:
             path += f".{part}" if path else str(part)
     if sub:
         path += sub if sub.startswith("[") or not path else f".{sub}"
@@ -64,8 +68,13 @@ def bad_value(path: str, need: str, value: Any, source: str = "<dict>") -> Confi
 
 
 def config_error(err: ValidationError, source: str = "<dict>") -> ConfigError:
-    """The first of pydantic's errors as a :class:`ConfigError` of one line."""
-    e = err.errors(include_url=False)[0]
+    """The most specific of pydantic's errors as a :class:`ConfigError` of one line.
+
+    Of the errors (several for the members of a union) the one deepest in the config is
+    reported: for ``[1.0, -2.0]`` against ``number | list[number]`` it is the entry's.
+    """
+    errors = err.errors(include_url=False)
+    e = max(errors, key=lambda e: len(e["loc"]))
     kind, loc, ctx, value = e["type"], tuple(e["loc"]), e.get("ctx") or {}, e.get("input")
     section = key_path(loc)
     table = f"[{section}]" if section else "the config"

@@ -28,16 +28,22 @@ def parse_assignment(text: str) -> tuple[str, Any]:
 def with_changes(data: dict, changes: dict[str, Any]) -> dict:
     """A copy of ``data`` with each dotted key replaced (a number selects a list entry).
 
+    A table left out (None, e.g. an optional ``[link]``) is created by a key inside it;
+    the config model then checks its keys.
+
     Raises:
         ConfigError: a key that names no entry (the message lists the valid ones).
     """
     out = copy.deepcopy(data)
     for dotted, value in changes.items():
         *parents, last = dotted.split(".")
-        node = out
+        node, created = out, False
         for depth, part in enumerate(parents):
+            if isinstance(node, dict) and part in node and node[part] is None:
+                node[part], created = {}, True
             node = _child(node, part, dotted, ".".join(parents[:depth]))
-        _child(node, last, dotted, ".".join(parents))  # the key must exist already
+        if not created:
+            _child(node, last, dotted, ".".join(parents))  # the key must exist already
         if isinstance(node, list):
             node[int(last)] = copy.deepcopy(value)
         else:
