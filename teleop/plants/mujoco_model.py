@@ -34,21 +34,16 @@ import numpy as np
 
 from teleop.environment.wall import Wall
 from teleop.errors import RobotModelError, listing
+from teleop.plants.mujoco_joints import HINGE_OR_SLIDE, match_joints
 from teleop.plants.objects import SceneObject, mj_quat, wall_box
 from teleop.robot.robot import Robot
 from teleop.robot.urdf_loading import Mimic
 
 SITE = "teleop_frame"
-#: Time constant [s] and damping ratio of the mimic equality (MuJoCo's smallest safe one
-#: at a 1 ms step is 2 ms); the coupling error is about 1e-4 rad under the Omni's loads.
-MIMIC_SOLREF = (0.002, 1.0)
-#: Mass [kg] given to a massless moving link, and its inertia [kg m^2].
-TINY_MASS_KG, TINY_INERTIA = 1e-12, 1e-14
 INTEGRATORS = {
     "rk4": mujoco.mjtIntegrator.mjINT_RK4,
     "semi_implicit": mujoco.mjtIntegrator.mjINT_EULER,
 }
-_HINGE_OR_SLIDE = (mujoco.mjtJoint.mjJNT_HINGE, mujoco.mjtJoint.mjJNT_SLIDE)
 _JOINT = mujoco.mjtTrn.mjTRN_JOINT
 
 
@@ -115,18 +110,10 @@ def build_arm(robot: Robot, options: ArmOptions | None = None) -> ArmModel:
     if robot.source is None:
         raise RobotModelError(f"{robot.name}: the MuJoCo plant needs the robot's URDF file")
     spec = _load_spec(robot)
-    _remove_locked_joints(spec, robot)
-    merged = _merge_coaxial_mimics(spec, robot)
-    _neutralise_joints(spec)
-    _give_massless_links_a_mass(spec)
+    merged = match_joints(spec, robot)
     body, placement = _frame_body(spec, robot)
     body.add_site(name=SITE, pos=list(placement.translation), quat=mj_quat(placement.rotation))
-    sphere = not any(g.contype or g.conaffinity for g in spec.geoms)
-    _arm_geoms_collide_with_world_only(spec)
-    if sphere:
-        geom = body.add_geom(name="teleop_tip", type=mujoco.mjtGeom.mjGEOM_SPHERE)
-        geom.size[0], geom.pos = options.collision_radius_m, list(placement.translation)
-        geom.mass, geom.contype, geom.conaffinity = 0.0, 1, 0
+    sphere = _add_contact_geometry(spec, body, placement.translation, options.collision_radius_m)
     if options.payload_kg > 0:
         _add_payload(body, placement.translation, options.payload_kg)
     for joint in spec.joints:
@@ -167,84 +154,6 @@ def _resolve_package(uri: str, package_dirs) -> str:
     )
 
 
-def _remove_locked_joints(spec: mujoco.MjSpec, robot: Robot) -> None:
-    """Delete the joints the Robot locked (at zero, as Pinocchio does) and their equalities."""
-    mimics = {m.joint for m in robot.source.mimics}
-    kept = set(robot.joint_names) | {
-        m for m in mimics if _follows_kept(robot, m, set(robot.joint_names))
-    }
-    locked = [j for j in spec.joints if j.name not in kept]
-    names = {j.name for j in locked}
-    for eq in list(spec.equalities):
-        if eq.name1 in names or eq.name2 in names:
-            spec.delete(eq)
-    for joint in locked:
-        spec.delete(joint)
-    for eq in spec.equalities:
-        eq.solref = list(MIMIC_SOLREF)
-
-
-def _merge_coaxial_mimics(spec: mujoco.MjSpec, robot: Robot) -> dict[str, Mimic]:
-    """Merge each mimic joint that can be merged exactly into its child joint.
-
-    A mimic joint m (on body B) merges into the joint c of B's only child C when B is
-    massless, both joints are of one type with one axis through their bodies' origins,
-    and C sits at B's origin unrotated: then B and C turn about one axis and
-    q_c' = q_m + q_c. Returns the merged mimics by the name of the joint they went into.
-    """
-    merged = {}
-    for mimic in robot.source.mimics:
-        joint = spec.joint(mimic.joint)
-        if joint is None or not _coaxial_child(joint):
-            continue
-        child = joint.parent.first_body().first_joint()
-        for eq in list(spec.equalities):
-            if mimic.joint in (eq.name1, eq.name2):
-                spec.delete(eq)
-        spec.delete(joint)
-        merged[child.name] = mimic
-    return merged
-
-
-def _coaxial_child(joint) -> bool:
-    body = joint.parent
-    children = body.bodies
-    if body.mass >= TINY_MASS_KG or len(body.joints) != 1 or len(children) != 1:
-        return False
-    child = children[0]
-    if len(child.joints) != 1 or np.any(child.pos != 0) or np.any(child.quat != [1, 0, 0, 0]):
-        return False
-    other = child.joints[0]
-    same_axis = np.allclose(
-        other.axis / np.linalg.norm(other.axis), joint.axis / np.linalg.norm(joint.axis)
-    )
-    at_origin = not np.any(joint.pos) and not np.any(other.pos)
-    return other.type == joint.type and same_axis and at_origin
-
-
-def _follows_kept(robot: Robot, joint: str, kept: set[str]) -> bool:
-    return any(m.joint == joint and m.mimicked in kept for m in robot.source.mimics)
-
-
-def _neutralise_joints(spec: mujoco.MjSpec) -> None:
-    for joint in spec.joints:
-        if joint.type not in _HINGE_OR_SLIDE:
-            raise RobotModelError(
-                f"joint {joint.name!r}: the MuJoCo plant takes hinge and slide joints"
-            )
-        joint.damping = np.zeros(3)
-        joint.frictionloss, joint.armature = 0.0, 0.0
-        joint.limited = mujoco.mjtLimited.mjLIMITED_FALSE
-        joint.actfrclimited = mujoco.mjtLimited.mjLIMITED_FALSE
-
-
-def _give_massless_links_a_mass(spec: mujoco.MjSpec) -> None:
-    for body in spec.bodies:
-        if body.name != "world" and body.joints and body.mass < TINY_MASS_KG:
-            body.explicitinertial = True
-            body.mass, body.inertia = TINY_MASS_KG, [TINY_INERTIA] * 3
-
-
 def _frame_body(spec: mujoco.MjSpec, robot: Robot):
     """The spec body of the frame's parent joint, and the frame's placement in it."""
     model = robot.model
@@ -257,10 +166,21 @@ def _frame_body(spec: mujoco.MjSpec, robot: Robot):
     return joint.parent, frame.placement
 
 
-def _arm_geoms_collide_with_world_only(spec: mujoco.MjSpec) -> None:
+def _add_contact_geometry(spec: mujoco.MjSpec, body, position, radius_m: float) -> bool:
+    """Arm geoms touch objects only; a sphere at the frame if the URDF has no collision geoms.
+
+    An arm geom has conaffinity 0 (objects have contype = conaffinity = 1), so two arm geoms
+    never collide. Returns whether the sphere was added.
+    """
+    sphere = not any(g.contype or g.conaffinity for g in spec.geoms)
     for geom in spec.geoms:
-        geom.conaffinity = 0  # an arm geom touches objects (contype 1, conaffinity 1) only
+        geom.conaffinity = 0
         geom.contype = 1 if geom.contype else 0
+    if sphere:
+        geom = body.add_geom(name="teleop_tip", type=mujoco.mjtGeom.mjGEOM_SPHERE)
+        geom.size[0], geom.pos = radius_m, list(position)
+        geom.mass, geom.contype, geom.conaffinity = 0.0, 1, 0
+    return sphere
 
 
 def _add_payload(body, position, mass_kg: float) -> None:
@@ -280,7 +200,7 @@ def _set_options(spec: mujoco.MjSpec, robot: Robot, options: ArmOptions) -> None
 def _arm_model(model: mujoco.MjModel, robot: Robot, merged: dict[str, Mimic], sphere: bool):
     independent = {name: k for k, name in enumerate(robot.joint_names)}
     mimics = {m.joint: m for m in robot.source.mimics}
-    hinge_or_slide = {int(t) for t in _HINGE_OR_SLIDE}
+    hinge_or_slide = {int(t) for t in HINGE_OR_SLIDE}
     arm = [j for j in range(model.njnt) if int(model.jnt_type[j]) in hinge_or_slide]
     A, b = np.zeros((len(arm), robot.nv)), np.zeros(len(arm))
     for row, jid in enumerate(arm):
