@@ -37,6 +37,12 @@ def test_an_empty_out_is_refused(teleop, capsys, tmp_path):
     refused(capsys, tmp_path, ["run", "paper", *SHORT, "--out", ""], "--out is empty")
 
 
+@pytest.mark.parametrize("out", [".", "..", "/"])
+def test_the_current_folder_or_one_above_it_is_refused(teleop, capsys, tmp_path, out):
+    args = ["run", "paper", *SHORT, "--out", out, "--force"]
+    refused(capsys, tmp_path, args, "is the current folder or holds it")
+
+
 def test_a_file_as_out_is_refused(teleop, capsys, tmp_path):
     (tmp_path / "notes.txt").write_text("mine")
     refused(capsys, tmp_path, ["run", "paper", *SHORT, "--out", "notes.txt"], "is a file")

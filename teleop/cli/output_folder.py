@@ -51,10 +51,17 @@ class OutputFolder:
                 folder, an earlier run or the config's own folder without ``force``.
         """
         if out is None:
-            return cls(_new_run_path(name), False)
+            path = _new_run_path(name)
+            _check_ancestors(path, str(path))
+            return cls(path, False)
         if not out.strip():
             raise ConfigError("--out is empty; give a folder name, e.g. --out runs/mine")
-        target = Path(out).expanduser()
+        target = Path(os.path.abspath(Path(out).expanduser()))
+        if Path.cwd() == target or target in Path.cwd().parents:
+            raise ConfigError(
+                f"--out {out!r} is the current folder or holds it; give a new folder, "
+                "e.g. --out runs/mine"
+            )
         if not target.exists():
             _check_ancestors(target, out)
             return cls(target, False)
