@@ -108,3 +108,49 @@ def test_robot_without_urdf_source_is_refused(slave):
     bare = type(slave)(slave.model, slave.frame, "xy", name="bare")  # no source
     with pytest.raises(RobotModelError, match="URDF"):
         build_arm(bare)
+
+
+_MIMIC_ARM = """<?xml version="1.0"?>
+<robot name="mimic_arm">
+  <link name="base"/>
+  {links}
+  <joint name="joint1" type="revolute"><parent link="base"/><child link="link1"/>
+    <origin xyz="0 0 0"/><axis xyz="0 0 1"/><limit lower="-6" upper="6" effort="5" velocity="9"/>
+  </joint>
+  <joint name="joint2" type="revolute"><parent link="link1"/><child link="link2"/>
+    <origin xyz="0.2 0 0"/><axis xyz="0 0 1"/><limit lower="-6" upper="6" effort="5" velocity="9"/>
+  </joint>
+  <joint name="joint3" type="revolute"><parent link="link2"/><child link="link3"/>
+    <origin xyz="0.2 0 0"/><axis xyz="0 0 1"/><limit lower="-6" upper="6" effort="5" velocity="9"/>
+    <mimic joint="joint2" multiplier="0.5" offset="0.1"/>
+  </joint>
+  <link name="ee"/>
+  <joint name="ee_joint" type="fixed"><parent link="link3"/><child link="ee"/>
+    <origin xyz="0.2 0 0"/></joint>
+</robot>
+"""
+_LINK = """<link name="link{i}"><inertial><origin xyz="0.1 0 0"/><mass value="0.5"/>
+    <inertia ixx="0.002" iyy="0.002" izz="0.002" ixy="0" ixz="0" iyz="0"/></inertial></link>"""
+
+
+@pytest.fixture(scope="module")
+def mimic_arm(tmp_path_factory):
+    path = tmp_path_factory.mktemp("urdf") / "mimic_arm.urdf"
+    path.write_text(_MIMIC_ARM.format(links="\n  ".join(_LINK.format(i=i) for i in (1, 2, 3))))
+    from teleop import Robot
+
+    return Robot.from_urdf(path, frame="ee", task="xy", gravity=False)
+
+
+def test_a_mimic_joint_that_cannot_merge_stays_an_equality_with_the_exact_map(mimic_arm, rng):
+    arm = build_arm(mimic_arm)
+    assert arm.model.neq == 1 and arm.model.eq_solref[0][0] == pytest.approx(0.002)
+    np.testing.assert_allclose(arm.A, [[1.0, 0.0], [0.0, 1.0], [0.0, 0.5]])
+    np.testing.assert_allclose(arm.b, [0.0, 0.0, 0.1])
+    q, v = _state(mimic_arm, rng)
+    data = _forwarded(arm, mimic_arm, q, v)
+    M = np.zeros((3, 3))
+    mujoco.mj_fullM(arm.model, data, M)
+    state = mimic_arm.update(q, v)
+    np.testing.assert_allclose(arm.A.T @ M @ arm.A, state.M, atol=1e-12)
+    np.testing.assert_allclose(arm.A.T @ data.qfrc_bias, state.C @ v + state.g, atol=1e-12)

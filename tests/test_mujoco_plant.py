@@ -5,6 +5,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 import pytest
+from test_mujoco_model import mimic_arm  # noqa: F401 (a fixture)
 
 from teleop.plants.mujoco_model import ArmOptions
 from teleop.plants.mujoco_plant import MujocoPlant
@@ -150,3 +151,20 @@ def test_a_sphere_dropped_on_a_plane_comes_to_rest_on_it_with_weight_as_contact_
     assert normal == pytest.approx(0.2 * 9.81, rel=1e-3)
     kin = panda.task_kinematics(plant.q, plant.v)
     np.testing.assert_array_equal(plant.load(0.0, kin).tau, 0.0)  # the ball does not touch the arm
+
+
+def test_a_soft_mimic_equality_keeps_the_coupling_to_about_1e_4_rad(request, rng):
+    robot = request.getfixturevalue("mimic_arm")
+    plant, reference = MujocoPlant(robot), INTEGRATORS["rk4"](robot)
+    q0, v0 = _start(robot, rng)
+    plant.reset(q0, v0)
+    reference.reset(q0, v0)
+    tau = np.array([0.05, -0.03])
+    worst = 0.0
+    for k in range(500):
+        plant.step(k * H, tau, H)
+        reference.step(k * H, tau, H)
+        qpos = plant.data.qpos
+        worst = max(worst, abs(qpos[2] - (0.5 * qpos[1] + 0.1)))
+    assert worst < 5e-4  # [rad]: the equality is a stiff spring, not a hard constraint
+    np.testing.assert_allclose(plant.q, reference.q, atol=2e-3)
