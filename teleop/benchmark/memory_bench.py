@@ -2,7 +2,9 @@
 
 Each run is ``teleop run CONFIG --duration D --no-plots`` in a fresh process, started by a
 small driver process that reports ``resource.getrusage(RUSAGE_CHILDREN).ru_maxrss`` (the
-peak resident set of its one child), so the figures are those of the real command.
+peak resident set of its one child), so the figures are those of the real command. A
+first short run fills numba's on-disk cache, so that neither measured run pays for
+compiling the kernels (which alone can add 100 MB or more to a peak).
 Flat memory means the ratio of the long run's peak to the short one's stays near 1 (the
 log no longer grows in memory: about 0.5 MB per simulated second before it streamed).
 
@@ -63,6 +65,7 @@ def memory_figures(config: str = "paper", durations_s: tuple[float, float] = (30
     """
     runs = []
     with tempfile.TemporaryDirectory(prefix="teleop-memory-") as folder:
+        peak_rss_mb(config, 0.05, Path(folder) / "warm-up")  # fills numba's on-disk cache
         for k, duration in enumerate(durations_s):
             peak, wall = peak_rss_mb(config, duration, Path(folder) / f"run{k}")
             runs.append({"duration_s": duration, "peak_rss_mb": peak, "wall_clock_s": wall})
