@@ -90,7 +90,7 @@ def test_consistent_mode_is_skew_symmetric_to_round_off(master, slave, rng):
 
 
 def test_paper_mode_breaks_skew_symmetry_when_slave_is_redundant(master, slave, rng):
-    """NOTES.md 7: with Euclidean inverses and n2 > n1 both properties fail."""
+    """docs/decomposition.md: with Euclidean inverses and n2 > n1 both properties fail."""
     worst_skew = worst_coupling = 0.0
     for _ in range(10):
         q1, v1, q2, v2 = random_pair_state(rng)
@@ -126,19 +126,18 @@ def test_modes_agree_when_slave_is_square(master, square_slave, rng):
 
 
 @pytest.mark.parametrize("mode", ["paper", "consistent"])
-def test_null_space_torque_does_not_reach_the_task(mode, slave, rng):
-    from teleop.decomposition import EuclideanInverse, InertiaWeightedInverse
-
-    inverse = {"paper": EuclideanInverse, "consistent": InertiaWeightedInverse}[mode]()
-    q2 = np.full(3, 1.57) + 0.3 * rng.normal(size=3)
-    st = slave.update(q2)
-    inv = inverse.compute(st)
+def test_null_space_torque_does_not_reach_the_task(mode, master, slave, rng):
+    q1, v1, q2, v2 = random_pair_state(rng)
+    st = slave.update(q2, v2)
+    inv = PassiveDecomposition(mode).decompose(master.update(q1, v1), st).slave
     tau = rng.normal(size=3)
     np.testing.assert_allclose(st.J @ inv.Jinv, np.eye(2), atol=1e-12)
+    projected = inv.null_torque(st.v, tau, np.zeros(1))
+    np.testing.assert_allclose(projected, inv.N @ tau, atol=1e-14)
     if mode == "consistent":  # dynamically consistent: no task acceleration
-        np.testing.assert_allclose(st.J @ np.linalg.solve(st.M, inv.N @ tau), 0.0, atol=1e-10)
+        np.testing.assert_allclose(st.J @ np.linalg.solve(st.M, projected), 0.0, atol=1e-10)
     else:  # kinematic: the torque is orthogonal to the Jacobian's row space
-        np.testing.assert_allclose(st.J @ inv.N @ tau, 0.0, atol=1e-12)
+        np.testing.assert_allclose(st.J @ projected, 0.0, atol=1e-12)
 
 
 def test_unknown_mode_names_the_valid_ones():
@@ -149,13 +148,12 @@ def test_unknown_mode_names_the_valid_ones():
 
 
 @pytest.mark.parametrize("mode", ["paper", "consistent"])
-def test_inverses_are_damped_at_a_singularity(mode, slave):
-    from teleop.decomposition import EuclideanInverse, InertiaWeightedInverse
-
-    inverse = {"paper": EuclideanInverse, "consistent": InertiaWeightedInverse}[mode]()
+def test_inverses_are_damped_at_a_singularity(mode, master, slave):
+    s1 = master.update(np.array([0.26, -0.37]))
     stretched = slave.update(np.zeros(3))  # all links along +X: rank-1 Jacobian
-    inv = inverse.compute(stretched)
-    assert inv.damped
-    assert np.all(np.isfinite(inv.Jinv)) and np.all(np.isfinite(inv.Mb))
-    regular = inverse.compute(slave.update(np.array([0.3, 1.0, 0.8])))
+    d = PassiveDecomposition(mode).decompose(s1, stretched)
+    assert d.slave.damped and d.damped and not d.master.damped
+    assert np.all(np.isfinite(d.slave.Jinv)) and np.all(np.isfinite(d.slave.Mb))
+    assert np.all(np.isfinite(d.Cbar)) and np.all(np.isfinite(d.S_inv))
+    regular = PassiveDecomposition(mode).decompose(s1, slave.update(np.array([0.3, 1.0, 0.8])))
     assert not regular.damped

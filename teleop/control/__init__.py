@@ -1,17 +1,20 @@
-"""Controllers of the decomposed loop: shape (32), locked (35), null space (37)-(38)."""
+"""The control step: laws (compiled standard law, laws in Python), gains, null space, clutch."""
 
-from teleop.control.decomposed_control_law import DecomposedControlLaw, LawTorques
-from teleop.control.locked_controller import LockedController
+from teleop.control.control_law import ControlLaw, Law, LawInputs, LawTorques
+from teleop.control.decomposed_control_law import StandardLaw
+from teleop.control.gains import NullSpaceGains, ShapeGains
 from teleop.control.null_space_controller import NullSpaceController
-from teleop.control.shape_controller import ShapeController
 from teleop.control.teleop_controller import ControlOutput, TeleopController
 
 __all__ = [
+    "ControlLaw",
     "ControlOutput",
-    "DecomposedControlLaw",
+    "Law",
+    "LawInputs",
     "LawTorques",
-    "LockedController",
     "NullSpaceController",
-    "ShapeController",
+    "NullSpaceGains",
+    "ShapeGains",
+    "StandardLaw",
     "TeleopController",
 ]

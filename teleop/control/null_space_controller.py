@@ -1,4 +1,4 @@
-"""The slave's null-space controller, eqs. (37)-(38)."""
+"""The slave's null-space controller, eqs. (37)-(38): its secondary task and gains."""
 
 from __future__ import annotations
 
@@ -6,19 +6,21 @@ from collections.abc import Callable
 
 import numpy as np
 
+from teleop.control.gains import NullSpaceGains
 from teleop.control.secondary.secondary_task import SecondaryTask
-from teleop.decomposition.task_inverse import TaskInverse
 from teleop.robot.robot_state import RobotState
 
 
 class NullSpaceController:
-    """tau_null = -K_null grad g - D_null v_N, added to the slave as N tau_null, eq. (37).
+    """tau_null = N (-K_null grad g - D_null v_N), added to the slave's torque, eq. (37).
 
     N is the projector of the decomposition's variant (I - J2+ J2 in ``paper``,
     I - J2^T J2bar^T in ``consistent``). The damping on the self-motion velocity
     v_N = (I - J2g J2) v is not in the paper: without it the self-motion driven by the
     gradient term is undamped. With the consistent projector its power is
-    -v_N^T D v_N <= 0.
+    -v_N^T D v_N <= 0. This object gives the gradient term (the task is evaluated in
+    Python); the projection and the damping are the compiled law's
+    (:meth:`teleop.decomposition.TaskInverse.null_torque` for a law in Python).
 
     Args:
         task: The secondary task g(q).
@@ -37,17 +39,9 @@ class NullSpaceController:
     ):
         self.task = task
         self.angles = angles
-        self.gain = np.asarray(gain, dtype=float)
-        self.damping = np.asarray(damping, dtype=float)
+        self.gains = NullSpaceGains(gain, damping)
 
     def gradient_torque(self, state: RobotState) -> np.ndarray:
         """The unprojected gradient term -K_null grad g(q) (n2,) [N m], eq. (38)."""
         theta = state.q if self.angles is None else self.angles(state.q)
-        return -self.gain * self.task.gradient(theta)
-
-    def torque(self, state: RobotState, inverse: TaskInverse) -> np.ndarray:
-        """The projected null-space torque N tau_null (n2,) [N m]."""
-        tau = self.gradient_torque(state)
-        if np.any(self.damping):
-            tau = tau - self.damping * inverse.null_velocity(state.J, state.v)
-        return inverse.N @ tau
+        return -self.gains.gain * self.task.gradient(theta)

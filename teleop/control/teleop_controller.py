@@ -6,10 +6,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from teleop.control.decomposed_control_law import DecomposedControlLaw, LawTorques
-from teleop.control.locked_controller import LockedController
+from teleop.control.control_law import Law, LawInputs, LawTorques
+from teleop.control.decomposed_control_law import StandardLaw
+from teleop.control.gains import ShapeGains
 from teleop.control.null_space_controller import NullSpaceController
-from teleop.control.shape_controller import ShapeController
 from teleop.decomposition.passive_decomposition import Decomposition, PassiveDecomposition
 from teleop.jit.saturation_kernel import clip_in_place
 from teleop.mapping.workspace_mapping import WorkspaceMapping
@@ -67,29 +67,28 @@ class ControlOutput:
 
 
 class TeleopController:
-    """Kinematics update, mapping, decomposition, shape/locked/null-space control, observer.
+    """Kinematics update, mapping, control law, observer, clutch and saturation.
 
-    The joint torques are ``[tau1; tau2] = S^T [tau_L; tau_E] + [0; N tau_null] + g``:
-    S^T inverts eq. (29) (S S_inv = I), the null-space term is eq. (37), and g
-    compensates gravity when the models have it. Torques are clipped to the URDF's effort
-    limits. While the clutch is pressed the master only gets its gravity compensation
-    (it moves freely) and the slave holds the task position it had when the clutch was
-    pressed; on release the mapping re-latches, so the coordination error restarts at zero.
+    The law gives ``[tau1; tau2] = S^T [tau_L; tau_E]`` (S^T inverts eq. (29), S S_inv = I)
+    and the null-space torque (37); the controller adds g to compensate gravity when the
+    models have it and clips the torques to the URDF's effort limits. While the clutch is
+    pressed the master only gets its gravity compensation (it moves freely) and the slave
+    holds the task position it had when the clutch was pressed; on release the mapping
+    re-latches, so the coordination error restarts at zero.
 
     Args:
         master: The master arm (square Jacobian in the task space).
         slave: The slave arm (n2 >= task dimension).
         decomposition: The decomposition (its mode picks the inverses).
-        shape: Shape controller, eq. (32) (its gains also hold the slave while clutched).
-        locked: Locked controller, eq. (35).
+        shape: Shape gains, eq. (32) (they also hold the slave while clutched).
         null_space: Null-space controller, eqs. (37)-(38), or None.
         observer: Human-torque observer, or None to use the true human torque.
         mapping: Master-to-slave workspace mapping (default: identity, absolute).
         saturate: Clip torques to the effort limits.
-        compiled: Run the decomposition and the standard controllers as one compiled call
-            (:class:`DecomposedControlLaw`). False, or controllers that subclass the
-            standard ones, run the controllers' ``torque`` methods on the full
-            :class:`Decomposition` instead (the reference path, some 5x slower).
+        law: The control law (:mod:`teleop.control.control_law`): default the compiled
+            :class:`StandardLaw` with ``shape`` and ``null_space``; or a
+            :class:`~teleop.control.ControlLaw` written in Python against the full
+            :class:`Decomposition`.
     """
 
     def __init__(
@@ -97,19 +96,18 @@ class TeleopController:
         master: Robot,
         slave: Robot,
         decomposition: PassiveDecomposition,
-        shape: ShapeController,
-        locked: LockedController | None = None,
+        shape: ShapeGains,
         null_space: NullSpaceController | None = None,
         observer: HumanTorqueObserver | None = None,
         mapping: WorkspaceMapping | None = None,
         saturate: bool = True,
-        compiled: bool = True,
+        law: Law | None = None,
     ):
         self.master, self.slave = master, slave
         self.decomposition = decomposition
         self.shape = shape
-        self.locked = locked or LockedController()
         self.null_space = null_space
+        self.law = StandardLaw(shape, null_space) if law is None else law
         self.observer = observer
         self.mapping = mapping or WorkspaceMapping(master.task)
         self._limits = (
@@ -117,10 +115,6 @@ class TeleopController:
             if saturate
             else None
         )
-        standard = type(self.shape) is ShapeController and type(self.locked) is LockedController
-        standard &= null_space is None or type(null_space) is NullSpaceController
-        law = DecomposedControlLaw(decomposition, shape, null_space, master.nv, slave.nv)
-        self._law = law if compiled and standard else None
         self._clutch_wanted = self._clutched = False
         self._hold: RobotState | None = None
         self.master_state: RobotState | None = None
@@ -174,13 +168,13 @@ class TeleopController:
             tau_h = np.asarray(tau_h_true, dtype=float)
         self._update_clutch(s1, s2)
         s1m = self.mapping.apply(s1)
-        xE = task_error(s1m.x, s1m.R, s2.x, s2.R)
+        inputs = LawInputs(s1m, s2, task_error(s1m.x, s1m.R, s2.x, s2.R), tau_h, tau_e)
         d = None
-        if self._law is not None and not self._clutched:
-            law = self._law.torques(s1m, s2, xE, tau_h, tau_e)
-        else:
+        if self._clutched:
             d = self.decomposition.decompose(s1m, s2)
-            law = self._reference_torques(d, s2, tau_h, tau_e)
+            law = self._hold_torques(d, s2)
+        else:
+            law = self.law.evaluate(inputs, self.decomposition)
         tau1, tau2, tau_L, tau_E, tau_null, damped = law
         tau1 = tau1 + s1.g if self.master.has_gravity else tau1
         tau2 = tau2 + tau_null + s2.g if self.slave.has_gravity else tau2 + tau_null
@@ -188,27 +182,20 @@ class TeleopController:
         if self.observer is not None:
             self.observer.commit(tau1)
         return ControlOutput(
-            tau1, tau2, tau_L, tau_E, tau_null, tau_h, xE, s1, s2, s1m,
+            tau1, tau2, tau_L, tau_E, tau_null, tau_h, inputs.xE, s1, s2, s1m,
             saturated, damped, self._clutched, self.decomposition, d,
         )  # fmt: skip
 
-    def _reference_torques(self, d: Decomposition, s2: RobotState, tau_h, tau_e) -> LawTorques:
-        """The torques from the full decomposition.
-
-        The path for a pressed clutch and for controllers that subclass the standard ones
-        (their own ``torque`` methods are called); the compiled law serves the rest.
-        """
-        tau_null = self.null_space.torque(s2, d.slave) if self.null_space else np.zeros(len(s2.v))
-        damped = d.master.damped or d.slave.damped
-        if self._clutched:
-            tau_L = tau_E = np.zeros(len(d.xE))
-            tau1, tau2 = np.zeros(len(d.master.Jinv)), self._hold_torque(s2, d)
-            return LawTorques(tau1, tau2, tau_L, tau_E, tau_null, damped)
-        _, tau_fE = d.split_forces(tau_h, tau_e)
-        tau_E = self.shape.torque(d, tau_fE)
-        tau_L = self.locked.torque(d)
-        tau1, tau2 = d.joint_torques(tau_L, tau_E)
-        return LawTorques(tau1, tau2, tau_L, tau_E, tau_null, damped)
+    def _hold_torques(self, d: Decomposition, s2: RobotState) -> LawTorques:
+        """While clutched: master free, slave held (:meth:`_hold_torque`), null space on."""
+        null = self.null_space
+        if null is None:
+            tau_null = np.zeros(len(s2.v))
+        else:
+            tau_null = d.slave.null_torque(s2.v, null.gradient_torque(s2), null.gains.damping)
+        zeros = np.zeros(len(d.xE))
+        tau1 = np.zeros(len(d.master.Jinv))
+        return LawTorques(tau1, self._hold_torque(s2, d), zeros, zeros.copy(), tau_null, d.damped)
 
     def _update_clutch(self, s1: RobotState, s2: RobotState) -> None:
         if self._clutch_wanted and not self._clutched:

@@ -5,19 +5,6 @@ from teleop.decomposition.passive_decomposition import (
     Decomposition,
     PassiveDecomposition,
 )
-from teleop.decomposition.task_inverse import (
-    EuclideanInverse,
-    InertiaWeightedInverse,
-    JacobianInverse,
-    TaskInverse,
-)
+from teleop.decomposition.task_inverse import TaskInverse
 
-__all__ = [
-    "MODES",
-    "Decomposition",
-    "EuclideanInverse",
-    "InertiaWeightedInverse",
-    "JacobianInverse",
-    "PassiveDecomposition",
-    "TaskInverse",
-]
+__all__ = ["MODES", "Decomposition", "PassiveDecomposition", "TaskInverse"]

@@ -1,18 +1,17 @@
 """The passive decomposition in operational space, eqs. (19)-(29).
 
-With A = M1b, B = M2b (the master's and the slave's task inertias), NOTES.md 6 gives
+With A = M1b, B = M2b (the master's and the slave's task inertias) and J2g the slave's
+generalized inverse (J2+ in mode ``paper``, J2bar in mode ``consistent``):
 
     Phi = (A + B)^-1 B,   T = [[I - Phi, Phi], [I, -I]],   S = T diag(J1, J2),
     S_inv = diag(J1^-1, J2g) T^-1,  T^-1 = [[I, Phi], [I, -(I - Phi)]],
-
-with J2g the slave's generalized inverse (J2+ in mode ``paper``, J2bar in mode
-``consistent``), so no (n1 + n2)-sized inverse is formed. Then
-
     Mbar = S_inv^T diag(M1, M2) S_inv = diag(A + B, A Phi)                     (26)
     Cbar = S_inv^T diag(C1, C2) S_inv - Mbar Sdot S_inv                         (27)
 
-and Sdot = [[-Phidot J1 + (I - Phi) J1dot, Phidot J2 + Phi J2dot], [J1dot, -J2dot]] with
-Phidot = (A + B)^-1 (Bdot (I - Phi) - Adot Phi), Adot and Bdot from Mdot = C + C^T.
+so no (n1 + n2)-sized inverse is formed (``docs/decomposition.md``: the structure of S, why
+the printed variant is not skew-symmetric for n2 > n1, Sdot from Jdot and Mdot = C + C^T).
+Every block is computed by the compiled kernel :func:`teleop.jit.decomposition_kernel.
+decompose_into`, from the same products the compiled control law uses.
 """
 
 from __future__ import annotations
@@ -21,12 +20,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from teleop.decomposition.task_inverse import INVERSES, TaskInverse
+from teleop.decomposition.task_inverse import MODE_CODES, TaskInverse
 from teleop.errors import ConfigError, listing
+from teleop.jit.decomposition_kernel import decompose_into, joint_torques_into, split_forces_into
 from teleop.robot.robot_state import RobotState
 from teleop.robot.task_space import task_error
 
-MODES = tuple(INVERSES)
+MODES = tuple(MODE_CODES)
 
 
 @dataclass(frozen=True)
@@ -36,7 +36,7 @@ class Decomposition:
     Attributes:
         Phi: Slave's share of the locked inertia (m, m), eq. (20).
         S: Decomposition matrix (2m, n1 + n2), eq. (19).
-        S_inv: Its right inverse (n1 + n2, 2m), eq. (24) or NOTES.md 8.
+        S_inv: Its right inverse (n1 + n2, 2m), eq. (24) (inertia-weighted in ``consistent``).
         S_dot: Time derivative of S (2m, n1 + n2).
         M_L: Locked inertia M1b + M2b (m, m) [kg].
         M_E: Shape inertia (M1b^-1 + M2b^-1)^-1 (m, m) [kg].
@@ -45,8 +45,8 @@ class Decomposition:
         xL_dot: Locked (weighted mean) velocity (m,) [m/s], eq. (23).
         xE: Coordination error x1 - x2 (m,) [m], eq. (34).
         xE_dot: Its velocity (m,) [m/s].
-        master: The master's task inverse (J1^-1, M1b, ...).
-        slave: The slave's task inverse (J2g, M2b, null projector, ...).
+        master: The master's task inverse (J1, J1^-1, M1b, ...).
+        slave: The slave's task inverse (J2, J2g, M2b, null projector, ...).
     """
 
     Phi: np.ndarray
@@ -68,20 +68,19 @@ class Decomposition:
     slave: TaskInverse
 
     @property
+    def damped(self) -> bool:
+        """Whether some task inverse was damped near a singularity."""
+        return self.master.damped or self.slave.damped
+
+    @property
     def Mbar(self) -> np.ndarray:
         """The block-diagonal inertia of eq. (26), (2m, 2m) [kg]."""
-        m = self.M_L.shape[0]
-        out = np.zeros((2 * m, 2 * m))
-        out[:m, :m], out[m:, m:] = self.M_L, self.M_E
-        return out
+        return _block_diagonal(self.M_L, self.M_E)
 
     @property
     def Mbar_dot(self) -> np.ndarray:
         """Time derivative of Mbar (2m, 2m) [kg/s]."""
-        m = self.M_L.shape[0]
-        out = np.zeros((2 * m, 2 * m))
-        out[:m, :m], out[m:, m:] = self.M_L_dot, self.M_E_dot
-        return out
+        return _block_diagonal(self.M_L_dot, self.M_E_dot)
 
     @property
     def Cbar(self) -> np.ndarray:
@@ -90,16 +89,15 @@ class Decomposition:
 
     def split_forces(self, tau1: np.ndarray, tau2: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Locked and shape components S_inv^T [tau1; tau2] (eqs. 28-29) [N]."""
-        n1 = self.master.Jinv.shape[0]
-        f = self.S_inv[:n1].T @ tau1 + self.S_inv[n1:].T @ tau2
-        m = self.M_L.shape[0]
-        return f[:m], f[m:]
+        f_L, f_E = np.empty(len(self.xE)), np.empty(len(self.xE))
+        split_forces_into(self.master.Jinv, self.slave.Jinv, self.Phi, tau1, tau2, f_L, f_E)
+        return f_L, f_E
 
     def joint_torques(self, tau_L: np.ndarray, tau_E: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Joint torques [N m] S^T [tau_L; tau_E] that realize the given (29)."""
-        n1 = self.master.Jinv.shape[0]
-        tau = self.S.T @ np.concatenate([tau_L, tau_E])
-        return tau[:n1], tau[n1:]
+        tau1, tau2 = np.empty(self.master.J.shape[1]), np.empty(self.slave.J.shape[1])
+        joint_torques_into(self.master.J, self.slave.J, self.Phi, tau_L, tau_E, tau1, tau2)
+        return tau1, tau2
 
 
 class PassiveDecomposition:
@@ -112,61 +110,42 @@ class PassiveDecomposition:
     """
 
     def __init__(self, mode: str = "consistent", singular_threshold: float = 1e-2):
-        if mode not in INVERSES:
+        if mode not in MODE_CODES:
             raise ConfigError(f"mode {mode!r} is not known; modes: {listing(MODES)}")
         self.mode = mode
-        self.singular_threshold = singular_threshold
-        self.inverse = INVERSES[mode](singular_threshold)
+        self.mode_code = MODE_CODES[mode]
+        self.singular_threshold = float(singular_threshold)
 
     def decompose(self, s1: RobotState, s2: RobotState) -> Decomposition:
-        """Decompose at the master state ``s1`` and the slave state ``s2``."""
-        inv1 = self.inverse.compute(s1)
-        inv2 = self.inverse.compute(s2)
-        return self._assemble(s1, s2, inv1, inv2)
-
-    @staticmethod
-    def _assemble(s1, s2, inv1: TaskInverse, inv2: TaskInverse) -> Decomposition:
-        A, B, Ad, Bd = inv1.Mb, inv2.Mb, inv1.Mb_dot, inv2.Mb_dot
-        m, n1 = s1.J.shape
-        eye = np.eye(m)
-        ML = A + B
-        ML_inv = np.linalg.inv(ML)
-        Phi = ML_inv @ B
-        Psi = eye - Phi
-        Phid = ML_inv @ (Bd @ Psi - Ad @ Phi)
-        J1, J2, J1d, J2d = s1.J, s2.J, s1.Jdot, s2.Jdot
-        n2 = J2.shape[1]
+        """Decompose at the master state ``s1`` (mapped) and the slave state ``s2``."""
+        (m, n1), n2 = s1.J.shape, s2.J.shape[1]
+        arm1, arm2 = _arm_arrays(n1, m), _arm_arrays(n2, m)
+        blocks = tuple(np.empty((m, m)) for _ in range(9))
         S, S_dot = np.empty((2 * m, n1 + n2)), np.empty((2 * m, n1 + n2))
-        S[:m, :n1], S[:m, n1:], S[m:, :n1], S[m:, n1:] = Psi @ J1, Phi @ J2, J1, -J2
-        S_dot[:m, :n1] = Psi @ J1d - Phid @ J1
-        S_dot[:m, n1:] = Phid @ J2 + Phi @ J2d
-        S_dot[m:, :n1], S_dot[m:, n1:] = J1d, -J2d
         S_inv = np.empty((n1 + n2, 2 * m))
-        S_inv[:n1, :m], S_inv[:n1, m:] = inv1.Jinv, inv1.Jinv @ Phi
-        S_inv[n1:, :m], S_inv[n1:, m:] = inv2.Jinv, -inv2.Jinv @ Psi
-        Si1, Si2 = S_inv[:n1], S_inv[n1:]
-        ME = A @ Phi
-        ME = 0.5 * (ME + ME.T)
-        Cbar = Si1.T @ s1.C @ Si1 + Si2.T @ s2.C @ Si2
-        SdSi = S_dot[:, :n1] @ Si1 + S_dot[:, n1:] @ Si2
-        Cbar[:m] -= ML @ SdSi[:m]  # Mbar Sdot S_inv, Mbar block-diagonal
-        Cbar[m:] -= ME @ SdSi[m:]
+        rates = (np.empty(m), np.empty(m))
+        damped1, damped2 = decompose_into(
+            (s1.J, s1.Jdot, s1.M, s1.C, s1.xdot), (s2.J, s2.Jdot, s2.M, s2.C, s2.xdot),
+            self.mode_code, self.singular_threshold, arm1, arm2, blocks, S, S_inv, S_dot, rates,
+        )  # fmt: skip
+        Phi, M_L, M_E, C_L, C_LE, C_EL, C_E, M_L_dot, M_E_dot = blocks
         return Decomposition(
-            Phi=Phi,
-            S=S,
-            S_inv=S_inv,
-            S_dot=S_dot,
-            M_L=ML,
-            M_E=ME,
-            C_L=Cbar[:m, :m],
-            C_LE=Cbar[:m, m:],
-            C_EL=Cbar[m:, :m],
-            C_E=Cbar[m:, m:],
-            M_L_dot=Ad + Bd,
-            M_E_dot=Ad @ Phi + A @ Phid,
-            xL_dot=Psi @ s1.xdot + Phi @ s2.xdot,
-            xE=task_error(s1.x, s1.R, s2.x, s2.R),
-            xE_dot=s1.xdot - s2.xdot,
-            master=inv1,
-            slave=inv2,
-        )
+            Phi=Phi, S=S, S_inv=S_inv, S_dot=S_dot, M_L=M_L, M_E=M_E,
+            C_L=C_L, C_LE=C_LE, C_EL=C_EL, C_E=C_E, M_L_dot=M_L_dot, M_E_dot=M_E_dot,
+            xL_dot=rates[0], xE=task_error(s1.x, s1.R, s2.x, s2.R), xE_dot=rates[1],
+            master=TaskInverse(s1.J, *arm1, damped=bool(damped1)),
+            slave=TaskInverse(s2.J, *arm2, damped=bool(damped2)),
+        )  # fmt: skip
+
+
+def _arm_arrays(n: int, m: int) -> tuple[np.ndarray, ...]:
+    """Empty (Jinv, Mb, Mb_dot, N) of an arm with n joints in an m-dimensional task."""
+    return np.empty((n, m)), np.empty((m, m)), np.empty((m, m)), np.empty((n, n))
+
+
+def _block_diagonal(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """diag(a, b) for two (m, m) blocks."""
+    m = a.shape[0]
+    out = np.zeros((2 * m, 2 * m))
+    out[:m, :m], out[m:, m:] = a, b
+    return out

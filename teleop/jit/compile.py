@@ -10,3 +10,12 @@ import numba
 def njit(function: Callable) -> Callable:
     """Compile ``function`` in nopython mode, cached on disk, no fast-math (IEEE results)."""
     return numba.njit(cache=True, nogil=True)(function)
+
+
+def njit_inline(function: Callable) -> Callable:
+    """As :func:`njit`, and inlined into its compiled callers at numba's IR level.
+
+    For small helpers that hot kernels call many times: a call that is not inlined costs more,
+    per array argument, than the few products such a helper computes.
+    """
+    return numba.njit(cache=True, nogil=True, inline="always")(function)

@@ -190,3 +190,49 @@ def spd_solve(A: np.ndarray, b: np.ndarray) -> np.ndarray:
             s -= L[r, i] * x[r]
         x[i] = s / L[i, i]
     return x
+
+
+@njit
+def symmetric_eigenvalues(A: np.ndarray) -> np.ndarray:
+    """Eigenvalues of a symmetric A in ascending order, by cyclic Jacobi rotations.
+
+    Each rotation in the (p, q) plane zeroes a_pq (t = tan of the angle, the smaller root of
+    t^2 + 2 t theta - 1 = 0, theta = (a_qq - a_pp) / (2 a_pq)); sweeps repeat until the
+    off-diagonal part is below round-off of the diagonal. For the Gram matrices of a task
+    Jacobian (at most 6 x 6) a handful of sweeps suffice, and small eigenvalues keep their
+    relative accuracy.
+    """
+    n = A.shape[0]
+    a = symmetrize(A)
+    for _ in range(64):
+        off = diag = 0.0
+        for p in range(n):
+            diag += a[p, p] * a[p, p]
+            for q in range(p + 1, n):
+                off += a[p, q] * a[p, q]
+        if off <= 1e-36 * diag:
+            break
+        for p in range(n - 1):
+            for q in range(p + 1, n):
+                if a[p, q] != 0.0:
+                    _jacobi_rotate(a, p, q)
+    out = np.empty(n)
+    for i in range(n):
+        out[i] = a[i, i]
+    return np.sort(out)
+
+
+@njit
+def _jacobi_rotate(a: np.ndarray, p: int, q: int) -> None:
+    """Rotate in place, a <- R^T a R, by the plane rotation R in (p, q) that zeroes a[p, q]."""
+    theta = (a[q, q] - a[p, p]) / (2.0 * a[p, q])
+    t = 1.0 / (abs(theta) + np.sqrt(theta * theta + 1.0))
+    t = -t if theta < 0.0 else t
+    c = 1.0 / np.sqrt(t * t + 1.0)
+    s = t * c
+    for k in range(a.shape[0]):
+        akp, akq = a[k, p], a[k, q]
+        a[k, p], a[k, q] = c * akp - s * akq, s * akp + c * akq
+    for k in range(a.shape[0]):
+        apk, aqk = a[p, k], a[q, k]
+        a[p, k], a[q, k] = c * apk - s * aqk, s * apk + c * aqk

@@ -1,11 +1,28 @@
-"""Compiled twin of :mod:`teleop.decomposition.task_inverse` (same formulas, same results).
+"""Generalized inverses of a task Jacobian and the task inertia each induces (helpers).
 
-A helper for the compiled control step (not called from Python; see :mod:`teleop.jit`).
-``mode`` is :data:`PAPER` (Euclidean inverse J+, eq. 9) or :data:`CONSISTENT`
-(inertia-weighted Jbar, NOTES.md 8); see that module for the derivations.
+The two variants of the decomposition differ only here (``docs/decomposition.md``):
+
+* :data:`PAPER`, the paper's Moore-Penrose inverse ``J+ = J^T G^-1``, ``G = J J^T`` (eq. 9),
+  task inertia ``Mb = J+^T M J+`` (eqs. 21-22), null-space projector ``I - J+ J`` (eq. 37);
+  ``dJ+/dt = (I - J+ J) Jdot^T G^-1 - J+ Jdot J+`` and ``dMb/dt = P + P^T + J+^T Mdot J+``
+  with ``P = (dJ+/dt)^T M J+``.
+* :data:`CONSISTENT`, the inertia-weighted inverse ``Jbar = M^-1 J^T Lambda``,
+  ``Lambda = (J M^-1 J^T)^-1 = Mb``, projector ``I - J^T Jbar^T``, and
+  ``dLambda/dt = -Lambda Jdot Jbar - (Lambda Jdot Jbar)^T + Jbar^T Mdot Jbar``.
+
+For a square Jacobian both are ``J^-1`` and ``Mb = J^-T M J^-1``. ``Mdot = C + C^T``.
+
+Near a singularity the inverse is damped (Nakamura-Hanafusa): when the smallest singular value
+sigma of J falls below ``threshold`` [m/rad], lambda^2 = (1 - (sigma / threshold)^2)
+threshold^2 is added to the Gram matrix before inverting (scaled by the mean inverse inertia in
+the consistent variant, to keep units); the right inverse is then only approximate.
+
+Helpers for the compiled kernels, not called from Python (see :mod:`teleop.jit`).
 """
 
 from __future__ import annotations
+
+from typing import NamedTuple
 
 import numpy as np
 
@@ -16,19 +33,37 @@ from teleop.jit.small_matrix import (
     matmul_tn,
     spd_determinant,
     spd_inverse,
+    symmetric_eigenvalues,
     symmetrize,
 )
 
 PAPER, CONSISTENT = 0, 1
-INCONCLUSIVE = -1.0
+"""Codes of the two variants: Euclidean J+ (the paper's) and inertia-weighted Jbar."""
+
+
+class ArmInverse(NamedTuple):
+    """One arm's right inverse and what the decomposition needs of it (see the module).
+
+    Attributes:
+        Jinv: Right inverse (n, m), J Jinv = I away from singularities.
+        Mb: Task-space inertia (m, m) [kg].
+        Mb_dot: Its time derivative along the state's velocity [kg/s].
+        N: Null-space projector (n, n) applied to joint torques, eq. (37).
+    """
+
+    Jinv: np.ndarray
+    Mb: np.ndarray
+    Mb_dot: np.ndarray
+    N: np.ndarray
 
 
 @njit
 def gram_damping(J: np.ndarray, threshold: float) -> float:
-    """lambda^2 for G = J J^T, or :data:`INCONCLUSIVE` when the eigenvalue is needed.
+    """Damping lambda^2 for the Gram matrix G = J J^T: 0 away from singularities.
 
-    Same rule as ``JacobianInverse.damping``: no damping when det(G) >= t^2 trace(G)^(m-1),
-    a lower bound of the smallest eigenvalue; otherwise the caller computes the eigenvalue.
+    sigma^2 is the smallest eigenvalue of G. Its cheap lower bound det(G) / trace(G)^(m-1)
+    decides most ticks (no damping when it is at least threshold^2); only when the bound is
+    inconclusive is the eigenvalue computed (:func:`symmetric_eigenvalues`).
     """
     if threshold <= 0.0:
         return 0.0
@@ -39,15 +74,17 @@ def gram_damping(J: np.ndarray, threshold: float) -> float:
     for i in range(m):
         trace += G[i, i]
     if m == 1:
-        return 0.0 if trace >= t2 else (1.0 - trace / t2) * t2
-    if spd_determinant(G) >= t2 * trace ** (m - 1):
+        sigma2 = trace
+    elif spd_determinant(G) >= t2 * trace ** (m - 1):
         return 0.0
-    return INCONCLUSIVE
+    else:
+        sigma2 = max(symmetric_eigenvalues(G)[0], 0.0)
+    return 0.0 if sigma2 >= t2 else (1.0 - sigma2 / t2) * t2
 
 
 @njit
-def task_inverse(J, Jd, M, C, mode: int, lam2: float):
-    """(Jinv, Mb, Mb_dot, N) of one arm: right inverse, task inertia, its rate, projector.
+def task_inverse(J, Jd, M, C, mode: int, lam2: float) -> ArmInverse:
+    """One arm's :class:`ArmInverse` in the variant ``mode`` (see the module).
 
     Args:
         J: Task Jacobian (m, n).
@@ -70,7 +107,7 @@ def task_inverse(J, Jd, M, C, mode: int, lam2: float):
         Mb = symmetrize(matmul_tn(Jinv, MJ))
         P = matmul_tn(Jinv_dot, MJ)
         Mb_dot = P + P.T + matmul_tn(Jinv, matmul(Mdot, Jinv))
-        return Jinv, Mb, Mb_dot, N
+        return ArmInverse(Jinv, Mb, Mb_dot, N)
     M_inv = spd_inverse(M)
     Y = matmul_nt(M_inv, J)
     G = matmul(J, Y)
@@ -81,4 +118,4 @@ def task_inverse(J, Jd, M, C, mode: int, lam2: float):
     P = matmul(matmul(Lam, Jd), Jbar)
     Mb_dot = -P - P.T + matmul_tn(Jbar, matmul(Mdot, Jbar))
     N = eye - matmul(Jbar, J).T  # I - J^T Jbar^T
-    return Jbar, Lam, Mb_dot, N
+    return ArmInverse(Jbar, Lam, Mb_dot, N)

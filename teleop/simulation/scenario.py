@@ -8,7 +8,7 @@ import numpy as np
 
 from teleop.configs.config_model import ArmConfig, NullSpaceConfig, OperatorConfig, WallConfig
 from teleop.configs.pair_config import PairConfig
-from teleop.control import LockedController, NullSpaceController, ShapeController
+from teleop.control import NullSpaceController, ShapeGains
 from teleop.control.secondary import (
     JointDifferenceTask,
     JointLimitTask,
@@ -71,8 +71,7 @@ class Scenario:
             master,
             slave,
             start.decomposition,
-            ShapeController(_vec(c.shape.kp, m), _vec(c.shape.kv, m)),
-            LockedController(),
+            ShapeGains(_vec(c.shape.kp, m), _vec(c.shape.kv, m)),
             _null_space(c.null_space, slave, start.s2),
             _observer(c.observer, master) if c.observer.enabled else None,
             mapping=start.mapping,
