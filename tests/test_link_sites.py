@@ -79,3 +79,21 @@ def test_without_passivity_a_long_delay_destabilises_the_paper_pair():
     result = scenario.run()
     assert result.diverged is not None or split.record.W_link < 0
     assert split.record.W_link < 0  # the link generated energy
+
+
+@pytest.mark.parametrize("passivity", ["tdpa", "tank"])
+def test_tdpa_and_tanks_keep_the_delayed_paper_pair_stable(passivity):
+    config = PairConfig.load("paper").with_overrides(duration_s=4.0)
+    scenario, split = _split_scenario(config, ChannelParams(delay_s=0.1), passivity)
+    books = []
+    result = scenario.run(on_tick=lambda t, log: books.append(split.record))
+    assert result.diverged is None
+    W = np.array([r.W_link for r in books])
+    H = np.array([(r.H_master, r.H_slave) for r in books])
+    if passivity == "tdpa":
+        assert W.min() >= -1e-9 and books[-1].E_pc > 0
+        assert np.all(np.isnan(H))
+    else:
+        assert H.min() >= 0.0
+    x = np.array([r.xE_delayed for r in books])
+    assert np.abs(x).max() < 0.2  # bounded: the start error is 0.107 m

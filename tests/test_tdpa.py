@@ -146,3 +146,14 @@ def test_bad_tdpa_parameters_name_the_key():
         TdpaParams(damping_max=-1.0)
     with pytest.raises(ConfigError, match="drift_time_s"):
         TdpaParams(drift_time_s=0.0)
+
+
+def test_the_damping_force_is_clamped_not_the_damping_so_slow_motion_is_covered():
+    imp = ImpedancePassivityController(TdpaParams(damping_force_max=1.0))
+    v, f_rx = np.array([1e-6, 0.0]), np.array([0.5, 0.0])  # 0.5 N out of the link, at 1 um/s
+    c = imp.step(v, f_rx, 0.0, DT)
+    assert c.dissipated == pytest.approx(-c.W_observed) and c.W == pytest.approx(0, abs=1e-18)
+    np.testing.assert_allclose(c.value, [0.0, 0.0], atol=1e-12)  # just what stops the outflow
+    c = imp.step(np.array([1e-6, 0.0]), np.array([2.0, 0.0]), 0.0, DT)
+    assert np.linalg.norm(c.value - np.array([2.0, 0.0])) == pytest.approx(1.0)  # the clamp
+    assert c.W < 0  # the rest is carried

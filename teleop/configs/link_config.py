@@ -56,8 +56,9 @@ class TankConfig(Section):
 class TdpaConfig(Section):
     """TDPA clamps and thresholds (docs/delay.md, section 4)."""
 
-    damping_max: NonNegative = Field(500.0, description="largest adaptive damping [N s/m]")
-    velocity_min: NonNegative = Field(1e-4, description="no damping below this speed [m/s]")
+    damping_max: NonNegative | None = Field(None, description="largest damping [N s/m] or None")
+    damping_force_max: NonNegative = Field(10.0, description="largest damping force [N]")
+    velocity_min: NonNegative = Field(1e-9, description="no damping below this speed [m/s]")
     force_min: NonNegative = Field(1e-3, description="no correction below this force [N]")
     correction_max: NonNegative = Field(0.5, description="largest velocity correction [m/s]")
     drift_time_s: Positive | None = Field(1.0, description="drift recovery time [s] or None")

@@ -41,22 +41,28 @@ class TdpaParams:
 
     Attributes:
         damping_max: Largest adaptive damping beta on the impedance side [N s/m].
-        velocity_min: Below this speed the impedance side does not damp (a damping
-            -W / (dt |v|^2) would be impulsive near v = 0) [m/s].
+        damping_force_max: Largest damping force beta |v| on the impedance side [N]. The
+            force that dissipates one sample's deficit, -W / (dt |v|), is at most the
+            received force when no deficit was carried, so this clamp (unlike a damping
+            clamp) does not leave deficits at low speed.
+        velocity_min: Below this speed the impedance side does not damp (numerical guard
+            for -W / (dt |v|^2) at v = 0) [m/s].
         force_min: Below this force the admittance side does not correct [N].
         correction_max: Largest velocity correction on the admittance side [m/s].
         drift_time_s: Time constant with which the admittance side's position drift
             (the integral of its corrections) is led back to zero [s], or None to keep it.
     """
 
-    damping_max: float = 500.0
-    velocity_min: float = 1e-4
+    damping_max: float = math.inf
+    damping_force_max: float = 10.0
+    velocity_min: float = 1e-9
     force_min: float = 1e-3
     correction_max: float = 0.5
     drift_time_s: float | None = 1.0
 
     def __post_init__(self):
-        for key in ("damping_max", "velocity_min", "force_min", "correction_max"):
+        for key in ("damping_max", "damping_force_max", "velocity_min", "force_min",
+                    "correction_max"):  # fmt: skip
             value = getattr(self, key)
             if math.isnan(value) or value < 0:
                 raise ConfigError(f"tdpa {key} = {value!r} must be a number >= 0")
@@ -124,7 +130,7 @@ class ImpedancePassivityController(_PortController):
     ``f`` is the force applied to the arm at the port, so the power entering the channel
     is ``-f_rx . v``. On a deficit the force gets an adaptive damping,
 
-        f = f_rx - beta v,   beta = min(-W / (dt |v|^2), damping_max),
+        f = f_rx - beta v,   beta = min(-W / (dt |v|^2), damping_max, damping_force_max / |v|),
 
     (written f = f_rx + beta v in the literature's sign for the force the arm exerts),
     which dissipates beta |v|^2 dt; none below ``velocity_min``.
@@ -143,7 +149,8 @@ class ImpedancePassivityController(_PortController):
         v2 = float(np.dot(v, v))
         if W >= 0 or v2 <= self.params.velocity_min**2:
             return self._book(W, f_rx, 0.0)
-        beta = min(-W / (dt * v2), self.params.damping_max)
+        p = self.params
+        beta = min(-W / (dt * v2), p.damping_max, p.damping_force_max / math.sqrt(v2))
         return self._book(W, f_rx - beta * v, beta * v2 * dt)
 
 

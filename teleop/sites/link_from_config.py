@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 from teleop.configs.link_config import LinkConfig
 from teleop.link.channel import Link
 from teleop.link.simulated_channel import ChannelParams, simulated_link
@@ -37,4 +39,6 @@ def tank_params(cfg: LinkConfig) -> TankParams:
 
 def tdpa_params(cfg: LinkConfig) -> TdpaParams:
     """The table's TDPA clamps."""
-    return TdpaParams(**cfg.tdpa.model_dump())
+    values = cfg.tdpa.model_dump()
+    values["damping_max"] = math.inf if values["damping_max"] is None else values["damping_max"]
+    return TdpaParams(**values)
