@@ -7,6 +7,7 @@ import subprocess
 import sys
 
 import pytest
+from cli_helpers import assert_refused
 
 from teleop.cli.main import main
 
@@ -47,15 +48,21 @@ def test_list_names_the_paper_config_and_robots(capsys):
         (["inspect", "planar_3r", "--frame", "tool"], "frames:"),
         (["inspect", "planar_3r", "--task", "xq"], "valid tasks"),
         (["inspect", "planar_3r", "--q", "0", "0"], "expected nq = 3"),
+        (["inspect", "planar_3r", "--q", "nan", "0", "0"], "not finite"),
         (["run", "nonexistent_config"], "shipped configs"),
     ],
 )
-def test_bad_input_is_one_line_and_exit_2(tmp_path, args, message):
-    proc = teleop(*args, cwd=tmp_path)
+def test_bad_input_is_one_line_and_exit_2(tmp_path, monkeypatch, capsys, args, message):
+    monkeypatch.chdir(tmp_path)
+    assert_refused(args, capsys, tmp_path, message)
+
+
+def test_bad_input_from_the_installed_command_is_one_line_and_exit_2(tmp_path):
+    proc = teleop("run", "paper", "--set", "shape.kp=[-1.0,5.0]", cwd=tmp_path)
     assert proc.returncode == 2
-    assert message in proc.stderr
-    assert "Traceback" not in proc.stderr
-    assert len(proc.stderr.strip().splitlines()) == 1
+    assert proc.stderr.startswith("teleop run: error: shape.kp[0] must be >= 0, got -1.0 (in ")
+    assert proc.stderr.endswith("paper.toml)\n") and proc.stderr.count("\n") == 1
+    assert list(tmp_path.iterdir()) == []
 
 
 def test_run_writes_log_summary_and_config_and_refuses_to_overwrite(tmp_path):
@@ -137,9 +144,7 @@ def test_run_from_flags_alone_writes_a_repeatable_config(tmp_path):
         ),
     ],
 )
-def test_bad_pair_flags_are_one_line_and_exit_2(tmp_path, args, message):
-    proc = teleop(*args, "--out", str(tmp_path / "o"), cwd=tmp_path)
-    assert proc.returncode == 2, proc.stderr
-    assert message in proc.stderr
-    assert "Traceback" not in proc.stderr and len(proc.stderr.strip().splitlines()) == 1
+def test_bad_pair_flags_are_one_line_and_exit_2(tmp_path, monkeypatch, capsys, args, message):
+    monkeypatch.chdir(tmp_path)
+    assert_refused([*args, "--out", "o"], capsys, tmp_path, message)
     assert not (tmp_path / "o").exists()  # nothing written
