@@ -59,9 +59,9 @@ class Scenario:
 
         The given config is not changed: the resolved one is :attr:`config`.
         """
-        axes = config.model.task.axes
-        master = _arm(config.model.master, axes)
-        slave = _arm(config.model.slave, axes)
+        given = config.model  # checked again: the dict may have been changed
+        master = _arm(given.master, given.task.axes)
+        slave = _arm(given.slave, given.task.axes)
         resolved = resolve(config, master, slave)
         c = resolved.model
         q1, q2 = np.asarray(c.master.q0, float), np.asarray(c.slave.q0, float)
