@@ -54,9 +54,10 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _play(scenario, log, args: argparse.Namespace) -> int:
-    from teleop.viz.replay import replay, scene_for
+    from teleop.viz.replay import frame_run, replay, scene_for
 
     scene = scene_for(scenario)
+    frame_run(scene, log)
     print(f"viewer: {scene.url}", flush=True)
     if args.open:
         webbrowser.open(scene.url)

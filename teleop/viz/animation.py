@@ -15,6 +15,7 @@ from meshcat.animation import Animation
 
 from teleop.simulation.run_log import RunLog
 from teleop.simulation.scenario import Scenario
+from teleop.viz.replay import frame_run, scene_for
 from teleop.viz.scene import MASTER_NODE, SLAVE_NODE, TeleopScene, static_viewer
 
 ANIMATION_FPS = 30.0  # frames per second of run time in an exported animation
@@ -30,7 +31,7 @@ def frame_rows(t: np.ndarray, fps: float = ANIMATION_FPS) -> np.ndarray:
 def animate_run(scene: TeleopScene, log: RunLog, fps: float = ANIMATION_FPS) -> int:
     """Draw the run's full trails and set its animation on the scene; return the frame count.
 
-    The camera frames the arms at every tenth frame and the trails.
+    The camera frames the whole run (:func:`frame_run`).
     """
     view = log.view()
     q1, q2, x1, x2, f_e = (view.block(name) for name in ("q1", "q2", "x1", "x2", "f_e"))
@@ -38,16 +39,12 @@ def animate_run(scene: TeleopScene, log: RunLog, fps: float = ANIMATION_FPS) -> 
     scene.trails[MASTER_NODE].set_points(np.array([scene.embed(MASTER_NODE, x) for x in x1]))
     scene.trails[SLAVE_NODE].set_points(np.array([scene.embed(SLAVE_NODE, x) for x in x2]))
     animation = Animation(default_framerate=fps)
-    hands = [t.points[:: max(1, len(t.points) // 50)] for t in scene.trails.values()]
-    points = [scene.arm_points(), *hands]  # 50 points of a trail: not to outweigh the arms
     for frame, k in enumerate(rows):
         with animation.at_frame(scene.viewer, frame) as at:
             scene.arms[MASTER_NODE].draw(at, q1[k])
             scene.arms[SLAVE_NODE].draw(at, q2[k])
             scene.draw_force(at, x2[k], f_e[k])
-        if frame % 10 == 0:
-            points.append(scene.arm_points(q1[k], q2[k]))
-    scene.frame_camera(np.vstack(points), np.vstack(hands))
+    frame_run(scene, log)
     scene.show(q1[0], q2[0], trail=False)
     scene.draw_force(scene.viewer, x2[0], f_e[0])
     scene.viewer.set_animation(animation, play=True, repetitions=1)
@@ -56,8 +53,6 @@ def animate_run(scene: TeleopScene, log: RunLog, fps: float = ANIMATION_FPS) -> 
 
 def animated_scene(scenario: Scenario, log: RunLog, fps: float = ANIMATION_FPS) -> TeleopScene:
     """The scenario's scene on a static viewer, holding the run as an animation."""
-    from teleop.viz.replay import scene_for
-
     scene = scene_for(scenario, viewer=static_viewer("teleop run"))
     animate_run(scene, log, fps)
     return scene

@@ -13,7 +13,7 @@ from teleop.errors import ConfigError
 from teleop.simulation.run_log import RunLog
 from teleop.simulation.scenario import Scenario
 from teleop.viz.arm_nodes import reach
-from teleop.viz.scene import TeleopScene, base_transform
+from teleop.viz.scene import MASTER_NODE, SLAVE_NODE, TeleopScene, base_transform
 
 
 def scene_for(scenario: Scenario, viewer=None) -> TeleopScene:
@@ -31,6 +31,17 @@ def scene_for(scenario: Scenario, viewer=None) -> TeleopScene:
     env = scenario.simulator.environment
     walls = [] if env is None else env.parts
     return TeleopScene(scenario.master, scenario.slave, bases[0], bases[1], walls, viewer)
+
+
+def frame_run(scene: TeleopScene, log: RunLog, samples: int = 60) -> None:
+    """Frame the camera on the arms at ``samples`` rows spread over the run, and their paths."""
+    view = log.view()
+    q1, q2, x1, x2 = (view.block(name) for name in ("q1", "q2", "x1", "x2"))
+    rows = np.unique(np.linspace(0, view.rows - 1, samples).astype(int))
+    hands = [scene.embed(MASTER_NODE, x1[k]) for k in rows]
+    hands += [scene.embed(SLAVE_NODE, x2[k]) for k in rows]
+    points = [scene.arm_points(q1[k], q2[k]) for k in rows]
+    scene.frame_camera(np.vstack([*points, hands]), np.array(hands))
 
 
 class LiveView:

@@ -1,0 +1,158 @@
+"""The viewer as a user sees it: headless Chromium on a live replay and on an exported HTML file.
+
+For the paper pair (cylinders) and phantom_omni_3dof -> panda (10 MB of Collada meshes in the
+URDF), each picture must hold pixels of both arms' colours (blue master, orange slave) and be
+framed: the arms' bounding box must span most of the picture.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+import matplotlib.image as mpimg
+import numpy as np
+import pytest
+
+from teleop.viz.browser import HeadlessBrowser, find_chromium
+
+pytestmark = pytest.mark.skipif(
+    find_chromium() is None and not os.environ.get("TELEOP_REQUIRE_BROWSER"),
+    reason="Chromium is not installed (apt-get install chromium); .ci/run installs it",
+)
+
+PAIRS = {
+    "paper": "paper --duration 13".split(),
+    "omni3_panda": "--master phantom_omni_3dof --slave panda --task xyz --duration 3".split(),
+}
+# Shapes meshcat must have built under /meshcat/master and /meshcat/slave before a picture.
+SHAPES = {"paper": 3 + 4, "omni3_panda": 3 + 11}
+# Trails take the arms' colours; hidden for the pixel counts, which are about the arms.
+HIDE_TRAILS_JS = """viewer.scene_tree.find(["meshcat", "trails"]).object.visible = false;
+  viewer.set_dirty(); true"""
+MESHES_JS = """(() => { let n = 0; for (const arm of ["master", "slave"]) {
+  viewer.scene_tree.find(["meshcat", arm]).object.traverse(c => { if (c.isMesh) n++; }); }
+  return n; })()"""
+
+
+def arm_masks(image: np.ndarray) -> dict[str, np.ndarray]:
+    """Pixels of the blue master (0x3366CC) and the orange slave (0xE67E22), shaded or not.
+
+    The background is light grey, the grid grey, walls translucent grey: none is coloured. The
+    red force bar has no green (orange keeps about half its red as green).
+    """
+    r, g, b = image[..., 0], image[..., 1], image[..., 2]
+    return {
+        "master": (b - r > 0.25) & (b - g > 0.1),
+        "slave": (r - b > 0.3) & (g > 0.3 * r) & (g < 0.8 * r),
+    }
+
+
+def check_both_arms_framed(path) -> dict[str, float]:
+    """Both arms in the picture, framed: assertions, and the figures they were made on.
+
+    With TELEOP_SCREENSHOTS=DIR the picture is also kept in DIR, to look at.
+    """
+    if os.environ.get("TELEOP_SCREENSHOTS"):
+        shutil.copy(path, os.environ["TELEOP_SCREENSHOTS"])
+    image = mpimg.imread(path)[..., :3]
+    masks = arm_masks(image)
+    figures = {f"{arm}_px": float(m.mean()) for arm, m in masks.items()}
+    for arm, fraction in figures.items():
+        # 0.1 % of 800 x 600 is 480 px: one of the PHANToM's links beside a Panda that sets
+        # the scale (the master covers 0.15-0.19 % there)
+        assert fraction > 0.001, f"{path.name}: too few {arm} pixels ({fraction:.4%})"
+    rows, cols = np.nonzero(masks["master"] | masks["slave"])
+    figures["width"] = (cols.max() - cols.min() + 1) / image.shape[1]
+    figures["height"] = (rows.max() - rows.min() + 1) / image.shape[0]
+    # Framed: the two arms span at least 60 % of the picture's width or height. Thin arms
+    # cover few pixels, so the span is the measure; the previous camera (behind the base line,
+    # arms in the lower half) spanned about a third.
+    assert max(figures["width"], figures["height"]) > 0.6, f"{path.name}: {figures}"
+    return figures
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    """The two pairs run as `teleop run` runs them."""
+    out = {}
+    for name, args in PAIRS.items():
+        folder = tmp_path_factory.mktemp("runs") / name
+        proc = subprocess.run(
+            [sys.executable, "-m", "teleop", "run", *args, "--out", str(folder)],
+            capture_output=True,
+            text=True,
+            timeout=300,
+            cwd=folder.parent,
+        )
+        assert proc.returncode == 0, proc.stderr
+        out[name] = folder
+    return out
+
+
+@pytest.fixture(scope="module")
+def browser():
+    assert find_chromium() is not None, "TELEOP_REQUIRE_BROWSER is set but Chromium is missing"
+    with HeadlessBrowser(800, 600) as b:
+        yield b
+
+
+def held_replay(run_dir) -> tuple[subprocess.Popen, str]:
+    """Start `teleop replay --hold` and wait until it has played; return it and its URL."""
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "teleop", "replay", str(run_dir), "--speed", "20", "--hold"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+    )
+    url, deadline = None, time.time() + 120
+    while time.time() < deadline:
+        line = proc.stdout.readline()
+        if not line and proc.poll() is not None:
+            pytest.fail(f"teleop replay exited: {proc.stderr.read()}")
+        if line.startswith("viewer: "):
+            url = line.split(" ", 1)[1].strip()
+        if line.startswith("holding the viewer open"):
+            return proc, url
+    os.killpg(proc.pid, signal.SIGTERM)
+    pytest.fail("teleop replay did not finish playing within 120 s")
+
+
+@pytest.mark.parametrize("pair", list(PAIRS))
+def test_live_replay_shows_both_arms(pair, runs, browser, tmp_path):
+    proc, url = held_replay(runs[pair])
+    try:
+        browser.open(url)
+        browser.wait_for(f"{MESHES_JS} >= {SHAPES[pair]}", timeout_s=60, what="the arms' meshes")
+        browser.evaluate(HIDE_TRAILS_JS)
+        time.sleep(0.5)  # a few frames drawn after the last mesh arrived
+        shot = browser.screenshot(tmp_path / f"live_{pair}.png")
+    finally:
+        os.killpg(proc.pid, signal.SIGTERM)
+        proc.wait(timeout=30)
+    check_both_arms_framed(shot)
+
+
+@pytest.mark.parametrize("pair", list(PAIRS))
+def test_exported_html_opened_from_disk_shows_both_arms(pair, runs, browser, tmp_path):
+    page = tmp_path / f"{pair}.html"
+    proc = subprocess.run(
+        [sys.executable, "-m", "teleop", "replay", str(runs[pair]), "--html", str(page)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert proc.returncode == 0, proc.stderr
+    browser.open(page.as_uri())
+    browser.wait_for(f"window.teleopCommandsLoaded > 0 && {MESHES_JS} >= {SHAPES[pair]}", 30)
+    assert browser.evaluate("viewer.animator.actions.length") > SHAPES[pair]  # animated
+    duration = browser.evaluate("viewer.animator.duration")
+    assert duration > 2.0  # the whole run, in seconds of animation
+    browser.evaluate(HIDE_TRAILS_JS)
+    time.sleep(0.3)
+    check_both_arms_framed(browser.screenshot(tmp_path / f"html_{pair}.png"))
