@@ -90,10 +90,26 @@ def check_pair(master: Robot, slave: Robot) -> None:
 
 def check_lengths(c: PairConfigModel, master: Robot, slave: Robot, source: str) -> None:
     """Every vector as long as the robots need, every joint index inside the slave."""
-    m, n1, n2 = master.task_dim, master.nv, slave.nv
     k = len(master.task.position_rows)
-    per = {"m": (m, "task coordinate"), "n1": (n1, "master joint"), "n2": (n2, "slave joint")}
-    per["k"] = (k, "position coordinate")
+    sizes = {
+        "m": (master.task_dim, "task coordinate"),
+        "n1": (master.nv, "master joint"),
+        "n2": (slave.nv, "slave joint"),
+        "k": (k, "position coordinate"),
+    }
+    for path, value, size in _sized(c):
+        if isinstance(value, list):
+            scalar_ok = not path.endswith(("q_ref", "offset", "point"))
+            _exact(path, value, *sizes[size], source, scalar_ok=scalar_ok)
+    for j, task in enumerate(c.null_space.tasks):
+        if any(i >= slave.nv for i in getattr(task, "joints", [])):
+            need = f"must be slave joint indices 0 .. {slave.nv - 1} ({slave.name!r})"
+            raise bad_value(f"null_space.tasks[{j}].joints", need, task.joints, source)
+    _check_path(c, k, source)
+
+
+def _sized(c: PairConfigModel) -> list[tuple[str, object, str]]:
+    """(key path, value, size name) of every vector whose length the robots fix."""
     sized = [("shape.kp", c.shape.kp, "m"), ("shape.kv", c.shape.kv, "m")]
     sized += [("null_space.gain", c.null_space.gain, "n2")]
     sized += [("null_space.damping", c.null_space.damping, "n2")]
@@ -104,21 +120,13 @@ def check_lengths(c: PairConfigModel, master: Robot, slave: Robot, source: str) 
     for n, wall in enumerate(c.walls):
         sized += [(f"walls[{n}].stiffness", wall.stiffness, "k")]
         sized += [(f"walls[{n}].damping", wall.damping, "k")]
-        for f, face in enumerate(wall.faces):
-            _exact(f"walls[{n}].faces[{f}].point", face.point, k, "position coordinate", source)
+        sized += [
+            (f"walls[{n}].faces[{f}].point", face.point, "k") for f, face in enumerate(wall.faces)
+        ]
     for j, task in enumerate(c.null_space.tasks):
-        where = f"null_space.tasks[{j}]"
         for name in ("q_ref", "weights"):
-            sized += [(f"{where}.{name}", getattr(task, name, None), "n2")]
-        for i in getattr(task, "joints", []):
-            if i >= n2:
-                need = f"must be slave joint indices 0 .. {n2 - 1} ({slave.name!r})"
-                raise bad_value(f"{where}.joints", need, task.joints, source)
-    for path, value, size in sized:
-        if isinstance(value, list):
-            scalar_ok = not path.endswith(("q_ref", "offset"))
-            _exact(path, value, *per[size], source, scalar_ok=scalar_ok)
-    _check_path(c, k, source)
+            sized += [(f"null_space.tasks[{j}].{name}", getattr(task, name, None), "n2")]
+    return sized
 
 
 def _exact(path, value, n, what, source, scalar_ok=False) -> None:
