@@ -24,8 +24,8 @@ from IPython.display import Image, display
 
 from teleop.configs import PairConfig
 from teleop.simulation import Scenario
-from teleop.viz.plots import write_figures
-from teleop.viz.replay import scene_for, show_row""",
+from teleop.viz.animation import animation_cell
+from teleop.viz.plots import write_figures""",
     ),
     ("md", "## Set up and run (30 s of simulated time, mode `paper`)"),
     (
@@ -59,15 +59,15 @@ claims""",
         """for png in write_figures(log, Path(tempfile.mkdtemp())):
     display(Image(filename=str(png), width=640))""",
     ),
-    ("md", "## The scene: both arms, trails, the wall"),
     (
-        "code",
-        """scene = scene_for(scenario)
-for k in range(0, log.rows, 250):
-    show_row(scene, log, k)
-scene.jupyter_cell()""",
+        "md",
+        """## The run in 3-D: both arms, their trails, the wall and the wall force
+
+The whole run as a meshcat animation (Open Controls > Animations: play, pause, scrub the
+time). The cell is self-contained (no server), so a notebook saved with its outputs still
+plays it; `teleop replay DIR --html FILE` writes the same page as a file.""",
     ),
-    ("code", "scene.close()"),
+    ("code", "animation_cell(scenario, log, fps=10.0)"),
 ]
 
 SWAP = [
