@@ -153,6 +153,19 @@ def test_a_sphere_dropped_on_a_plane_comes_to_rest_on_it_with_weight_as_contact_
     np.testing.assert_array_equal(plant.load(0.0, kin).tau, 0.0)  # the ball does not touch the arm
 
 
+def test_the_arms_energy_leaves_out_the_loose_objects(panda, rng):
+    ball = SceneObject("sphere", size=(0.05,), pos=(1.5, 0.0, 0.3), mass_kg=0.2, name="ball")
+    plant = MujocoPlant(panda, ArmOptions(objects=(ball,)))
+    q, v = _start(panda, rng)
+    plant.reset(q, v)
+    for k in range(200):  # the ball falls freely, the arm moves under its own weight
+        plant.step(k * H, np.zeros(7), H)
+    assert plant.data.qvel[-6:].any()  # the ball moves: its energy is in MuJoCo's total
+    energy, state = plant.energy(), panda.update(plant.q, plant.v)
+    assert energy.kinetic == pytest.approx(state.kinetic_energy, abs=1e-12)
+    assert energy.potential == pytest.approx(state.potential_energy, abs=1e-12)
+
+
 def test_a_soft_mimic_equality_keeps_the_coupling_to_about_1e_4_rad(request, rng):
     robot = request.getfixturevalue("mimic_arm")
     plant, reference = MujocoPlant(robot), INTEGRATORS["rk4"](robot)

@@ -25,21 +25,27 @@ def contact_joint_torque(model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarr
     return out
 
 
-def contact_force_on(model: mujoco.MjModel, data: mujoco.MjData, bodies: np.ndarray) -> np.ndarray:
-    """Net contact force (3,) [N] in world axes on the geoms of ``bodies``.
+def contact_force_on(
+    model: mujoco.MjModel, data: mujoco.MjData, arm_geoms: np.ndarray
+) -> np.ndarray:
+    """Net contact force (3,) [N] in world axes on the arm's geoms.
+
+    Args:
+        model: The model.
+        data: Its data after a forward pass.
+        arm_geoms: Per geom of the model, whether it belongs to the arm (ngeom,) bool.
 
     MuJoCo's contact frame has its normal from geom1 to geom2 and the force pushes geom2
     along it, so a contact adds +F on geom2's side and -F on geom1's.
     """
-    total, local = np.zeros(3), np.zeros(6)
-    owner = model.geom_bodyid
-    for i in range(data.ncon):
-        contact = data.contact[i]
-        on2 = owner[contact.geom2] in bodies
-        on1 = owner[contact.geom1] in bodies
-        if on1 == on2:
-            continue
-        mujoco.mj_contactForce(model, data, i, local)
-        world = contact.frame.reshape(3, 3).T @ local[:3]
-        total += world if on2 else -world
+    total = np.zeros(3)
+    if data.ncon == 0:
+        return total
+    contacts = data.contact
+    on1, on2 = arm_geoms[contacts.geom1], arm_geoms[contacts.geom2]
+    local = np.zeros(6)
+    for i in np.flatnonzero(on1 != on2):
+        mujoco.mj_contactForce(model, data, int(i), local)
+        world = contacts.frame[i].reshape(3, 3).T @ local[:3]
+        total += world if on2[i] else -world
     return total

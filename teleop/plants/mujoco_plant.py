@@ -73,6 +73,7 @@ class MujocoPlant(Plant):
             [d for d in range(model.nv) if model.dof_bodyid[d] in loose], int
         )
         self._object_bodies = np.array(loose, int)
+        self._arm_geoms = np.isin(model.geom_bodyid, arm.arm_bodies)
         self._iq, self._iv = _slice_if_contiguous(arm.qpos), _slice_if_contiguous(arm.dofs)
         self._motor_map = arm.A_pinv.T[arm.motors]  # ctrl = A^+T tau, per actuator
         self._continuous = robot.nq != robot.nv
@@ -178,7 +179,7 @@ class MujocoPlant(Plant):
         """
         model, data, arm = self.arm.model, self.data, self.arm
         tau = arm.A.T @ contact_joint_torque(model, data)[arm.dofs]
-        force = contact_force_on(model, data, arm.arm_bodies)[self.robot.task.position_rows]
+        force = contact_force_on(model, data, self._arm_geoms)[self.robot.task.position_rows]
         if self.external is not None:
             tau = tau + self.external(t, kin).tau
         return ExternalLoad(tau, force)
@@ -192,10 +193,11 @@ class MujocoPlant(Plant):
         model, data = self.arm.model, self.data
         potential, kinetic = float(data.energy[0]), float(data.energy[1])
         if len(self._object_bodies):
-            M = np.zeros((model.nv, model.nv))
-            mujoco.mj_fullM(model, data, M)
-            dofs, vel = self._object_dofs, data.qvel[self._object_dofs]
-            kinetic -= 0.5 * float(vel @ M[np.ix_(dofs, dofs)] @ vel)
+            vel = np.zeros(model.nv)
+            vel[self._object_dofs] = data.qvel[self._object_dofs]
+            momentum = np.empty(model.nv)
+            mujoco.mj_mulM(model, data, momentum, vel)  # M v_objects
+            kinetic -= 0.5 * float(vel @ momentum)
             masses = model.body_mass[self._object_bodies]
             potential += float(masses @ (data.xipos[self._object_bodies] @ model.opt.gravity))
         return Energy(kinetic, potential)
