@@ -67,7 +67,9 @@ def test_an_ideal_link_at_the_control_rate_gives_todays_run(spec):
     got = dict(_figures(scenario.summary(scenario.run())))
     assert got.keys() == expected.keys()
     for key, value in expected.items():
-        tol = 1e-15 if "residual" in key else 1e-12 * max(abs(value), 1e-300)
+        # a residual is a difference of works: compared against the total work
+        scale = expected["energy.total_abs_work_J"] if "residual" in key else abs(value)
+        tol = 1e-12 * max(scale, 1e-300)
         assert abs(got[key] - value) <= tol, (key, got[key], value)
     stats = split.packet_stats()
     assert stats["lost"] == stats["late_dropped"] == 0 and stats["sent"] > 0
