@@ -78,6 +78,15 @@ class TankMaster(MasterPassivity):
         self.inbox = TankInbox(self.tank)
 
     @property
+    def E_pc(self) -> float:
+        """Overflow above H_max plus sent minus received [J].
+
+        Summed over both sites: the overflow and the energy lost in transit or in flight.
+        """
+        t = self.tank
+        return t.overflow_J + t.sent_J - t.received_J
+
+    @property
     def level(self) -> float:
         """H_master [J]."""
         return self.tank.level
@@ -143,6 +152,15 @@ class TankSlave(SlavePassivity):
     def __init__(self, params: TankParams | None = None):
         self.tank = EnergyTank(params)
         self.inbox = TankInbox(self.tank)
+
+    @property
+    def E_pc(self) -> float:
+        """Overflow above H_max plus sent minus received [J].
+
+        Summed over both sites: the overflow and the energy lost in transit or in flight.
+        """
+        t = self.tank
+        return t.overflow_J + t.sent_J - t.received_J
 
     @property
     def level(self) -> float:

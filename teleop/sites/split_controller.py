@@ -98,11 +98,7 @@ class SplitController:
 
     def _record(self, f1: np.ndarray, xE_delayed: np.ndarray) -> LinkRecord:
         mp, sp = self.master_site.passivity, self.slave_site.passivity
-        E_pc = mp.E_pc + sp.E_pc
-        tanks = [getattr(p, "tank", None) for p in (mp, sp)]
-        if all(tank is not None for tank in tanks):
-            E_pc += sum(t.overflow_J + t.sent_J - t.received_J for t in tanks)
-        return LinkRecord(self._W, E_pc, mp.level, sp.level, f1, xE_delayed)
+        return LinkRecord(self._W, mp.E_pc + sp.E_pc, mp.level, sp.level, f1, xE_delayed)
 
     def log_groups(self) -> tuple[tuple[str, int, str, bool], ...]:
         """The log columns a split run adds: (name, size, unit, scalar) in :meth:`log_row` order."""
