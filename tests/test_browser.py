@@ -64,14 +64,14 @@ def check_both_arms_framed(path) -> dict[str, float]:
     figures = {f"{arm}_px": float(m.mean()) for arm, m in masks.items()}
     for arm, fraction in figures.items():
         # 0.1 % of 800 x 600 is 480 px: one of the PHANToM's links beside a Panda that sets
-        # the scale (the master covers 0.15-0.19 % there)
+        # the scale (the master covers 0.15-0.16 % there)
         assert fraction > 0.001, f"{path.name}: too few {arm} pixels ({fraction:.4%})"
     rows, cols = np.nonzero(masks["master"] | masks["slave"])
     figures["width"] = (cols.max() - cols.min() + 1) / image.shape[1]
     figures["height"] = (rows.max() - rows.min() + 1) / image.shape[0]
-    # Framed: the two arms span at least 60 % of the picture's width or height. Thin arms
-    # cover few pixels, so the span is the measure; the previous camera (behind the base line,
-    # arms in the lower half) spanned about a third.
+    # Framed: the two arms span at least 60 % of the picture's width or height. The camera
+    # fits the run's postures edge to edge (8 % margin): 74-85 % measured; thin arms cover few
+    # pixels (paper: 0.5 % each), so the span, not the area, measures the framing.
     assert max(figures["width"], figures["height"]) > 0.6, f"{path.name}: {figures}"
     return figures
 
