@@ -8,7 +8,8 @@ the controller's model (``docs/mujoco.md``):
 * joint limits, effort limits (``actfrcrange`` would clamp), URDF damping, friction and
   armature are switched off: neither plant has them, and the controller does no model of
   them;
-* a massless moving link (the Omni's ``elbow``) gets a tiny mass (MuJoCo needs one);
+* the joints are matched by :mod:`teleop.plants.mujoco_joints`: a massless moving link
+  gets a tiny mass (MuJoCo needs one);
 * a mimic joint on a massless link whose one child joint turns about the same axis
   through the same point (the Omni's parallelogram, then ``joint3``) is merged into that
   child joint, exactly: the child's MuJoCo angle becomes the sum of the two. Any other
