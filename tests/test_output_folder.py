@@ -75,6 +75,15 @@ def test_a_folder_of_other_files_is_refused_even_with_force(teleop, capsys, tmp_
     refused(capsys, tmp_path, args, "holds files that are not a teleop run ('thesis.tex')")
 
 
+def test_a_run_folder_with_a_hidden_file_of_the_user_is_not_replaced(
+    teleop, capsys, tmp_path, earlier_run
+):
+    shutil.copytree(earlier_run, tmp_path / "run")
+    (tmp_path / "run" / ".notes").write_text("mine")
+    args = ["run", "paper", *SHORT, "--out", "run", "--force"]
+    refused(capsys, tmp_path, args, "holds files that are not a teleop run ('.notes')")
+
+
 def test_the_config_files_own_folder_is_refused_without_force(teleop, capsys, tmp_path):
     (tmp_path / "mine").mkdir()
     (tmp_path / "mine" / "config.toml").write_text(

@@ -68,7 +68,7 @@ class OutputFolder:
         if not target.is_dir():
             raise ConfigError(f"--out {out!r} is a file, not a folder; choose another --out")
         entries = sorted(p.name for p in target.iterdir())
-        foreign = [e for e in entries if e not in RUN_ENTRIES and not e.startswith(".")]
+        foreign = [e for e in entries if e not in RUN_ENTRIES]  # hidden files too
         if foreign:
             raise ConfigError(
                 f"--out {out!r} holds files that are not a teleop run ({listing(foreign, 3)}); "
