@@ -14,10 +14,11 @@ from teleop.configs import PairConfig
 from teleop.simulation import Scenario
 from teleop.viz.animation import animate_run, frame_rows, write_html
 from teleop.viz.camera import FOV_DEG, UP, side_view
+from teleop.viz.contact_nodes import FORCE_SCALE_M_PER_N
 from teleop.viz.meshes import cluster_mesh
 from teleop.viz.plots import FIGURES
 from teleop.viz.replay import load_run, scene_for, show_row
-from teleop.viz.scene import FORCE_SCALE_M_PER_N, GHOST_TRAIL, static_viewer
+from teleop.viz.scene import GHOST_TRAIL, static_viewer
 from teleop.viz.static_window import StaticWindow
 
 
@@ -151,12 +152,28 @@ def test_wall_force_bar_is_the_force_times_its_scale(short_run):
     scenario, log = load_run(short_run)
     scene = scene_for(scenario, viewer=static_viewer())
     x2, f = np.array([0.3, 0.1]), np.array([-2.0, 0.5])
-    T, length = scene.force_arrow(x2, f)
+    T, length = scene.force.pose(x2, f)
     assert np.isclose(length, FORCE_SCALE_M_PER_N * np.linalg.norm(f))
     f_world = scene.bases["slave"][:3, :3] @ np.array([f[0], f[1], 0.0])
     assert np.allclose(T[:3, 2], f_world / np.linalg.norm(f_world))
     assert np.allclose(T[:3, 3], scene.embed("slave", x2))
-    assert scene.force_arrow(x2, np.zeros(2))[1] < 1e-5  # no contact: a dot
+    assert scene.force.pose(x2, np.zeros(2))[1] < 1e-5  # no contact: a dot
+
+
+def test_live_view_draws_the_wall_force_while_in_contact(short_run):
+    scenario, log = load_run(short_run)
+    scene = scene_for(scenario, viewer=static_viewer())
+    f_e = log.block("f_e")
+    contact = int(np.argmax(np.linalg.norm(f_e, axis=1)))
+    for k, touching in ((0, False), (contact, True)):
+        show_row(scene, log, k)
+        commands = [umsgpack.unpackb(c) for c in scene.viewer.window.commands()]
+        bar = next(c for c in commands if c["path"] == "/meshcat/wall_force")
+        T = np.array(bar["matrix"]).reshape(4, 4).T  # meshcat sends column-major
+        length = np.linalg.norm(T[:3, 2])
+        expected = FORCE_SCALE_M_PER_N * np.linalg.norm(f_e[k]) if touching else 1e-6
+        assert np.isclose(length, expected, rtol=1e-6), (k, length, expected)
+        assert np.allclose(T[:3, 3], scene.embed("slave", log.block("x2")[k]))
 
 
 def test_ghost_trail_is_translucent_and_trails_clear(short_run):

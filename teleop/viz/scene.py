@@ -7,22 +7,19 @@ import html
 from collections.abc import Sequence
 
 import meshcat
-import meshcat.geometry as g
 import numpy as np
-import pinocchio as pin
 
 from teleop.environment.wall import Wall
 from teleop.mapping.workspace_mapping import rotation_from_rpy
 from teleop.robot.robot import Robot
 from teleop.viz.arm_nodes import ArmNodes
 from teleop.viz.camera import camera_position_property, side_view
+from teleop.viz.contact_nodes import ForceBar, draw_walls, task_vector
 from teleop.viz.static_window import StaticWindow
 from teleop.viz.trails import Trail
 
 MASTER_NODE, SLAVE_NODE, GHOST_TRAIL = "master", "slave", "ghost"
 COLORS = {MASTER_NODE: 0x3366CC, SLAVE_NODE: 0xE67E22}  # blue master, orange slave
-FORCE_COLOR = 0xFF0000
-FORCE_SCALE_M_PER_N = 0.2  # length of the wall-force arrow per newton [m/N]
 BACKGROUND = [0.96, 0.96, 0.96]  # light grey: neither arm's colour
 
 
@@ -46,7 +43,8 @@ class TeleopScene:
     :class:`~teleop.viz.trails.Trail` (``trails["master"]``, ``trails["slave"]``), and
     ``trails["ghost"]`` is a translucent trail of the master as another site sees it (fed by
     :meth:`show_ghost`, e.g. with the delayed master position a link delivers). Walls are drawn
-    where they are in the slave's task space; the wall force is a red bar while in contact.
+    where they are in the slave's task space; the wall force is a red bar while in contact
+    (``force``, a :class:`~teleop.viz.contact_nodes.ForceBar`).
 
     Args:
         master, slave: The arms.
@@ -82,12 +80,8 @@ class TeleopScene:
         self.trails[GHOST_TRAIL] = Trail(
             self.viewer["trails"][GHOST_TRAIL], COLORS[MASTER_NODE], opacity=0.35
         )
-        for k, wall in enumerate(walls):
-            self._draw_wall(k, wall)
-        arrow = self.viewer["wall_force"]["shaft"]  # a unit bar along +z from the origin
-        arrow.set_object(g.Box([0.008, 0.008, 1.0]), g.MeshLambertMaterial(color=FORCE_COLOR))
-        arrow.set_transform(np.array([[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0.5], [0, 0, 0, 1.0]]))
-        self.viewer["wall_force"].set_transform(np.diag([1.0, 1.0, 1e-6, 1.0]))  # no force yet
+        draw_walls(self.viewer["walls"], walls, slave, self.bases[SLAVE_NODE])
+        self.force = ForceBar(self.viewer["wall_force"], slave, self.bases[SLAVE_NODE])
         self.show(master.reference_q, slave.reference_q, trail=False)
         self.frame_camera()
 
@@ -163,32 +157,8 @@ class TeleopScene:
 
     def embed(self, node: str, x: np.ndarray) -> np.ndarray:
         """A task position (k,) [m] of arm ``node`` as a 3-D point in the scene [m]."""
-        robot = self.robots[node]
-        p = np.zeros(3)
-        p[robot.task.position_rows] = np.asarray(x)[: len(robot.task.position_rows)]
         T = self.bases[node]
-        return T[:3, :3] @ p + T[:3, 3]
-
-    def _draw_wall(self, k: int, wall: Wall) -> None:
-        """Each face as a translucent slab: 0.6 m across the task's axes, 0.06 m out of them."""
-        slave = self.robots[SLAVE_NODE]
-        rows = slave.task.position_rows
-        R_base = self.bases[SLAVE_NODE][:3, :3]
-        for f, (point, normal) in enumerate(zip(wall.points, wall.normals, strict=True)):
-            n = np.zeros(3)
-            n[rows] = np.asarray(normal)[: len(rows)]
-            n /= np.linalg.norm(n)
-            R = _face_frame(n, rows)
-            T = np.eye(4)
-            T[:3, :3] = R_base @ R
-            T[:3, 3] = self.embed(SLAVE_NODE, point) - 0.005 * (R_base @ n)
-            height = 0.6 if len(rows) == 3 else 0.06
-            node = self.viewer["walls"][f"wall{k}_face{f}"]
-            node.set_object(
-                g.Box([0.6, height, 0.01]),
-                g.MeshLambertMaterial(color=0x888888, opacity=0.35, transparent=True),
-            )
-            node.set_transform(T)
+        return T[:3, :3] @ task_vector(self.robots[node], x) + T[:3, 3]
 
     def show(
         self, q1: np.ndarray, q2: np.ndarray, x1=None, x2=None, f_e=None, trail: bool = True
@@ -200,7 +170,7 @@ class TeleopScene:
             q2: Slave joint coordinates [rad].
             x1: Master task position [m], for its trail.
             x2: Slave task position [m], for its trail and the force arrow.
-            f_e: Wall force on the slave [N] (an arrow of ``FORCE_SCALE_M_PER_N``).
+            f_e: Wall force on the slave [N] (a bar, see :class:`ForceBar`).
             trail: Extend the trails.
         """
         self.arms[MASTER_NODE].draw(self.viewer, q1)
@@ -222,32 +192,7 @@ class TeleopScene:
 
     def draw_force(self, viewer, x2: np.ndarray, f_e) -> None:
         """Place the wall-force bar; ``viewer`` is a meshcat viewer or an animation frame."""
-        T, length = self.force_arrow(x2, f_e)
-        node = viewer["wall_force"]
-        if isinstance(viewer, meshcat.Visualizer):
-            node.set_transform(T @ np.diag([1.0, 1.0, length, 1.0]))
-        else:  # an animation frame carries position and rotation; the scale is a track
-            node.set_transform(T)
-            node.set_property("scale", "vector3", [1.0, 1.0, length])
-
-    def force_arrow(self, x2: np.ndarray, f_e) -> tuple[np.ndarray, float]:
-        """Rigid 4x4 placement of the force bar (+z along the force) and its length [m].
-
-        The bar starts at the slave's end-effector; its length is |f_e| times
-        ``FORCE_SCALE_M_PER_N`` (1e-6 m, a dot hidden in the hand, without contact).
-        """
-        slave = self.robots[SLAVE_NODE]
-        f = np.zeros(3)
-        if f_e is not None:
-            f[slave.task.position_rows] = np.asarray(f_e)[: len(slave.task.position_rows)]
-        arrow = self.bases[SLAVE_NODE][:3, :3] @ (FORCE_SCALE_M_PER_N * f)
-        length = float(np.linalg.norm(arrow))
-        T = np.eye(4)
-        T[:3, 3] = self.embed(SLAVE_NODE, x2)
-        if length < 1e-9:
-            return T, 1e-6
-        T[:3, :3] = _rotation_z_to(arrow)
-        return T, length
+        self.force.draw(viewer["wall_force"], x2, f_e)
 
 
 def close_viewer(viewer: meshcat.Visualizer) -> None:
@@ -262,25 +207,6 @@ def close_viewer(viewer: meshcat.Visualizer) -> None:
             proc.wait(timeout=10)
         except Exception:  # a server that ignores SIGTERM
             proc.kill()
-
-
-def _face_frame(n: np.ndarray, rows) -> np.ndarray:
-    """Columns: x along the face within the task's axes, y = z x x, z the unit normal n."""
-    tangents = [np.eye(3)[r] - n * n[r] for r in rows]
-    x = max(tangents, key=np.linalg.norm)
-    x /= np.linalg.norm(x)
-    return np.column_stack([x, np.cross(n, x), n])
-
-
-def _rotation_z_to(n: np.ndarray) -> np.ndarray:
-    """A rotation taking +Z onto the unit vector n."""
-    z = np.array([0.0, 0.0, 1.0])
-    n = n / np.linalg.norm(n)
-    axis = np.cross(z, n)
-    s, c = np.linalg.norm(axis), float(z @ n)
-    if s < 1e-12:
-        return np.eye(3) if c > 0 else np.diag([1.0, -1.0, -1.0])
-    return pin.exp3(axis / s * np.arctan2(s, c))
 
 
 __all__ = [
