@@ -89,11 +89,11 @@ def test_rk4_energy_balance_closes_without_contacts(ur5, rng):
 
 
 # ------------------------------------------------------------------ contacts
-def _box_in_the_way(slave):
+def _box_in_the_way(slave, integrator="rk4"):
     box = SceneObject(
         "box", size=(0.06, 0.06, 0.06), pos=(0.36, 0.046, 0.0), mass_kg=0.1, name="box"
     )
-    plant = MujocoPlant(slave, ArmOptions(objects=(box,)))
+    plant = MujocoPlant(slave, ArmOptions(integrator=integrator, objects=(box,)))
     plant.reset(np.zeros(3), np.array([0.1, 0.0, 0.0]))  # swinging towards the box
     return plant
 
@@ -116,8 +116,12 @@ def _jacobian_transpose_of_contacts(plant):
     return arm.A.T @ tau[arm.dofs]
 
 
-def test_pushing_a_loose_box_moves_it_and_the_contact_torque_is_j_transpose_f(slave):
-    plant = _box_in_the_way(slave)
+# RK4 integrates the works with the states; the semi-implicit step is first order
+@pytest.mark.parametrize(("integrator", "balance"), [("rk4", 1e-6), ("semi_implicit", 2e-3)])
+def test_pushing_a_loose_box_moves_it_and_the_contact_torque_is_j_transpose_f(
+    slave, integrator, balance
+):
+    plant = _box_in_the_way(slave, integrator)
     start = plant.body_position("box")
     touching, energy0, works = 0, sum(plant.energy()), 0.0
     for k in range(500):
@@ -131,7 +135,7 @@ def test_pushing_a_loose_box_moves_it_and_the_contact_torque_is_j_transpose_f(sl
     assert touching >= 10
     assert plant.body_position("box")[1] - start[1] > 0.003  # pushed along +y
     # arm energy: the control work plus the (negative) work of the box on the arm
-    assert sum(plant.energy()) - energy0 == pytest.approx(works, rel=1e-5)
+    assert sum(plant.energy()) - energy0 == pytest.approx(works, rel=balance)
 
 
 def test_a_sphere_dropped_on_a_plane_comes_to_rest_on_it_with_weight_as_contact_force(panda):
