@@ -48,7 +48,7 @@ def test_state_packet_carries_the_state_bit_for_bit(urdf, axes):
     layout = state_layout(s)
     tau_h = rng.normal(size=robot.nv)
     packet = layout.unpack(layout.pack(state_packet(layout, 7, 0.25, s, tau_h, True, 0.5)))
-    back = packet_state(layout, packet)
+    back, _ = packet_state(layout, packet)
     for name in ("q", "v", "M", "C", "g", "x", "xdot", "J", "Jdot", "R"):
         a, b = getattr(s, name), getattr(back, name)
         assert (a is None and b is None) or np.array_equal(a, b), name

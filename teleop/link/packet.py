@@ -61,6 +61,7 @@ class PacketLayout:
     kind: int
     fields: tuple[tuple[str, int], ...]
     _slices: dict[str, slice] = field(init=False, repr=False, compare=False)
+    _size: int = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
         if not 0 <= self.kind <= 255:
@@ -68,7 +69,8 @@ class PacketLayout:
         names = [name for name, _ in self.fields]
         if len(set(names)) != len(names) or any(size < 0 for _, size in self.fields):
             raise PacketError(f"packet fields {self.fields!r} need unique names, sizes >= 0")
-        if self.size > 0xFFFF:
+        object.__setattr__(self, "_size", sum(size for _, size in self.fields))
+        if self._size > 0xFFFF:
             raise PacketError(f"packet payload of {self.size} values is over 65535")
         slices, start = {}, 0
         for name, size in self.fields:
@@ -79,7 +81,7 @@ class PacketLayout:
     @property
     def size(self) -> int:
         """Number of float64 values in the payload."""
-        return sum(size for _, size in self.fields)
+        return self._size
 
     @property
     def sizes(self) -> dict[str, int]:
@@ -113,8 +115,8 @@ class PacketLayout:
 
     def packet(self, seq: int, stamp: float, payload: np.ndarray) -> Packet:
         """A packet from a payload already in the layout's order (only its size is checked)."""
-        if payload.shape != (self.size,):
-            raise PacketError(f"payload of {payload.shape} does not fit ({self.size},)")
+        if payload.shape != (self._size,):
+            raise PacketError(f"payload of {payload.shape} does not fit ({self._size},)")
         return Packet(seq, stamp, payload)
 
     def _refuse_names(self, vectors: dict) -> None:
@@ -126,6 +128,11 @@ class PacketLayout:
     def field(self, packet: Packet, name: str) -> np.ndarray:
         """The named vector of a packet (a view into its payload)."""
         return packet.payload[self._slices[name]]
+
+    def split(self, packet: Packet) -> dict[str, np.ndarray]:
+        """All named vectors of a packet (views into its payload)."""
+        payload = packet.payload
+        return {name: payload[sl] for name, sl in self._slices.items()}
 
     def pack(self, packet: Packet) -> bytes:
         """The packet as bytes (layout in the module docstring)."""

@@ -42,17 +42,17 @@ def state_packet(layout: PacketLayout, seq: int, t: float, s: RobotState, tau_h,
     return layout.packet(seq, t, payload)
 
 
-def packet_state(layout: PacketLayout, packet: Packet) -> RobotState:
-    """The master's state carried by a state packet (views into its payload)."""
-    f = layout.field
-    nv, m = layout.sizes["v"], layout.sizes["xdot"]
-    shapes = {"M": (nv, nv), "C": (nv, nv), "J": (m, nv), "Jdot": (m, nv)}
-    mats = {name: f(packet, name).reshape(shape) for name, shape in shapes.items()}
-    R = f(packet, "R").reshape(3, 3) if layout.sizes["R"] else None
-    return RobotState(
-        f(packet, "q"), f(packet, "v"), mats["M"], mats["C"], f(packet, "g"), f(packet, "x"),
-        f(packet, "xdot"), mats["J"], mats["Jdot"], R, float(f(packet, "potential_energy")[0]),
+def packet_state(layout: PacketLayout, packet: Packet) -> tuple[RobotState, dict]:
+    """The master's state carried by a state packet, and all its fields (views)."""
+    p = layout.split(packet)
+    nv, m = len(p["v"]), len(p["xdot"])
+    R = p["R"].reshape(3, 3) if len(p["R"]) else None
+    state = RobotState(
+        p["q"], p["v"], p["M"].reshape(nv, nv), p["C"].reshape(nv, nv), p["g"], p["x"],
+        p["xdot"], p["J"].reshape(m, nv), p["Jdot"].reshape(m, nv), R,
+        float(p["potential_energy"][0]),
     )  # fmt: skip
+    return state, p
 
 
 def force_layout(m: int) -> PacketLayout:
@@ -62,4 +62,6 @@ def force_layout(m: int) -> PacketLayout:
 
 def force_packet(layout: PacketLayout, seq: int, t: float, f1: np.ndarray, energy: float):
     """The slave site's force packet at time t [s]."""
-    return layout.packet(seq, t, np.append(f1, energy))
+    payload = np.empty(len(f1) + 1)
+    payload[:-1], payload[-1] = f1, energy
+    return layout.packet(seq, t, payload)

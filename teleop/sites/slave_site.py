@@ -84,10 +84,8 @@ class SlaveSite:
         if packet is None:
             s1 = self._start
             return s1, np.zeros(len(s1.v)), False, 0.0, -1
-        lay = self.state_layout
-        clutch = bool(lay.field(packet, "clutch")[0] > 0.5)
-        energy = float(lay.field(packet, "energy")[0])
-        return packet_state(lay, packet), lay.field(packet, "tau_h"), clutch, energy, packet.seq
+        s1, p = packet_state(self.state_layout, packet)
+        return s1, p["tau_h"], bool(p["clutch"][0] > 0.5), float(p["energy"][0]), packet.seq
 
     def _scaled(self, out: ControlOutput, s2: RobotState, dt: float) -> ControlOutput:
         """tau2 with its controller part scaled by the layer (tanks), gravity kept."""
