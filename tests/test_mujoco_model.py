@@ -10,7 +10,7 @@ import pytest
 from teleop.errors import RobotModelError
 from teleop.plants.mujoco_model import ArmOptions, build_arm
 
-ARMS = ["slave", "master", "panda", "ur5", "omni3"]
+ARMS = ["slave", "master", "panda", "ur5", "omni3", "kinova"]  # kinova: continuous joints
 
 
 def _state(robot, rng):
@@ -154,3 +154,9 @@ def test_a_mimic_joint_that_cannot_merge_stays_an_equality_with_the_exact_map(mi
     state = mimic_arm.update(q, v)
     np.testing.assert_allclose(arm.A.T @ M @ arm.A, state.M, atol=1e-12)
     np.testing.assert_allclose(arm.A.T @ data.qfrc_bias, state.C @ v + state.g, atol=1e-12)
+
+
+def test_collada_collision_meshes_are_dropped_and_the_arm_gets_the_sphere(kinova):
+    arm = build_arm(kinova)  # kinova's collision meshes are .dae: MuJoCo has no decoder
+    assert arm.collision_sphere and arm.model.nmesh == 0
+    assert arm.model.nq == kinova.nv == 6 and kinova.nq == 9  # continuous joints: one angle

@@ -21,7 +21,7 @@ def _start(robot, rng):
 
 
 @pytest.mark.parametrize("integrator", ["rk4", "semi_implicit"])
-@pytest.mark.parametrize("name", ["slave", "panda", "ur5", "omni3"])
+@pytest.mark.parametrize("name", ["slave", "panda", "ur5", "omni3", "kinova"])
 def test_free_motion_under_a_held_torque_agrees_with_the_pinocchio_plant(
     name, integrator, request, rng
 ):

@@ -3,7 +3,8 @@
 The URDF goes through ``mujoco.MjSpec.from_file``; then the spec is made to agree with
 the controller's model (``docs/mujoco.md``):
 
-* ``package://`` mesh paths resolve against the robot's package folders;
+* ``package://`` mesh paths resolve against the robot's package folders; collision meshes
+  MuJoCo cannot decode (Collada ``.dae``) are dropped with their geoms;
 * joints the ``Robot`` locked (a Panda's fingers) are removed, with their equalities;
 * joint limits, effort limits (``actfrcrange`` would clamp), URDF damping, friction and
   armature are switched off: neither plant has them, and the controller does no model of
@@ -41,6 +42,8 @@ from teleop.robot.robot import Robot
 from teleop.robot.urdf_loading import Mimic
 
 SITE = "teleop_frame"
+#: Mesh formats MuJoCo decodes; collision geoms of other meshes (Collada) are dropped.
+_DECODED = (".stl", ".obj", ".msh")
 INTEGRATORS = {
     "rk4": mujoco.mjtIntegrator.mjINT_RK4,
     "semi_implicit": mujoco.mjtIntegrator.mjINT_EULER,
@@ -138,8 +141,12 @@ def _load_spec(robot: Robot) -> mujoco.MjSpec:
         spec = mujoco.MjSpec.from_file(str(path))
     except ValueError as err:
         raise RobotModelError(f"MuJoCo cannot read {str(path)!r}: {err}") from None
-    for mesh in spec.meshes:
-        if mesh.file.startswith("package://"):
+    for mesh in list(spec.meshes):
+        if Path(mesh.file).suffix.lower() not in _DECODED:  # e.g. Collada: no decoder
+            for geom in [g for g in spec.geoms if g.meshname == mesh.name]:
+                spec.delete(geom)
+            spec.delete(mesh)
+        elif mesh.file.startswith("package://"):
             mesh.file = _resolve_package(mesh.file, robot.source.package_dirs)
     return spec
 
