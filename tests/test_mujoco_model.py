@@ -49,8 +49,9 @@ def test_frame_site_sits_at_pinocchios_frame_placement(name, request, rng):
     arm = build_arm(robot)
     q, v = _state(robot, rng)
     data = _forwarded(arm, robot, q, v)
-    pin.framesForwardKinematics(robot.model, robot.data, q)
-    placement = robot.data.oMf[robot.model.getFrameId(robot.frame)]
+    own = robot.model.createData()  # an independent pass on the robot's model
+    pin.framesForwardKinematics(robot.model, own, q)
+    placement = own.oMf[robot.model.getFrameId(robot.frame)]
     np.testing.assert_allclose(data.site_xpos[arm.site], placement.translation, atol=1e-14)
     np.testing.assert_allclose(
         data.site_xmat[arm.site].reshape(3, 3), placement.rotation, atol=1e-14
