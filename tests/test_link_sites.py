@@ -5,6 +5,7 @@ import pytest
 
 from teleop.configs import PairConfig
 from teleop.link import ChannelParams, simulated_link
+from teleop.passivity import TankParams
 from teleop.robot.loading import load_robot
 from teleop.simulation import Scenario
 from teleop.sites import build_split
@@ -19,14 +20,16 @@ OMNI_PANDA = {
 }
 
 
-def _split_scenario(config: PairConfig, channel: ChannelParams, passivity="none", seed=0):
+def _split_scenario(
+    config: PairConfig, channel: ChannelParams, passivity="none", seed=0, tank=None
+):
     """The config's scenario with its controller replaced by the two sites and a link."""
     scenario = Scenario.from_config(config)
     controller = scenario.controller
     observer, controller.observer = controller.observer, None  # the observer moves to the master
     link = simulated_link(channel, channel, seed)
     saturate = scenario.config.model.saturate_torques
-    split = build_split(controller, observer, link, passivity, saturate=saturate)
+    split = build_split(controller, observer, link, passivity, tank=tank, saturate=saturate)
     scenario.simulator.controller = split
     return scenario, split
 
@@ -99,3 +102,41 @@ def test_tdpa_and_tanks_keep_the_delayed_paper_pair_stable(passivity):
         assert H.min() >= 0.0
     x = np.array([r.xE_delayed for r in books])
     assert np.abs(x).max() < 0.2  # bounded: the start error is 0.107 m
+
+
+def _run_logged(passivity, channel, seed, duration=1.0, tank=None):
+    config = PairConfig.load("paper").with_overrides(duration_s=duration)
+    scenario, split = _split_scenario(config, channel, passivity, seed, tank)
+    books = []
+    result = scenario.run(on_tick=lambda t, log: books.append(split.record))
+    return result, split, books
+
+
+def test_same_seed_same_run_bit_for_bit_and_another_seed_another():
+    channel = ChannelParams(delay_s=0.02, jitter_s=0.005, jitter="exponential", loss=0.05)
+    a, split_a, _ = _run_logged("tdpa", channel, seed=3)
+    b, split_b, _ = _run_logged("tdpa", channel, seed=3)
+    c, split_c, _ = _run_logged("tdpa", channel, seed=4)
+    assert np.array_equal(a.log.data, b.log.data)
+    assert split_a.packet_stats() == split_b.packet_stats() != split_c.packet_stats()
+    assert not np.array_equal(a.log.data, c.log.data)
+
+
+def test_a_packet_rate_below_the_control_rate_sends_every_kth_tick():
+    result, split, _ = _run_logged("none", ChannelParams(rate_hz=250.0), seed=0)
+    assert split.packet_stats() == {"sent": 2 * 251, "lost": 0, "late_dropped": 0}
+    assert result.diverged is None
+
+
+def test_the_tanks_books_close_over_a_lossy_run():
+    channel = ChannelParams(delay_s=0.03, loss=0.1)
+    tank = TankParams(initial_J=0.1, desired_J=0.02, transfer_fraction=0.05)
+    _, split, books = _run_logged("tank", channel, seed=2, duration=2.0, tank=tank)
+    tanks = [split.master_site.passivity.tank, split.slave_site.passivity.tank]
+    for tank in tanks:
+        assert tank.balance_J() == pytest.approx(tank.level, abs=1e-12)
+    total = sum(t.level for t in tanks)
+    flows = sum(t.params.initial_J + t.stored_J - t.drawn_J for t in tanks)
+    assert total == pytest.approx(flows - books[-1].E_pc, abs=1e-12)
+    assert min(min(r.H_master, r.H_slave) for r in books) >= 0
+    assert books[-1].E_pc > 1e-4  # energy packets were lost on the way
