@@ -78,6 +78,10 @@ class MujocoPlant(Plant):
         self._motor_map = arm.A_pinv.T[arm.motors]  # ctrl = A^+T tau, per actuator
         self._continuous = robot.nq != robot.nv
         self._no_torque = np.zeros(robot.nv)
+        # MuJoCo's arrays, as views kept once (each attribute read builds a new view)
+        self._qpos, self._qvel, self._qacc = self.data.qpos, self.data.qvel, self.data.qacc
+        self._applied = self.data.qfrc_applied
+        self._A_pinv, self._A_pinv_T = arm.A_pinv, np.ascontiguousarray(arm.A_pinv.T)
         self.reset(robot.neutral(), np.zeros(robot.nv))
 
     # ------------------------------------------------------------------ state
@@ -92,15 +96,15 @@ class MujocoPlant(Plant):
     @property
     def q(self) -> np.ndarray:
         """Current configuration in the controller's coordinates (nq,) [rad]."""
-        return self._q_of(self.data.qpos)
+        return self._q_of(self._qpos)
 
     @property
     def v(self) -> np.ndarray:
         """Current joint velocity in the controller's coordinates (nv,) [rad/s]."""
-        return self.arm.A_pinv @ self.data.qvel[self._iv]
+        return self._A_pinv @ self._qvel[self._iv]
 
     def _q_of(self, qpos: np.ndarray) -> np.ndarray:
-        angles = self.arm.A_pinv @ (qpos[self._iq] - self.arm.b)
+        angles = self._A_pinv @ (qpos[self._iq] - self.arm.b)
         return self.robot.configuration(angles) if self._continuous else angles
 
     def body_position(self, name: str) -> np.ndarray:
@@ -130,11 +134,11 @@ class MujocoPlant(Plant):
         return PlantStep(self.q, v, h * float(tau @ mean), w_ext)
 
     def _rk4_step(self, t: float, tau: np.ndarray, h: float) -> PlantStep:
-        model, data = self.arm.model, self.data
-        q0, v0 = data.qpos.copy(), data.qvel.copy()
+        model, data, qpos, qvel = self.arm.model, self.data, self._qpos, self._qvel
+        q0, v0 = qpos.copy(), qvel.copy()
         stage = self._evaluate(t, tau, q0, v0, current=True)
         w, qc = v0, np.empty_like(q0)
-        vel, acc, power = v0.copy(), stage.qacc.copy(), stage.power.copy()
+        vel, acc, power = v0.copy(), stage.qacc, stage.power  # stage arrays are fresh
         for c, weight in ((0.5, 2.0), (0.5, 2.0), (1.0, 1.0)):
             qc[:] = q0
             mujoco.mj_integratePos(model, qc, w, c * h)
@@ -143,11 +147,11 @@ class MujocoPlant(Plant):
             vel += weight * w
             acc += weight * stage.qacc
             power += weight * stage.power
-        data.qpos[:] = q0
-        mujoco.mj_integratePos(model, data.qpos, vel / 6.0, h)
-        data.qvel[:] = v0 + h * acc / 6.0
+        qpos[:] = q0
+        mujoco.mj_integratePos(model, qpos, vel / 6.0, h)
+        qvel[:] = v0 + h * acc / 6.0
         mujoco.mj_forward(model, data)
-        return PlantStep(self.q, self.v, h * power[0] / 6.0, h * power[1] / 6.0)
+        return PlantStep(self._q_of(qpos), self.v, h * power[0] / 6.0, h * power[1] / 6.0)
 
     def _evaluate(self, t, tau, qpos, qvel, current: bool) -> _Stage:
         """Dynamics at (qpos, qvel) under tau and the external force at time t [s].
@@ -155,20 +159,20 @@ class MujocoPlant(Plant):
         ``current``: data is already forwarded at this state (only the torques changed), so
         the position and velocity stages are skipped.
         """
-        model, data, arm = self.arm.model, self.data, self.arm
-        v = arm.A_pinv @ qvel[self._iv]
+        model, data = self.arm.model, self.data
+        v = self._A_pinv @ qvel[self._iv]
         tau_ext = self._no_torque
         if self.external is not None:
             tau_ext = self.external(t, self.robot.task_kinematics(self._q_of(qpos), v)).tau
-            data.qfrc_applied[self._iv] = arm.A_pinv.T @ tau_ext
+            self._applied[self._iv] = self._A_pinv_T @ tau_ext
         if current:
             mujoco.mj_forwardSkip(model, data, _VEL, 0)
         else:
-            data.qpos[:], data.qvel[:] = qpos, qvel
+            self._qpos[:], self._qvel[:] = qpos, qvel
             mujoco.mj_forward(model, data)
         if data.ncon:
-            tau_ext = tau_ext + arm.A.T @ contact_joint_torque(model, data)[self._iv]
-        return _Stage(data.qacc.copy(), np.array([tau @ v, tau_ext @ v]), tau_ext, v)
+            tau_ext = tau_ext + self.arm.A.T @ contact_joint_torque(model, data)[self._iv]
+        return _Stage(self._qacc.copy(), np.array([tau @ v, tau_ext @ v]), tau_ext, v)
 
     # ------------------------------------------------------------ what it feels
     def load(self, t: float, kin) -> ExternalLoad:
