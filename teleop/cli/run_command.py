@@ -158,12 +158,23 @@ def _simulate(scenario: Scenario, args, stop: StopRequest) -> RunResult:
 
 def _write(scenario: Scenario, result: RunResult, folder: Path, no_plots: bool) -> dict:
     """Log, layout, summary and config (and the plots) into the staging folder."""
+    return write_run(scenario, result, folder, plots=not no_plots)
+
+
+def write_run(
+    scenario: Scenario, result: RunResult, folder: Path, *, plots: bool = True, log: bool = True
+) -> dict:
+    """Write a run's summary and config (and its log, and the plots) into ``folder``.
+
+    The one writer of run folders (``teleop run`` and the sweep's points); returns the summary.
+    """
     summary = scenario.summary(result)
     try:
-        result.log.write(folder)
+        if log:
+            result.log.write(folder)
         (folder / SUMMARY_FILE).write_text(json.dumps(summary, indent=2) + "\n")
         (folder / CONFIG_FILE).write_text(scenario.config.to_toml())
-        if not no_plots:
+        if plots:
             write_plots(result.log, folder / "plots")
     except OSError as err:
         raise ConfigError(f"cannot write the run into {str(folder)!r}: {err.strerror}") from None
