@@ -18,9 +18,9 @@ import matplotlib.image as mpimg
 import numpy as np
 import pytest
 
-from teleop.viz.browser import HeadlessBrowser, find_chromium
+from teleop.viz.browser import BrowserError, HeadlessBrowser, find_chromium
 
-pytestmark = pytest.mark.skipif(
+needs_chromium = pytest.mark.skipif(
     find_chromium() is None and not os.environ.get("TELEOP_REQUIRE_BROWSER"),
     reason="Chromium is not installed (apt-get install chromium); .ci/run installs it",
 )
@@ -123,6 +123,7 @@ def held_replay(run_dir) -> tuple[subprocess.Popen, str]:
     pytest.fail("teleop replay did not finish playing within 120 s")
 
 
+@needs_chromium
 @pytest.mark.parametrize("pair", list(PAIRS))
 def test_live_replay_shows_both_arms(pair, runs, browser, tmp_path):
     proc, url = held_replay(runs[pair])
@@ -138,6 +139,7 @@ def test_live_replay_shows_both_arms(pair, runs, browser, tmp_path):
     check_both_arms_framed(shot)
 
 
+@needs_chromium
 @pytest.mark.parametrize("pair", list(PAIRS))
 def test_exported_html_opened_from_disk_shows_both_arms(pair, runs, browser, tmp_path):
     page = tmp_path / f"{pair}.html"
@@ -156,3 +158,21 @@ def test_exported_html_opened_from_disk_shows_both_arms(pair, runs, browser, tmp
     browser.evaluate(HIDE_TRAILS_JS)
     time.sleep(0.3)
     check_both_arms_framed(browser.screenshot(tmp_path / f"html_{pair}.png"))
+
+
+def test_a_missing_browser_is_named_with_the_way_out(tmp_path):
+    with pytest.raises(BrowserError, match="no Chromium at .*apt-get install chromium"):
+        HeadlessBrowser(executable=str(tmp_path / "no-such-chromium"))
+
+
+@needs_chromium
+def test_browser_waits_in_real_time_and_reports_a_page_that_never_gets_ready(browser, tmp_path):
+    page = tmp_path / "late.html"
+    page.write_text("<script>go = () => setTimeout(() => { window.ready = 42; }, 800)</script>")
+    browser.open(page.as_uri())
+    start = time.monotonic()
+    browser.evaluate("go(), true")
+    browser.wait_for("window.ready === 42", timeout_s=10)
+    assert time.monotonic() - start > 0.7  # it waited for the page's timer, in real time
+    with pytest.raises(BrowserError, match="not ready after 0.5 s: never"):
+        browser.wait_for("window.never", timeout_s=0.5, what="never")

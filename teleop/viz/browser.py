@@ -68,9 +68,14 @@ class HeadlessBrowser:
         executable: str | None = None,
         start_timeout_s: float = 30.0,
     ):
-        exe = executable or find_chromium()
+        exe = shutil.which(executable) if executable else find_chromium()
         if exe is None:
-            raise BrowserError("Chromium is not installed: apt-get install chromium")
+            raise BrowserError(
+                f"no Chromium at {executable!r}: install it (apt-get install chromium) or "
+                "give the path of a Chromium executable"
+                if executable
+                else "Chromium is not installed: apt-get install chromium"
+            )
         self._profile = Path(tempfile.mkdtemp(prefix="teleop-chromium-"))
         self._proc = subprocess.Popen(
             [exe, *CHROMIUM_FLAGS, f"--user-data-dir={self._profile}", "about:blank"],
