@@ -71,7 +71,7 @@ class SlaveSite:
         self.controller.set_clutch(clutch)
         out = self.controller.control(s1, s2, tau_e, dt, tau_h)
         g1 = s1.g if self.controller.master.has_gravity else 0.0
-        f1 = np.linalg.solve(out.master.J.T, out.tau1 - g1)
+        f1 = _task_force(out.master.J, out.tau1 - g1)
         out = self._scaled(out, s2, dt)
         held, self._f1 = self._f1, f1
         return SlaveStep(out, f1, s1.xdot, held)
@@ -114,3 +114,11 @@ def _corrected(s1: RobotState, xdot: np.ndarray, drift: np.ndarray | None) -> Ro
     v = s1.v + np.linalg.solve(s1.J, xdot - s1.xdot)
     x = s1.x if drift is None else s1.x + drift[: len(s1.x)]
     return dataclasses.replace(s1, v=v, x=x, xdot=np.asarray(xdot, float))
+
+
+def _task_force(J1: np.ndarray, tau1: np.ndarray) -> np.ndarray:
+    """f1 with J1^T f1 = tau1 [N] (least squares if J1 is exactly singular)."""
+    try:
+        return np.linalg.solve(J1.T, tau1)
+    except np.linalg.LinAlgError:
+        return np.linalg.lstsq(J1.T, tau1, rcond=None)[0]

@@ -1,0 +1,73 @@
+"""What the split loop costs: the control step through two sites and a link, against the step.
+
+``python -m teleop.benchmark.link_bench [--steps N]`` prints, for the paper's pair at the
+states of a real run, the median and p99 of the control step without a link (the baseline)
+and with a ``[link]`` of 2 x 20 ms under each passivity layer, timed in alternating blocks
+so that both see the same load of a shared machine, and their ratios.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+
+from teleop.benchmark.control_step_bench import Timing, paper_pair, step_timer, visited_states
+from teleop.configs import PairConfig
+from teleop.simulation import Scenario
+
+
+def split_timer(scenario: Scenario, states):
+    """A function timing the split loop's tick (both arms' updates and both sites)."""
+    loop = scenario.simulator.controller
+    q1, v1, q2, v2, _ = states[0]
+    loop.start(q1, v1, q2, v2)
+    m, s, dt = scenario.master, scenario.slave, scenario.simulator.control_dt
+    clock = time.perf_counter
+
+    def run(indices: range, durations: np.ndarray) -> None:
+        for k in indices:
+            q1, v1, q2, v2, tau_e = states[k % len(states)]
+            start = clock()
+            loop.control(m.update(q1, v1), s.update(q2, v2), tau_e, dt)
+            durations[k] = clock() - start
+
+    return run
+
+
+def link_costs(config: PairConfig, steps: int = 5000, delay_ms: float = 20.0) -> dict:
+    """Median and p99 [us] of the step and of the split tick per passivity layer, and ratios."""
+    base = Scenario.from_config(config)
+    states = visited_states(base, min(steps * base.simulator.control_dt, 5.0))
+    timers = {"step": step_timer(base, states)}
+    for passivity in ("none", "tdpa", "tank"):
+        linked = config.with_overrides({"link.delay_ms": delay_ms, "link.passivity": passivity})
+        timers[passivity] = split_timer(Scenario.from_config(linked), states)
+    durations = {name: np.empty(steps) for name in timers}
+    for first in range(0, steps, 200):
+        for name, timer in timers.items():
+            timer(range(first, min(first + 200, steps)), durations[name])
+    timings = {name: Timing.of(d) for name, d in durations.items()}
+    step = timings["step"]
+    return {
+        name: {"median_us": t.median, "p99_us": t.p99, "median_ratio": t.median / step.median,
+               "p99_ratio": t.p99 / step.p99}
+        for name, t in timings.items()
+    }  # fmt: skip
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Print the table of :func:`link_costs` for the paper's pair."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--steps", type=int, default=5000, help="ticks timed per variant")
+    args = parser.parse_args(argv)
+    costs = link_costs(paper_pair(), args.steps)
+    print(f"{'variant':8s} {'median us':>10s} {'p99 us':>10s} {'median x':>9s} {'p99 x':>7s}")
+    for name, c in costs.items():
+        print(f"{name:8s} {c['median_us']:10.1f} {c['p99_us']:10.1f} "
+              f"{c['median_ratio']:9.2f} {c['p99_ratio']:7.2f}")  # fmt: skip
+
+
+if __name__ == "__main__":
+    main()
