@@ -20,7 +20,8 @@ def scene_for(scenario: Scenario, viewer=None) -> TeleopScene:
     """The scene of a scenario: bases from the config, side by side when both are at 0.
 
     Side by side: the bases move apart along y until their reaches (r1, r2 [m]) are 0.1 m
-    apart, so the arms cannot meet.
+    apart, so the arms cannot meet. The arms are shown at the run's start, the camera framed
+    on them there.
     """
     c = scenario.config
     bases = [base_transform(c[arm]["base_xyz"], c[arm]["base_rpy"]) for arm in ("master", "slave")]
@@ -30,7 +31,12 @@ def scene_for(scenario: Scenario, viewer=None) -> TeleopScene:
         bases[1][1, 3] += gap
     env = scenario.simulator.environment
     walls = [] if env is None else env.parts
-    return TeleopScene(scenario.master, scenario.slave, bases[0], bases[1], walls, viewer)
+    scene = TeleopScene(scenario.master, scenario.slave, bases[0], bases[1], walls, viewer)
+    q0 = {MASTER_NODE: scenario.q1_0, SLAVE_NODE: scenario.q2_0}
+    scene.show(q0[MASTER_NODE], q0[SLAVE_NODE], trail=False)
+    hands = [scene.embed(n, r.task_position(q0[n])) for n, r in scene.robots.items()]
+    scene.frame_camera(scene.arm_points(*q0.values()), np.array(hands))
+    return scene
 
 
 def frame_run(scene: TeleopScene, log: RunLog, samples: int = 60) -> None:
