@@ -31,6 +31,7 @@ def build_parser() -> argparse.ArgumentParser:
         replay_command,
         run_command,
         summary_command,
+        sweep_command,
     )
 
     parser = OneLineParser(
@@ -46,6 +47,7 @@ def build_parser() -> argparse.ArgumentParser:
         plot_command,
         summary_command,
         bench_command,
+        sweep_command,
     ):
         module.add_parser(sub)
     return parser

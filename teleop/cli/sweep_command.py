@@ -1,0 +1,90 @@
+"""``teleop sweep SPEC`` and ``teleop sweep-plot DIR``: many runs on Dask, and their maps."""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+from pathlib import Path
+
+from teleop.errors import ConfigError
+
+EXIT_INTERRUPTED = 130
+
+
+def add_parser(sub) -> None:
+    """Register ``sweep`` and ``sweep-plot`` on the sub-command parser."""
+    p = sub.add_parser("sweep", help="run a config over a grid or random points of keys, on Dask")
+    p.add_argument("spec", help="a sweep spec (TOML), or a shipped one: delay_stability, ...")
+    p.add_argument("--out", default=None, help="sweep folder (default: sweeps/NAME-STAMP)")
+    p.add_argument(
+        "--workers", type=int, default=None, help="LocalCluster processes (default: cores)"
+    )
+    p.add_argument("--scheduler", default=None, help="run on the cluster at tcp://HOST:PORT")
+    p.add_argument("--resume", action="store_true", help="finish a sweep in --out")
+    p.add_argument("--logs", action="store_true", help="write each point's log.csv")
+    p.add_argument("--no-plots", action="store_true", help="do not draw the maps at the end")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(handler=sweep)
+    q = sub.add_parser("sweep-plot", help="draw the stability maps and curves of a sweep folder")
+    q.add_argument("folder", help="a folder written by 'teleop sweep'")
+    q.set_defaults(handler=sweep_plot)
+
+
+def sweep(args: argparse.Namespace) -> int:
+    """Check everything, run the points, write the table and the maps.
+
+    Exit codes: 0 done (failed or diverged points are results), 2 bad input (nothing
+    written), 130 interrupted (every finished point is kept; ``--resume`` finishes it).
+    """
+    from teleop.sweep.plan import plan
+    from teleop.sweep.runner import check_address, check_out, dask_client, run_sweep, warm_up
+    from teleop.sweep.spec import SweepSpec
+
+    spec = SweepSpec.load(args.spec)
+    if args.workers is not None and (args.workers < 1 or args.scheduler is not None):
+        raise ConfigError(
+            f"--workers {args.workers}: give a number of processes >= 1, and only without "
+            "--scheduler (the cluster has its own workers)"
+        )
+    if args.scheduler is not None:
+        check_address(args.scheduler)
+    out = Path(args.out or f"sweeps/{spec.name}-{time.strftime('%Y%m%d-%H%M%S')}").absolute()
+    check_out(out, args.resume)
+    points = plan(spec)
+    print(f"teleop sweep {spec.name}: {len(points)} points checked; into {out}", flush=True)
+    if args.scheduler is None:
+        warm_up(points[0])
+    workers = args.workers or os.cpu_count() or 1
+    try:
+        with dask_client(workers, args.scheduler) as client:
+            report = run_sweep(spec, points, out, client, logs=args.logs, progress=not args.quiet)
+    except KeyboardInterrupt:
+        print(
+            f"teleop sweep: interrupted; the finished points are kept in {out} "
+            "(run again with --resume to finish)",
+            file=sys.stderr,
+        )
+        return EXIT_INTERRUPTED
+    print(
+        f"teleop sweep {spec.name}: {report.ran} points run, {report.skipped} skipped "
+        f"(already finished), {report.failed} failed, {report.diverged} diverged, "
+        f"in {report.wall_clock_s:.1f} s; results in {out / 'results.parquet'}"
+    )
+    if not args.no_plots:
+        _plot(out)
+    return 0
+
+
+def sweep_plot(args: argparse.Namespace) -> int:
+    """Draw the maps of a sweep folder into ``DIR/plots``."""
+    _plot(Path(args.folder))
+    return 0
+
+
+def _plot(out: Path) -> None:
+    from teleop.sweep.maps import write_maps
+
+    for png in write_maps(out):
+        print(f"  {png}")

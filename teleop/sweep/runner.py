@@ -1,0 +1,195 @@
+"""Running a sweep's points on Dask distributed: a LocalCluster, or a cluster's scheduler.
+
+Layout of a sweep folder ``DIR``::
+
+    DIR/sweep.toml          the spec, repeated (a file base as an absolute path)
+    DIR/points/<id>/        one run folder per point (see :mod:`teleop.sweep.point_run`)
+    DIR/results.parquet     one row per point (see :mod:`teleop.sweep.results`)
+    DIR/results.csv
+    DIR/plots/              the maps (see :mod:`teleop.sweep.maps`)
+
+Each point is one Dask task (one process per worker, one thread each: the kernels hold the
+GIL only between ticks, but a point is a serial loop). The workers load the compiled kernels
+from numba's on-disk cache (``teleop/jit/__pycache__``, or ``NUMBA_CACHE_DIR`` when set, which
+a LocalCluster's worker processes inherit): :func:`warm_up` compiles anything missing once, in
+this process, before the workers start. A point that raises, diverges or loses its worker is a
+row of the table, never the end of the sweep.
+"""
+
+from __future__ import annotations
+
+import logging
+import re
+import shutil
+import time
+from collections.abc import Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass
+from pathlib import Path
+
+import tomli_w
+
+from teleop.errors import ConfigError, listing
+from teleop.simulation.scenario import Scenario
+from teleop.sweep.plan import Point
+from teleop.sweep.point_run import run_point
+from teleop.sweep.progress import SweepProgress
+from teleop.sweep.results import CSV_FILE, PARQUET_FILE, point_row, write_table
+from teleop.sweep.spec import SweepSpec
+
+SWEEP_FILE = "sweep.toml"
+POINTS_DIR = "points"
+#: What a sweep folder holds.
+ENTRIES = (SWEEP_FILE, POINTS_DIR, PARQUET_FILE, CSV_FILE, "plots")
+_ADDRESS = re.compile(r"^(tcp|tls)://[^\s:/]+:\d{1,5}$")
+
+
+@dataclass(frozen=True)
+class SweepReport:
+    """What a sweep did.
+
+    Attributes:
+        ran: Points run now.
+        skipped: Points already finished in ``DIR`` (``--resume``).
+        failed: Points (of all) that raised or lost their worker.
+        diverged: Points (of all) the simulator stopped.
+        wall_clock_s: Time the points took, from submission to the last result [s].
+        rows: The results table's rows.
+    """
+
+    ran: int
+    skipped: int
+    failed: int
+    diverged: int
+    wall_clock_s: float
+    rows: list[dict]
+
+
+def check_out(out: Path, resume: bool) -> None:
+    """``DIR`` is new, empty, or (with ``resume``) an earlier sweep; nothing is written here."""
+    if out.exists() and not out.is_dir():
+        raise ConfigError(f"--out {str(out)!r} is a file, not a folder; choose another --out")
+    entries = sorted(p.name for p in out.iterdir()) if out.is_dir() else []
+    foreign = [e for e in entries if e not in ENTRIES]
+    if foreign:
+        raise ConfigError(
+            f"--out {str(out)!r} holds files that are not a sweep ({listing(foreign, 3)}); "
+            "choose a new or empty folder"
+        )
+    if entries and not resume:
+        raise ConfigError(
+            f"--out {str(out)!r} holds an earlier sweep; pass --resume to finish it "
+            "(finished points are kept) or choose another --out"
+        )
+
+
+def check_address(address: str) -> None:
+    """A scheduler address is ``tcp://HOST:PORT`` (or ``tls://``)."""
+    if not _ADDRESS.match(address):
+        raise ConfigError(
+            f"--scheduler {address!r} is not a scheduler address; give tcp://HOST:PORT, "
+            "e.g. tcp://127.0.0.1:8786 (from 'dask scheduler')"
+        )
+
+
+@contextmanager
+def dask_client(workers: int, scheduler: str | None, timeout_s: float = 10.0) -> Iterator:
+    """A ``distributed.Client`` on ``scheduler``, or on a LocalCluster of ``workers`` processes."""
+    from distributed import Client, LocalCluster
+
+    if scheduler is not None:
+        try:
+            client = Client(scheduler, timeout=timeout_s)
+        except (OSError, TimeoutError) as err:
+            raise ConfigError(
+                f"cannot reach the Dask scheduler at {scheduler!r} within {timeout_s:g} s "
+                f"({err}); start one with 'dask scheduler' or leave out --scheduler"
+            ) from None
+        with client:
+            yield client
+        return
+    cluster = LocalCluster(
+        n_workers=workers,
+        threads_per_worker=1,
+        processes=True,
+        dashboard_address=None,
+        silence_logs=logging.ERROR,
+    )
+    with cluster, Client(cluster) as client:
+        yield client
+
+
+def warm_up(point: Point) -> None:
+    """Run two control ticks of ``point`` here, so the kernels it needs are in numba's cache."""
+    config = point.config
+    ticks = config.with_overrides(duration_s=2.0 / float(config["control_rate_hz"]))
+    Scenario.from_config(ticks).run()
+
+
+def run_sweep(
+    spec: SweepSpec, points: list[Point], out: Path, client, *, logs: bool, progress: bool = True
+) -> SweepReport:
+    """Run the points not finished in ``out`` on ``client``; write the table at the end.
+
+    A KeyboardInterrupt cancels what is left, writes the table of the finished points and
+    propagates.
+    """
+    folder = out / POINTS_DIR
+    folder.mkdir(parents=True, exist_ok=True)
+    _write_spec(spec, out / SWEEP_FILE)
+    for stale in folder.glob(".*"):  # staging folders of a sweep that was stopped
+        shutil.rmtree(stale, ignore_errors=True)
+    todo = [p for p in points if not (folder / p.id).is_dir()]
+    bar = SweepProgress(len(todo), f"sweep {spec.name}", enabled=progress)
+    start, lost = time.perf_counter(), {}
+    try:
+        lost = _submit_all(client, todo, folder, logs, bar)
+    finally:
+        bar.close()
+        rows = [point_row(p, folder / p.id, lost.get(p.id)) for p in points]
+        rows = [r for r in rows if r is not None]
+        if rows:
+            write_table(rows, out)
+    return SweepReport(
+        ran=len(todo),
+        skipped=len(points) - len(todo),
+        failed=sum(r["status"] == "failed" for r in rows),
+        diverged=sum(r["status"] == "diverged" for r in rows),
+        wall_clock_s=time.perf_counter() - start,
+        rows=rows,
+    )
+
+
+def _submit_all(client, todo: list[Point], folder: Path, logs: bool, bar) -> dict[str, str]:
+    """Submit every point, count them as they finish; the causes of points whose task failed."""
+    from distributed import as_completed
+
+    futures = {
+        client.submit(
+            run_point, p.config.data, p.config.source, str(folder / p.id), logs, pure=False
+        ): p.id
+        for p in todo
+    }
+    lost: dict[str, str] = {}
+    try:
+        for future in as_completed(futures):
+            if future.status == "finished":
+                outcome = future.result()
+                bar.update(outcome.failed is not None or outcome.diverged is not None)
+            else:
+                err = future.exception()
+                lost[futures[future]] = f"{type(err).__name__}: {err}"
+                bar.update(True)
+    except BaseException:
+        client.cancel(list(futures))
+        raise
+    return lost
+
+
+def _write_spec(spec: SweepSpec, path: Path) -> None:
+    raw = dict(spec.raw)
+    if isinstance(spec.base, str) and Path(spec.base).is_file():
+        raw["base"] = str(Path(spec.base).resolve())
+    tmp = path.with_name(f".{path.name}.tmp")
+    tmp.write_text(tomli_w.dumps(raw))
+    tmp.replace(path)
