@@ -1,0 +1,166 @@
+"""Sweeps on Dask: a LocalCluster, a scheduler and a worker started as processes, and the
+same four runs done one by one with ``teleop run --set``, give the same table; ``--resume``
+after an interrupted sweep runs only the missing points."""
+
+import json
+import math
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from teleop.cli.main import main
+from teleop.sweep.results import NUMBERS, figures, read_table
+
+SPEC = """
+base = "paper"
+duration_s = {duration}
+integrator = "semi_implicit"
+[axes]
+"null_space.gain" = [1.0, 3.0]
+"operator.stiffness" = [[60.0, 60.0], [120.0, 120.0]]
+"""
+COMPARED = [k for k in NUMBERS if k != "wall_clock_s"]
+
+
+def _write_spec(folder: Path, duration: float = 1.0) -> Path:
+    path = folder / "four.toml"
+    path.write_text(SPEC.format(duration=duration))
+    return path
+
+
+def _same(rows_a, rows_b):
+    assert [r["point"] for r in rows_a] == [r["point"] for r in rows_b]
+    for a, b in zip(rows_a, rows_b, strict=True):
+        assert a["status"] == b["status"] == "stable"
+        for key in COMPARED:
+            x, y = float(a[key]), float(b[key])
+            assert (math.isnan(x) and math.isnan(y)) or abs(x - y) <= 1e-12 * max(1, abs(x)), key
+
+
+@pytest.fixture(scope="module")
+def local_sweep(tmp_path_factory):
+    """The four-point sweep on a LocalCluster of two processes."""
+    folder = tmp_path_factory.mktemp("sweep")
+    out = folder / "local"
+    assert main(["sweep", str(_write_spec(folder)), "--out", str(out), "--workers", "2"]) == 0
+    return folder, out
+
+
+def test_a_local_sweep_writes_every_point_the_table_the_spec_and_the_plots(local_sweep):
+    _, out = local_sweep
+    rows = read_table(out)
+    assert len(rows) == 4 and {r["null_space.gain"] for r in rows} == {1.0, 3.0}
+    assert {r["operator.stiffness"] for r in rows} == {60.0, 120.0}
+    for row in rows:
+        point = out / "points" / row["point"]
+        assert sorted(p.name for p in point.iterdir()) == ["config.toml", "summary.json"]
+    assert (out / "results.csv").read_text().count("\n") == 5
+    assert "null_space.gain" in (out / "sweep.toml").read_text()
+    assert (out / "plots" / "stability_map.png").stat().st_size > 1000
+
+
+def test_the_sweep_matches_the_same_points_run_one_by_one_with_teleop_run(local_sweep):
+    folder, out = local_sweep
+    rows = read_table(out)
+    for row in rows:
+        run = folder / f"run-{row['point']}"
+        assignments = [
+            "duration_s=1.0",
+            'integrator="semi_implicit"',
+            f"null_space.gain={row['null_space.gain']}",
+            f"operator.stiffness=[{row['operator.stiffness']}, {row['operator.stiffness']}]",
+        ]
+        sets = [arg for a in assignments for arg in ("--set", a)]
+        assert main(["run", "paper", *sets, "--out", str(run), "--no-plots"]) == 0
+        alone = figures(json.loads((run / "summary.json").read_text()))
+        _same([row], [{"point": row["point"], "status": "stable"} | alone])
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def _wait_for_worker(address: str, timeout_s: float = 90.0) -> None:
+    from distributed import Client
+
+    deadline = time.monotonic() + timeout_s
+    with Client(address, timeout=timeout_s) as client:
+        while not client.scheduler_info()["workers"]:
+            assert time.monotonic() < deadline, "the dask worker did not connect"
+            time.sleep(0.2)
+
+
+def _stop(process: subprocess.Popen) -> None:
+    if process.poll() is None:
+        os.kill(process.pid, signal.SIGTERM)
+        try:
+            process.wait(timeout=15)
+        except subprocess.TimeoutExpired:
+            os.kill(process.pid, signal.SIGKILL)
+            process.wait(timeout=15)
+
+
+def test_a_sweep_on_a_scheduler_and_a_worker_in_other_processes_gives_the_same_table(
+    local_sweep,
+):
+    folder, local = local_sweep
+    port = _free_port()
+    address = f"tcp://127.0.0.1:{port}"
+    dask = [sys.executable, "-m", "dask"]  # the `dask` command of this interpreter
+    quiet = {"stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL}
+    scheduler = worker = None
+    try:
+        scheduler = subprocess.Popen(
+            [*dask, "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
+            **quiet,
+        )
+        worker = subprocess.Popen(
+            [*dask, "worker", address, "--host", "127.0.0.1", "--nthreads", "1", "--no-nanny",
+             "--no-dashboard"], **quiet)  # fmt: skip
+        _wait_for_worker(address)
+        out = folder / "remote"
+        args = ["sweep", str(folder / "four.toml"), "--out", str(out), "--scheduler", address]
+        assert main([*args, "--no-plots"]) == 0
+    finally:
+        for process in (worker, scheduler):
+            if process is not None:
+                _stop(process)
+    _same(read_table(local), read_table(out))
+
+
+def test_resume_after_an_interrupted_sweep_runs_only_the_missing_points(tmp_path, capsys):
+    spec = _write_spec(tmp_path, duration=2.0)
+    out = tmp_path / "stopped"
+    command = [sys.executable, "-m", "teleop", "sweep", str(spec), "--out", str(out)]
+    sweep = subprocess.Popen([*command, "--workers", "1", "--quiet", "--no-plots"])
+    try:
+        deadline = time.monotonic() + 120
+        while not _finished(out):
+            assert sweep.poll() is None and time.monotonic() < deadline, "no point finished"
+            time.sleep(0.05)
+        os.kill(sweep.pid, signal.SIGINT)
+        assert sweep.wait(timeout=60) == 130
+    finally:
+        _stop(sweep)
+    done = _finished(out)
+    assert 1 <= len(done) < 4
+    assert main(["sweep", str(spec), "--out", str(out), "--resume", "--quiet"]) == 0
+    report = next(x for x in capsys.readouterr().out.splitlines() if "points run" in x)
+    assert f"{4 - len(done)} points run, {len(done)} skipped" in report
+    assert _finished(out) >= done and len(read_table(out)) == 4
+    assert not [p for p in (out / "points").iterdir() if p.name.startswith(".")]
+
+
+def _finished(out: Path) -> set[str]:
+    points = out / "points"
+    if not points.is_dir():
+        return set()
+    return {p.name for p in points.iterdir() if not p.name.startswith(".")}

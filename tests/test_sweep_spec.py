@@ -1,0 +1,72 @@
+"""Sweep specs: grids, random points inside ranges, fixed overrides, bad specs."""
+
+import math
+
+import pytest
+
+from teleop.errors import ConfigError
+from teleop.sweep.spec import SweepSpec
+
+
+def _spec(**raw):
+    return SweepSpec.from_dict({"base": "paper"} | raw)
+
+
+def test_grid_is_the_full_product_with_the_last_axis_fastest():
+    spec = _spec(axes={"a.x": [1, 2, 3], "b": ["u", "v"]})
+    points = spec.points()
+    assert len(points) == 6
+    assert [tuple(p.values()) for p in points[:3]] == [(1, "u"), (1, "v"), (2, "u")]
+    assert {(p["a.x"], p["b"]) for p in points} == {(a, b) for a in (1, 2, 3) for b in "uv"}
+
+
+def test_dotted_keys_written_as_nested_tables_are_the_same_axes_and_overrides():
+    nested = _spec(axes={"link": {"delay_ms": [0, 10]}}, link={"seed": 3}, duration_s=2.0)
+    quoted = _spec(axes={"link.delay_ms": [0, 10]}, **{"link.seed": 3, "duration_s": 2.0})
+    assert nested.keys == quoted.keys == ("link.delay_ms",)
+    assert nested.overrides == quoted.overrides == {"link.seed": 3, "duration_s": 2.0}
+
+
+def test_random_points_stay_inside_their_ranges_and_repeat_with_the_seed():
+    axes = {
+        "f": {"min": 0.5, "max": 20.0, "log": True},
+        "z": {"min": 0.1, "max": 0.2},
+        "m": ["none", "tank"],
+    }
+    spec = _spec(axes=axes, samples=400, seed=7)
+    points = spec.points()
+    assert len(points) == 400
+    assert all(0.5 <= p["f"] <= 20.0 and 0.1 <= p["z"] <= 0.2 for p in points)
+    assert {p["m"] for p in points} == {"none", "tank"}
+    # log-uniform: half the points below the geometric mean (sampling error ~ 2.5 %)
+    below = sum(p["f"] < math.sqrt(0.5 * 20.0) for p in points) / len(points)
+    assert abs(below - 0.5) < 0.1
+    assert points == _spec(axes=axes, samples=400, seed=7).points()
+    assert points != _spec(axes=axes, samples=400, seed=8).points()
+
+
+@pytest.mark.parametrize(
+    ("raw", "words"),
+    [
+        ({"axes": {"x": {"min": 1.0, "max": 2.0}}}, "give samples = N"),
+        ({"axes": {"x": []}}, "has no values"),
+        ({"axes": {"x": {"min": 3.0, "max": 2.0}}, "samples": 3}, "is not a range"),
+        ({"axes": {"x": {"min": 0.0, "max": 2.0, "log": True}}, "samples": 3}, "min > 0"),
+        ({"axes": {"x": 3}}, "list of values or a range"),
+        ({"axes": {}}, "no [axes]"),
+        ({"axes": {"x": [1]}, "samples": 0}, "positive integer"),
+        ({"axes": {"x": [1]}, "plot": {"colour": "red"}}, "[plot] takes"),
+    ],
+)
+def test_a_bad_spec_is_one_line_naming_the_axis_and_the_way_out(raw, words):
+    with pytest.raises(ConfigError) as err:
+        _spec(**raw)
+    assert words in str(err.value) and "\n" not in str(err.value)
+
+
+def test_shipped_specs_load_by_name():
+    spec = SweepSpec.load("shape_gains")
+    assert spec.keys == ("shape.natural_frequency_hz", "shape.damping_ratio")
+    assert isinstance(spec.base, dict) and spec.overrides["integrator"] == "semi_implicit"
+    with pytest.raises(ConfigError, match="shipped sweeps: .*shape_gains"):
+        SweepSpec.load("no_such_sweep")
