@@ -100,8 +100,9 @@ class LogLayout:
             | ({"scalar": True} if g.scalar else {})
             for g in self.groups
         ]
-        doc = {"format": FORMAT, "version": VERSION, "position_dim": self.position_dim}
-        return json.dumps(doc | {"groups": groups}, indent=1) + "\n"
+        head = json.dumps({"format": FORMAT, "version": VERSION, "position_dim": self.position_dim})
+        rows = ",\n".join(f"  {json.dumps(g)}" for g in groups)
+        return f'{head[:-1]},\n "groups": [\n{rows}\n ]}}\n'  # one group per line
 
     def write(self, folder: str | Path) -> Path:
         """Write ``layout.json`` into ``folder``; return its path."""
