@@ -262,11 +262,73 @@ order, and is the one to use when the simulation has to keep up with a device or
     ),
 ]
 
+SWEEPS = [
+    (
+        "md",
+        """# Sweeps: a stability map over the shape gains, on Dask
+
+A sweep spec names a base config, fixed keys and axes over dotted keys (the keys of
+`teleop run --set`); every point is checked before anything runs, then each point is a run
+folder, computed on a Dask cluster (`teleop sweep SPEC`, here through the Python API). Six
+points of the phantom_omni_3dof -> panda pair, 1 s each: natural frequency x damping ratio of
+the coordination law (`teleop/configs/sweeps/shape_gains.toml` is the full map).""",
+    ),
+    (
+        "code",
+        """import tempfile
+from pathlib import Path
+
+from IPython.display import Image, display
+
+from teleop.sweep.maps import write_maps
+from teleop.sweep.plan import plan
+from teleop.sweep.runner import dask_client, run_sweep
+from teleop.sweep.spec import SweepSpec
+
+spec = SweepSpec.from_dict({
+    "name": "shape_small",
+    "base": {"name": "omni3_panda", "task": {"axes": "xyz"},
+             "master": {"urdf": "phantom_omni_3dof"}, "slave": {"urdf": "panda"}},
+    "duration_s": 1.0,
+    "integrator": "semi_implicit",
+    "axes": {"shape.natural_frequency_hz": [20.0, 160.0, 320.0],
+             "shape.damping_ratio": [0.05, 4.0]},
+})
+points = plan(spec)  # every point built and resolved: a bad key or value stops here
+len(points)""",
+    ),
+    ("md", "## Run on a LocalCluster of two worker processes"),
+    (
+        "code",
+        """out = Path(tempfile.mkdtemp()) / "sweep"
+with dask_client(2, None) as client:  # dask_client(0, "tcp://HOST:8786"): an existing cluster
+    report = run_sweep(spec, points, out, client, logs=False, progress=False)
+cols = ("shape.natural_frequency_hz", "shape.damping_ratio", "status",
+        "coordination_error_rms_m", "saturated_ticks")
+[{k: r[k] for k in cols} for r in report.rows]""",
+    ),
+    (
+        "code",
+        """statuses = {(r["shape.natural_frequency_hz"], r["shape.damping_ratio"]): r["status"]
+            for r in report.rows}
+assert report.ran == 6 and report.failed == 0
+assert statuses[(20.0, 0.05)] == "stable" and statuses[(320.0, 4.0)] == "unstable"
+statuses""",
+    ),
+    ("md", "## The map and the curves (`teleop sweep-plot DIR` draws the same)"),
+    (
+        "code",
+        """for png in write_maps(out):
+    display(Image(filename=str(png), width=720))""",
+    ),
+]
+
 NOTEBOOKS = {
     "01_paper_reproduction.ipynb": PAPER,
     "02_swap_robots.ipynb": SWAP,
     "03_inside_the_decomposition.ipynb": INSIDE,
     "04_real_time.ipynb": REAL_TIME,
+    "06_sweeps.ipynb": SWEEPS,
 }
 
 

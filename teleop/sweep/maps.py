@@ -43,14 +43,14 @@ def write_maps(out: Path) -> list[Path]:
             ax.set_title(f"{by} = {name}" if by else spec.name, fontsize=9)
         handles = [Patch(color=c, label=s) for s, c in zip(STATUSES, COLOURS, strict=True)]
         fig.legend(handles=handles, loc="lower center", ncol=4, fontsize=8)
-        fig.suptitle(f"{spec.name}: status, contours of {metric}", fontsize=10)
+        fig.suptitle(f"{spec.name}: status; contours: {metric} of the stable points", fontsize=9)
         paths.append(_save(fig, folder / "stability_map.png"))
     fig = _panels(len(groups))
     for ax, group in zip(fig.axes, groups.values(), strict=True):
         _curves(ax, group, x, y, metric)
     for ax, name in zip(fig.axes, groups, strict=True):
         ax.set_title(f"{by} = {name}" if by else spec.name, fontsize=9)
-    fig.suptitle(f"{spec.name}: {metric} against {x}", fontsize=10)
+    fig.suptitle(f"{spec.name}: {metric} against {x}", fontsize=9)
     paths.append(_save(fig, folder / "curves.png"))
     return paths
 
@@ -96,10 +96,10 @@ def _levels(rows: list[dict], key: str) -> list:
     return sorted(values) if numeric else values
 
 
-def _finite_metric(row: dict, metric: str) -> float:
+def _finite_metric(row: dict, metric: str, shown=("stable", "unstable")) -> float:
     value = row[metric]
-    ran = row["status"] in ("stable", "unstable")
-    return float(value) if ran and isinstance(value, int | float) else math.nan
+    keep = row["status"] in shown and isinstance(value, int | float)
+    return float(value) if keep else math.nan
 
 
 def _map(ax, rows: list[dict], x: str, y: str, metric: str, spec: SweepSpec) -> None:
@@ -111,12 +111,11 @@ def _map(ax, rows: list[dict], x: str, y: str, metric: str, spec: SweepSpec) -> 
     value = np.full((len(ys), len(xs)), np.nan)
     for r in rows:
         i, j = ys.index(r[y]), xs.index(r[x])
-        code[i, j] = np.nanmax([code[i, j], STATUSES.index(r["status"])])
-        value[i, j] = np.nanmax([value[i, j], _finite_metric(r, metric)])
+        code[i, j] = np.fmax(code[i, j], STATUSES.index(r["status"]))
+        value[i, j] = np.fmax(value[i, j], _finite_metric(r, metric, ("stable",)))
     ax.imshow(code, origin="lower", cmap=ListedColormap(COLOURS), vmin=-0.5, vmax=3.5)
     if len(xs) > 1 and len(ys) > 1 and np.isfinite(value).sum() >= 4:
-        cs = ax.contour(np.arange(len(xs)), np.arange(len(ys)), value, colors="k", linewidths=0.8)
-        ax.clabel(cs, fontsize=7, fmt="%.3g")
+        _contours(ax, np.arange(len(xs)), np.arange(len(ys)), value)
     ax.set_xticks(range(len(xs)), [f"{v:g}" if isinstance(v, float) else v for v in xs])
     ax.set_yticks(range(len(ys)), [f"{v:g}" if isinstance(v, float) else v for v in ys])
     ax.set_xlabel(x, fontsize=8)
@@ -127,35 +126,55 @@ def _scatter_map(ax, rows: list[dict], x: str, y: str, metric: str) -> None:
     px, py = np.array([r[x] for r in rows], float), np.array([r[y] for r in rows], float)
     colours = [COLOURS[STATUSES.index(r["status"])] for r in rows]
     ax.scatter(px, py, c=colours, s=30, edgecolors="k", linewidths=0.3)
-    value = np.array([_finite_metric(r, metric) for r in rows])
+    value = np.array([_finite_metric(r, metric, ("stable",)) for r in rows])
     ok = np.isfinite(value)
     if ok.sum() >= 4:
         try:
-            cs = ax.tricontour(px[ok], py[ok], value[ok], colors="k", linewidths=0.8)
-            ax.clabel(cs, fontsize=7, fmt="%.3g")
+            _contours(ax, px[ok], py[ok], value[ok], triangles=True)
         except (ValueError, RuntimeError):  # collinear points: no triangulation
             pass
     ax.set_xlabel(x, fontsize=8)
     ax.set_ylabel(y, fontsize=8)
 
 
+def _contours(ax, x, y, value: np.ndarray, triangles: bool = False) -> None:
+    """Contours of a metric; of its log10 when it is positive and spans two decades or more."""
+    log = _decades(list(value.ravel()))
+    z = np.log10(value) if log else value
+    draw = ax.tricontour if triangles else ax.contour
+    cs = draw(x, y, z, colors="k", linewidths=0.8)
+    ax.clabel(cs, fontsize=7, fmt=(lambda v: f"{10**v:.2g}") if log else "%.3g")
+
+
 def _curves(ax, rows: list[dict], x: str, y: str | None, metric: str) -> None:
     lines = _groups(rows, y) if y is not None else {"": rows}
+    drawn: list[float] = []
     for name, group in lines.items():
         if all(isinstance(r[x], int | float) for r in group):
             group = sorted(group, key=lambda r: r[x])
-        px = [r[x] for r in group]
         py = [_finite_metric(r, metric) for r in group]
-        ax.plot(px, py, "o-", ms=3, label=f"{y} = {name}" if y else None)
+        ax.plot([r[x] for r in group], py, "o-", ms=3, label=f"{y} = {name}" if y else None)
+        drawn += py
     ax.set_xlabel(x, fontsize=8)
     ax.set_ylabel(metric, fontsize=8)
     ax.grid(True, alpha=0.3)
+    if _decades([r[x] for r in rows if isinstance(r[x], int | float)]):
+        ax.set_xscale("log")
+    if _decades(drawn):
+        ax.set_yscale("log")
     if y is not None:
         ax.legend(fontsize=7)
 
 
+def _decades(values: list) -> bool:
+    """Positive finite values spanning two decades or more (drawn on a log axis)."""
+    v = np.asarray(values, float)
+    v = v[np.isfinite(v)]
+    return len(v) > 1 and v.min() > 0 and v.max() >= 100 * v.min()
+
+
 def _panels(n: int) -> Figure:
-    fig = Figure(figsize=(3.6 * n + 0.6, 3.6))
+    fig = Figure(figsize=(max(3.6 * n + 0.6, 5.0), 4.0))
     fig.subplots(1, n, squeeze=False)
     return fig
 
