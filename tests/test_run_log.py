@@ -16,10 +16,10 @@ def layout():
     return log_layout(2, 3, 2)
 
 
-def _filled(layout, rows, seed=0):
+def _filled(layout, rows, seed=0, folder=None):
     rng = np.random.default_rng(seed)
     table = rng.standard_normal((rows, layout.width))
-    log = RunLog(layout)
+    log = RunLog(layout, folder)
     for row in table:
         log.append(row[:1], row[1:])
     return log, table
@@ -41,9 +41,9 @@ def test_layout_round_trips_through_its_json_file(tmp_path):
     assert {"name": "f_e", "size": 3, "unit": "N"} in doc["groups"]
 
 
-def test_rows_stream_to_disk_and_memory_holds_one_chunk(layout):
-    log, table = _filled(layout, 3 * RunLog.CHUNK_ROWS + 17)
-    assert log.rows == len(table)
+def test_rows_stream_to_disk_and_memory_holds_one_chunk(layout, tmp_path):
+    log, table = _filled(layout, 3 * RunLog.CHUNK_ROWS + 17, folder=tmp_path)
+    assert log.rows == len(table) and log.path == tmp_path / "rows.f64"
     assert log.path.stat().st_size == 3 * RunLog.CHUNK_ROWS * layout.width * 8  # full chunks
     np.testing.assert_array_equal(log.data, table)
     np.testing.assert_array_equal(log.last_row(), table[-1])
@@ -51,6 +51,7 @@ def test_rows_stream_to_disk_and_memory_holds_one_chunk(layout):
 
 def test_chunks_cover_the_rows_in_order(layout):
     log, table = _filled(layout, 2500)
+    assert log.path is None  # an anonymous temporary file: nothing to clean up
     parts = list(log.chunks(rows=1000))
     assert [p.rows for p in parts] == [1000, 1000, 500]
     np.testing.assert_array_equal(np.vstack([p.data for p in parts]), table)

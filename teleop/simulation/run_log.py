@@ -1,8 +1,10 @@
 """The per-tick log of a run, streamed to disk as it grows: memory stays flat on long runs.
 
 Rows (float64, SI units, one per control tick, columns as in :mod:`log_layout`) are kept
-in a buffer of :attr:`RunLog.CHUNK_ROWS` rows and appended to a binary file ``rows.f64``
-whenever it fills, so a run of any length holds one chunk in memory. Readers go through
+in a buffer of :attr:`RunLog.CHUNK_ROWS` rows and appended to a binary file whenever it
+fills, so a run of any length holds one chunk in memory. The file is ``rows.f64`` in a
+folder the caller names, or else an anonymous temporary file that the system removes with
+the process, however it ends. Readers go through
 :meth:`RunLog.chunks` (bounded memory) or :attr:`RunLog.data` (a read-only ``np.memmap``
 of every row). :meth:`RunLog.write` writes a run folder's ``log.csv`` and ``layout.json``
 chunk by chunk; :meth:`RunLog.read` reads them back.
@@ -10,9 +12,8 @@ chunk by chunk; :meth:`RunLog.read` reads them back.
 
 from __future__ import annotations
 
-import shutil
+import os
 import tempfile
-import weakref
 from collections.abc import Iterator
 from itertools import islice
 from pathlib import Path
@@ -51,11 +52,15 @@ class LogView:
 
 
 class RunLog:
-    """One row per control tick, appended in order and streamed to ``rows.f64``.
+    """One row per control tick, appended in order and streamed to a binary file.
 
     Args:
         layout: The columns.
-        folder: Where ``rows.f64`` goes (None: a temporary folder, removed with the log).
+        folder: Where ``rows.f64`` goes (None: an anonymous temporary file).
+
+    Attributes:
+        path: The file ``rows.f64``, or None for an anonymous one.
+        rows: Number of rows appended.
     """
 
     CHUNK_ROWS = 1024
@@ -64,10 +69,10 @@ class RunLog:
     def __init__(self, layout: LogLayout, folder: str | Path | None = None):
         self.layout = layout
         if folder is None:
-            folder = tempfile.mkdtemp(prefix="teleop-log-")
-            self._cleanup = weakref.finalize(self, shutil.rmtree, folder, True)
-        self.path = Path(folder) / "rows.f64"
-        self.path.write_bytes(b"")
+            self.path, self._file = None, tempfile.TemporaryFile(prefix="teleop-log-")
+        else:
+            self.path = Path(folder) / "rows.f64"
+            self._file = open(self.path, "w+b")  # open as long as the log lives
         self._buffer = np.empty((self.CHUNK_ROWS, layout.width))
         self._buffered = 0
         self.rows = 0
@@ -87,15 +92,18 @@ class RunLog:
 
     def _append_block(self, block: np.ndarray) -> None:
         self.flush()
-        with open(self.path, "ab") as f:
-            f.write(np.ascontiguousarray(block, dtype=float).tobytes())
+        self._write(np.ascontiguousarray(block, dtype=float))
         self.rows += len(block)
+
+    def _write(self, block: np.ndarray) -> None:
+        self._file.seek(0, os.SEEK_END)
+        self._file.write(block.tobytes())
+        self._file.flush()
 
     def flush(self) -> None:
         """Append the buffered rows to the file."""
         if self._buffered:
-            with open(self.path, "ab") as f:
-                f.write(self._buffer[: self._buffered].tobytes())
+            self._write(self._buffer[: self._buffered])
             self._buffered = 0
 
     def last_row(self) -> np.ndarray:
@@ -107,12 +115,11 @@ class RunLog:
     def chunks(self, rows: int = 8192) -> Iterator[LogView]:
         """The rows in order, ``rows`` at a time, read from the file (bounded memory)."""
         self.flush()
-        width = self.layout.width
-        with open(self.path, "rb") as f:
-            for start in range(0, self.rows, rows):
-                count = min(rows, self.rows - start)
-                block = np.fromfile(f, dtype=np.float64, count=count * width)
-                yield LogView(self.layout, block.reshape(count, width))
+        width, fd = self.layout.width, self._file.fileno()
+        for start in range(0, self.rows, rows):
+            count = min(rows, self.rows - start)
+            raw = os.pread(fd, 8 * count * width, 8 * start * width)
+            yield LogView(self.layout, np.frombuffer(raw, np.float64).reshape(count, width))
 
     @property
     def data(self) -> np.ndarray:
@@ -120,7 +127,7 @@ class RunLog:
         self.flush()
         if self.rows == 0:
             return np.empty((0, self.layout.width))
-        return np.memmap(self.path, np.float64, "r", shape=(self.rows, self.layout.width))
+        return np.memmap(self._file, np.float64, "r", shape=(self.rows, self.layout.width))
 
     def view(self) -> LogView:
         """Every row with access by group name (see :attr:`data`)."""
