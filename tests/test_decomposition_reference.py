@@ -21,7 +21,7 @@ import numpy as np
 import pytest
 
 from teleop import Robot
-from teleop.control import LawInputs, NullSpaceController, ShapeGains, StandardLaw
+from teleop.control import NullSpaceController, ShapeGains, StandardLaw
 from teleop.control.secondary import JointReferenceTask
 from teleop.decomposition import PassiveDecomposition
 from teleop.robot.robot_state import RobotState
@@ -230,7 +230,7 @@ def _torques(kern, ref, decomposer, d, s1, s2, Cbar, rng) -> None:
     shape = ShapeGains(rng.uniform(10, 100, m), rng.uniform(1, 10, m))
     task = JointReferenceTask(s2.q + 0.1)
     null = NullSpaceController(task, rng.uniform(1, 5, n2), rng.uniform(0.1, 2, n2))
-    law = StandardLaw(shape, null).evaluate(LawInputs(s1, s2, xE, tau_h, tau_e), decomposer)
+    law = StandardLaw(shape, null).evaluate(s1, s2, xE, tau_h, tau_e, decomposer)
     f = ref["S_inv"].T @ np.concatenate([tau_h, tau_e])  # (28)-(29)
     xL_dot, xE_dot = ref["xL_dot"], ref["xE_dot"]
     tau_L = Cbar[:m, m:] @ xE_dot

@@ -1,6 +1,6 @@
 """The extension point of the control step: which law turns a tick's inputs into torques.
 
-:class:`TeleopController` calls ``law.evaluate(inputs, decomposer)`` once per tick. Two kinds:
+:class:`TeleopController` calls ``law.evaluate(...)`` once per tick. Two kinds:
 
 * :class:`~teleop.control.decomposed_control_law.StandardLaw` (the default): the shape (32),
   locked (35) and null-space (37) laws as one compiled call that forms only what they need.
@@ -75,11 +75,19 @@ class LawTorques(NamedTuple):
 
 
 class Law(ABC):
-    """What the controller calls once per tick."""
+    """What the controller calls once per tick (the fields of :class:`LawInputs` as arguments)."""
 
     @abstractmethod
-    def evaluate(self, inputs: LawInputs, decomposer: PassiveDecomposition) -> LawTorques:
-        """The tick's torques from its inputs (``decomposer`` gives the mode and threshold)."""
+    def evaluate(
+        self,
+        master: RobotState,
+        slave: RobotState,
+        xE: np.ndarray,
+        tau_h: np.ndarray,
+        tau_e: np.ndarray,
+        decomposer: PassiveDecomposition,
+    ) -> LawTorques:
+        """The tick's torques (``decomposer`` gives the mode and the singular threshold)."""
 
 
 class ControlLaw(Law):
@@ -89,9 +97,10 @@ class ControlLaw(Law):
     (all blocks, from the compiled kernels) and the subclass's own numpy.
     """
 
-    def evaluate(self, inputs: LawInputs, decomposer: PassiveDecomposition) -> LawTorques:
-        """Decompose at the inputs' states, then :meth:`torques`."""
-        return self.torques(decomposer.decompose(inputs.master, inputs.slave), inputs)
+    def evaluate(self, master, slave, xE, tau_h, tau_e, decomposer) -> LawTorques:
+        """Decompose at the two states, then :meth:`torques`."""
+        inputs = LawInputs(master, slave, xE, tau_h, tau_e)
+        return self.torques(decomposer.decompose(master, slave), inputs)
 
     @abstractmethod
     def torques(self, d: Decomposition, inputs: LawInputs) -> LawTorques:

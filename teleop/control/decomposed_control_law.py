@@ -10,11 +10,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from teleop.control.control_law import Law, LawInputs, LawTorques
+from teleop.control.control_law import Law, LawTorques
 from teleop.control.gains import ShapeGains
 from teleop.control.null_space_controller import NullSpaceController
 from teleop.decomposition.passive_decomposition import PassiveDecomposition
 from teleop.jit.decomposed_control_kernel import decomposed_control
+from teleop.robot.robot_state import RobotState
 
 
 class StandardLaw(Law):
@@ -37,9 +38,19 @@ class StandardLaw(Law):
         self.shape = shape
         self.null_space = null_space
 
-    def evaluate(self, inputs: LawInputs, decomposer: PassiveDecomposition) -> LawTorques:
-        """The torques at the inputs' states; ``decomposer`` gives the mode and threshold."""
-        s1, s2, xE, tau_h, tau_e = inputs
+    def evaluate(
+        self,
+        s1: RobotState,
+        s2: RobotState,
+        xE: np.ndarray,
+        tau_h: np.ndarray,
+        tau_e: np.ndarray,
+        decomposer: PassiveDecomposition,
+    ) -> LawTorques:
+        """The torques at the states (see :class:`~teleop.control.control_law.LawInputs`).
+
+        ``decomposer`` gives the mode and the singular-value threshold.
+        """
         null = self.null_space
         n1, n2, m = len(s1.v), len(s2.v), len(xE)
         if null is None:

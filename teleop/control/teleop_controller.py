@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from teleop.control.control_law import Law, LawInputs, LawTorques
+from teleop.control.control_law import Law, LawTorques
 from teleop.control.decomposed_control_law import StandardLaw
 from teleop.control.gains import ShapeGains
 from teleop.control.null_space_controller import NullSpaceController
@@ -168,13 +168,13 @@ class TeleopController:
             tau_h = np.asarray(tau_h_true, dtype=float)
         self._update_clutch(s1, s2)
         s1m = self.mapping.apply(s1)
-        inputs = LawInputs(s1m, s2, task_error(s1m.x, s1m.R, s2.x, s2.R), tau_h, tau_e)
+        xE = task_error(s1m.x, s1m.R, s2.x, s2.R)
         d = None
         if self._clutched:
             d = self.decomposition.decompose(s1m, s2)
             law = self._hold_torques(d, s2)
         else:
-            law = self.law.evaluate(inputs, self.decomposition)
+            law = self.law.evaluate(s1m, s2, xE, tau_h, tau_e, self.decomposition)
         tau1, tau2, tau_L, tau_E, tau_null, damped = law
         tau1 = tau1 + s1.g if self.master.has_gravity else tau1
         tau2 = tau2 + tau_null + s2.g if self.slave.has_gravity else tau2 + tau_null
@@ -182,7 +182,7 @@ class TeleopController:
         if self.observer is not None:
             self.observer.commit(tau1)
         return ControlOutput(
-            tau1, tau2, tau_L, tau_E, tau_null, tau_h, inputs.xE, s1, s2, s1m,
+            tau1, tau2, tau_L, tau_E, tau_null, tau_h, xE, s1, s2, s1m,
             saturated, damped, self._clutched, self.decomposition, d,
         )  # fmt: skip
 
