@@ -91,6 +91,7 @@ def baseline_s(spec: SweepSpec) -> float:
 
 def sweep_figures(points: int = POINTS, rounds: int = 2) -> dict:
     """Throughput for 1 and 2 workers (median over rounds) and the point cost ratios."""
+    started = time.strftime("%Y-%m-%d %H:%M:%S", time.gmtime())
     spec = bench_spec(points)
     warm_up(plan(spec)[0])
     base = baseline_s(spec)
@@ -102,7 +103,7 @@ def sweep_figures(points: int = POINTS, rounds: int = 2) -> dict:
     run_s = np.array([s for r in runs[1] for s in r["run_s"]])
     per_point = statistics.median(r["wall_s"] / r["points"] for r in runs[1])
     return {
-        "started_utc": time.strftime("%Y-%m-%d %H:%M:%S", time.gmtime()),
+        "started_utc": started,
         "points": points,
         "duration_s": DURATION_S,
         "baseline_s": base,
