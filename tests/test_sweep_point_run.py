@@ -1,6 +1,7 @@
 """One sweep point in its folder: a normal run folder, or the cause of its failure."""
 
 import json
+import math
 
 from teleop.configs.pair_config import PairConfig
 from teleop.simulation.run_folder import load_run
@@ -36,4 +37,4 @@ def test_a_point_that_raises_is_a_result_with_its_cause_not_an_error(tmp_path, m
     assert PairConfig.load(target / "config.toml").data == _config().data
     row = point_row(Point(1, "0001-def", {"null_space.gain": 2.0}, _config()), target)
     assert row["status"] == "failed" and row["cause"] == outcome.failed
-    assert row["null_space.gain"] == 2.0 and row["coordination_error_rms_m"] != 0.0  # NaN
+    assert row["null_space.gain"] == 2.0 and math.isnan(row["coordination_error_rms_m"])

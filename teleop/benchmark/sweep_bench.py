@@ -63,12 +63,17 @@ def _warm_worker(data: dict) -> bool:
 def sweep_round(spec: SweepSpec, workers: int) -> dict:
     """One timed sweep on a fresh, warmed LocalCluster of ``workers`` processes."""
     points = plan(spec)
+    start = time.perf_counter()
     with tempfile.TemporaryDirectory() as tmp, dask_client(workers, None) as client:
+        started = time.perf_counter()
         client.run(_warm_worker, points[0].config.data)
+        warm = time.perf_counter()
         report = run_sweep(spec, points, Path(tmp) / "sweep", client, logs=False, progress=False)
     simulated = sum(r["simulated_s"] for r in report.rows)
     return {
         "workers": workers,
+        "cluster_start_s": started - start,
+        "worker_warm_s": warm - started,  # import teleop, kernels from numba's cache
         "points": len(points),
         "wall_s": report.wall_clock_s,
         "points_per_min": 60.0 * len(points) / report.wall_clock_s,
@@ -126,12 +131,15 @@ def table(f: dict) -> str:
         f"sweep of {f['points']} paper points x {f['duration_s']:g} s (semi_implicit, no log), "
         f"started {f['started_utc']} UTC",
         f"baseline: one point in this process {f['baseline_s']:.3f} s",
-        "workers  points/min  sim s / wall s  rounds [wall s]",
+        "workers  points/min  sim s / wall s  rounds [wall s]  cluster start + warm [s]",
     ]
     for w in ("1", "2"):
-        walls = ", ".join(f"{r['wall_s']:.1f}" for r in f["rounds"][w])
+        rounds = f["rounds"][w]
+        walls = ", ".join(f"{r['wall_s']:.1f}" for r in rounds)
+        warm = ", ".join(f"{r['cluster_start_s']:.1f} + {r['worker_warm_s']:.1f}" for r in rounds)
         lines.append(
-            f"{w:>7s}  {f['points_per_min'][w]:10.1f}  {f['sim_s_per_wall_s'][w]:14.2f}  {walls}"
+            f"{w:>7s}  {f['points_per_min'][w]:10.1f}  {f['sim_s_per_wall_s'][w]:14.2f}"
+            f"  {walls:>15s}  {warm}"
         )
     lines += [
         f"speed-up 2 / 1 workers: {f['speedup_2_over_1']:.2f} (target >= 1.7)",
