@@ -228,9 +228,28 @@ print(
     ("md", "## The compiled law gives the torques of the full decomposition"),
     (
         "code",
-        """c = scenario.controller
-parts = (c.master, c.slave, c.decomposition, c.shape, c.locked, c.null_space, None, c.mapping)
-reference = TeleopController(*parts, saturate=False, compiled=False)
+        """from teleop.control.control_law import ControlLaw
+
+
+class PythonStandardLaw(ControlLaw):
+    \"\"\"Eqs. (32), (35), (37) in numpy against the full decomposition.\"\"\"
+
+    def __init__(self, shape, null_space):
+        self.shape, self.null_space = shape, null_space
+
+    def torques(self, d, inputs):
+        _, tau_fE = d.split_forces(inputs.tau_h, inputs.tau_e)  # (28)-(29)
+        tau_E = d.C_EL @ d.xL_dot - self.shape.kv * d.xE_dot - self.shape.kp * d.xE - tau_fE
+        tau_L = d.C_LE @ d.xE_dot
+        gains = self.null_space.gains
+        tau_n = self.null_space.gradient_torque(inputs.slave)
+        tau_null = d.slave.null_torque(inputs.slave.v, tau_n, gains.damping)
+        return self.realize(d, tau_L, tau_E, tau_null)
+
+
+c = scenario.controller
+parts = (c.master, c.slave, c.decomposition, c.shape, c.null_space, None, c.mapping)
+reference = TeleopController(*parts, saturate=False, law=PythonStandardLaw(c.shape, c.null_space))
 compiled = TeleopController(*parts, saturate=False)
 q1, v1, q2, v2, tau_e = states[1500]
 a = compiled.step(q1, v1, q2, v2, tau_e, 1e-3, np.zeros(2))
