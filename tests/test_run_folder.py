@@ -71,7 +71,10 @@ DAMAGES = {
 }
 
 
-@pytest.mark.parametrize("command", ["plot", "summary"])
+COMMANDS = {"plot": ["plot"], "summary": ["summary"], "replay-html": ["replay", "--html", "r.html"]}
+
+
+@pytest.mark.parametrize("command", list(COMMANDS))
 @pytest.mark.parametrize("damage", list(DAMAGES))
 def test_a_damaged_run_is_refused_in_one_line_and_nothing_is_written(
     finished, tmp_path, monkeypatch, capsys, command, damage
@@ -80,7 +83,8 @@ def test_a_damaged_run_is_refused_in_one_line_and_nothing_is_written(
     shutil.copytree(finished, tmp_path / "run")
     harm(tmp_path / "run")
     monkeypatch.chdir(tmp_path)
-    assert_refused([command, "run"], capsys, tmp_path, message)
+    name, *flags = COMMANDS[command]
+    assert_refused([name, "run", *flags], capsys, tmp_path, message)
 
 
 @pytest.mark.parametrize("command", ["plot", "summary"])

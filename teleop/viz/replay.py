@@ -8,8 +8,8 @@ from pathlib import Path
 
 import numpy as np
 
-from teleop.configs.pair_config import PairConfig
 from teleop.errors import ConfigError
+from teleop.simulation import run_folder
 from teleop.simulation.run_log import RunLog
 from teleop.simulation.scenario import Scenario
 from teleop.viz.arm_nodes import reach
@@ -82,14 +82,13 @@ def show_row(scene: TeleopScene, log: RunLog, k: int) -> None:
 
 
 def load_run(run_dir: str | Path) -> tuple[Scenario, RunLog]:
-    """The scenario and the log of a saved run (a folder written by ``teleop run``)."""
-    run_dir = Path(run_dir)
-    for name in ("config.toml", "log.csv"):
-        if not (run_dir / name).is_file():
-            raise ConfigError(
-                f"{str(run_dir)!r} holds no {name}: give a folder written by 'teleop run'"
-            )
-    return Scenario.from_config(PairConfig.load(run_dir / "config.toml")), RunLog.read(run_dir)
+    """The scenario and the log of a saved run (a folder written by ``teleop run``).
+
+    The folder is checked first (:func:`teleop.simulation.run_folder.load_run`): a missing,
+    empty, truncated or damaged file is one :class:`~teleop.errors.TeleopError` line.
+    """
+    run = run_folder.load_run(run_dir)
+    return Scenario.from_config(run.config), run.log
 
 
 def replay(
