@@ -7,7 +7,9 @@ and loads the kernels from numba's cache), so the figures are those of the sweep
 
 * points per minute and simulated seconds per wall-clock second, from the first submission
   to the last result (the rounds alternate 1, 2, 1, 2 workers; the median of the rounds);
-* the speed-up of 2 workers over 1 (target >= 1.7 on two free cores);
+* the speed-up of 2 workers over 1 (target >= 1.7 on two free cores), and the concurrency
+  (the points' simulator times summed over the wall-clock time: how many ran at once; near 2
+  with a low speed-up means the cores were busy with something else);
 * the cost of one point in the sweep with 1 worker: wall-clock time per point, all included
   (build, run, write, Dask), as a ratio to the baseline: the same point run in this process
   (``Scenario.from_config(config).run()``, median of ``BASELINE_RUNS``); and the median and p99
@@ -79,6 +81,8 @@ def sweep_round(spec: SweepSpec, workers: int) -> dict:
         "points_per_min": 60.0 * len(points) / report.wall_clock_s,
         "sim_s_per_wall_s": simulated / report.wall_clock_s,
         "run_s": [r["wall_clock_s"] for r in report.rows],
+        # points running at once: near the worker count when Dask keeps every worker busy
+        "concurrency": sum(r["wall_clock_s"] for r in report.rows) / report.wall_clock_s,
         "statuses": sorted({r["status"] for r in report.rows}),
     }
 
@@ -131,7 +135,8 @@ def table(f: dict) -> str:
         f"sweep of {f['points']} paper points x {f['duration_s']:g} s (semi_implicit, no log), "
         f"started {f['started_utc']} UTC",
         f"baseline: one point in this process {f['baseline_s']:.3f} s",
-        "workers  points/min  sim s / wall s  rounds [wall s]  cluster start + warm [s]",
+        "workers  points/min  sim s / wall s  concurrency  rounds [wall s]"
+        "  cluster start + warm [s]",
     ]
     for w in ("1", "2"):
         rounds = f["rounds"][w]
@@ -139,7 +144,7 @@ def table(f: dict) -> str:
         warm = ", ".join(f"{r['cluster_start_s']:.1f} + {r['worker_warm_s']:.1f}" for r in rounds)
         lines.append(
             f"{w:>7s}  {f['points_per_min'][w]:10.1f}  {f['sim_s_per_wall_s'][w]:14.2f}"
-            f"  {walls:>15s}  {warm}"
+            f"  {statistics.median(r['concurrency'] for r in rounds):11.2f}  {walls:>15s}  {warm}"
         )
     lines += [
         f"speed-up 2 / 1 workers: {f['speedup_2_over_1']:.2f} (target >= 1.7)",
