@@ -27,9 +27,11 @@ def build_parser() -> argparse.ArgumentParser:
         bench_command,
         inspect_command,
         list_command,
+        merge_command,
         plot_command,
         replay_command,
         run_command,
+        site_command,
         summary_command,
         sweep_command,
     )
@@ -48,6 +50,8 @@ def build_parser() -> argparse.ArgumentParser:
         summary_command,
         bench_command,
         sweep_command,
+        site_command,
+        merge_command,
     ):
         module.add_parser(sub)
     return parser

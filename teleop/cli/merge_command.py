@@ -1,0 +1,105 @@
+"""``teleop merge MASTER_DIR SLAVE_DIR --out DIR``: two sites' run folders as one run folder.
+
+The result has the log layout of ``teleop run`` (plus the link's columns), its summary and
+plots, so ``teleop plot``, ``summary`` and ``replay`` work on it (docs/network.md).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+from teleop.cli.headline import headline
+from teleop.cli.output_folder import OutputFolder, discard
+from teleop.cli.run_command import write_run
+from teleop.configs.link_config import LinkConfig
+from teleop.configs.pair_config import PairConfig
+from teleop.errors import ConfigError
+from teleop.net.merge import clock_offset, merge_logs
+from teleop.simulation.link_summary import link_summary
+from teleop.simulation.run_folder import CONFIG_FILE, SUMMARY_FILE
+from teleop.simulation.run_log import RunLog
+from teleop.simulation.run_result import RunResult
+from teleop.simulation.scenario import Scenario
+
+
+def add_parser(sub) -> None:
+    """Register ``merge`` on the sub-command parser."""
+    p = sub.add_parser("merge", help="join a master site's and a slave site's run folders")
+    p.add_argument("master_dir", help="the master site's run folder")
+    p.add_argument("slave_dir", help="the slave site's run folder")
+    p.add_argument("--out", required=True, help="the merged run folder")
+    p.add_argument("--force", action="store_true", help="replace an earlier run in --out")
+    p.add_argument("--no-plots", action="store_true", help="do not write the PNG figures")
+    p.set_defaults(handler=run)
+
+
+def _site_summary(folder: str, role: str) -> dict:
+    path = Path(folder) / SUMMARY_FILE
+    try:
+        summary = json.loads(path.read_text())
+    except (OSError, ValueError):
+        raise ConfigError(
+            f"{str(path)!r} is missing or damaged: give a 'teleop site' folder"
+        ) from None
+    if summary.get("site") != role:
+        raise ConfigError(
+            f"{folder!r} is not a {role} site's run (site: {summary.get('site')!r}); "
+            f"give MASTER_DIR then SLAVE_DIR"
+        )
+    return summary
+
+
+class MergedRecord:
+    """What ``write_run`` needs of the merged run: its config and its summary."""
+
+    def __init__(self, scenario: Scenario, master: dict, slave: dict, theta: float):
+        self.config, self._scenario = scenario.config, scenario
+        self._sites, self._theta = (master, slave), theta
+
+    def summary(self, result: RunResult) -> dict:
+        """The run's summary, the link block, and both sites' network blocks."""
+        master, slave = self._sites
+        net = master["net"]
+        cfg = LinkConfig(
+            delay_ms=net["delay_ms"],
+            jitter_ms=net["jitter_ms"],
+            jitter=net["jitter"],
+            loss=net["loss"],
+            passivity=net["passivity"],
+        )
+        pm, ps = master["packets"], slave["packets"]
+        packets = {key: pm[key] + ps[key] for key in ("sent", "lost", "late_dropped")}
+        summary = self._scenario.summary(result)
+        summary |= link_summary(result.log, cfg, packets, self._scenario.settling_time_s)
+        keys = ("loop", "watchdog", "packets", "rejected", "one_way_min_s", "exit")
+        summary["net"] = {"clock_offset_s": self._theta} | {
+            s["site"]: {key: s[key] for key in keys} for s in self._sites
+        }
+        return summary
+
+
+def run(args: argparse.Namespace) -> int:
+    """Read both site folders, join them, write the merged run folder."""
+    master, slave = _site_summary(args.master_dir, "master"), _site_summary(args.slave_dir, "slave")
+    config = PairConfig.load(str(Path(args.master_dir) / CONFIG_FILE))
+    folder = OutputFolder.check(args.out, config["name"], None, args.force)
+    scenario = Scenario.from_config(config)
+    theta = clock_offset(master, slave)
+    mlog, slog = RunLog.read(args.master_dir), RunLog.read(args.slave_dir)
+    log = merge_logs(scenario, mlog.view(), slog.view(), theta)
+    if log.rows == 0:
+        raise ConfigError(f"{args.master_dir!r} and {args.slave_dir!r} share no time span")
+    staging = folder.stage()
+    try:
+        result = RunResult(log, None, float(mlog.column("t_wall")[-1]))
+        summary = write_run(
+            MergedRecord(scenario, master, slave, theta), result, staging, plots=not args.no_plots
+        )
+        out = folder.commit(staging)
+        staging = None
+    finally:
+        discard(staging)
+    print(headline(summary, out))
+    return 0

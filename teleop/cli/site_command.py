@@ -1,0 +1,178 @@
+"""``teleop site master|slave CONFIG``: one site of the pair as its own process over UDP.
+
+See docs/network.md: the packet layout, the watchdog, running the two sites on two machines.
+Exit statuses: 0 done, 2 bad input (nothing written), 3 diverged, 4 peer lost (never came:
+nothing written; lost for the peer timeout: the log so far is written), 130 interrupted.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from teleop.cli.output_folder import OutputFolder, discard
+from teleop.cli.run_command import config_from_args, write_run
+from teleop.cli.stop_request import StopRequest
+from teleop.errors import ConfigError
+from teleop.link.simulated_channel import JITTERS, ChannelParams
+from teleop.net.build import ROLES, NetParams, site_loop
+from teleop.net.site_loop import SiteRun
+from teleop.net.udp_channel import UdpEndpoint
+from teleop.net.watchdog import WatchdogParams
+from teleop.simulation.scenario import Scenario
+from teleop.sites.site_passivity import PASSIVITY
+
+_PAIR_FLAGS = (
+    "master",
+    "slave",
+    "master_frame",
+    "slave_frame",
+    "master_q",
+    "slave_q",
+    "task",
+    "mode",
+    "control_rate",
+    "physics_rate",
+    "integrator",
+)
+
+
+def add_parser(sub) -> None:
+    """Register ``site`` on the sub-command parser."""
+    p = sub.add_parser("site", help="run the master or the slave site as a process over UDP")
+    p.add_argument("role", choices=ROLES, help="which site this process is")
+    p.add_argument("config", help="a shipped config name (see 'teleop list') or a TOML file")
+    p.add_argument("--peer", help="master: the slave site's HOST:PORT")
+    p.add_argument("--listen", type=int, default=None, help="local UDP port (master: any)")
+    p.add_argument("--host", default="0.0.0.0", help="local address to bind")
+    p.add_argument("--duration", type=float, default=None, help="run time [s]")
+    p.add_argument("--out", default=None, help="output folder (default: a new one under runs/)")
+    p.add_argument(
+        "--set",
+        dest="assignments",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="set a config key, a TOML value (repeatable)",
+    )
+    p.add_argument("--force", action="store_true", help="replace an earlier run in --out")
+    p.add_argument(
+        "--delay-ms",
+        type=float,
+        nargs="+",
+        default=[0.0],
+        help="receive-side one-way delay [ms]: one value, or master->slave slave->master",
+    )
+    p.add_argument("--jitter-ms", type=float, nargs="+", default=[0.0], help="delay std [ms]")
+    p.add_argument("--jitter", choices=JITTERS, default="uniform", help="jitter distribution")
+    p.add_argument("--loss", type=float, nargs="+", default=[0.0], help="loss probability")
+    p.add_argument("--seed", type=int, default=0, help="seed of the impairments")
+    p.add_argument("--passivity", choices=PASSIVITY, default="none", help="passivity layer")
+    p.add_argument("--watchdog-ms", type=float, default=50.0, help="link lost after [ms]")
+    p.add_argument("--fade-ms", type=float, default=20.0, help="master force fade [ms]")
+    p.add_argument("--connect-timeout", type=float, default=10.0, help="wait for the peer [s]")
+    p.add_argument("--peer-timeout", type=float, default=2.0, help="stop when lost for [s]")
+    p.set_defaults(handler=run, true_human_torque=False, **dict.fromkeys(_PAIR_FLAGS))
+
+
+def _two(values: list[float], flag: str) -> tuple[float, float]:
+    if len(values) not in (1, 2):
+        raise ConfigError(f"{flag} takes one value or two (master->slave slave->master)")
+    return (values[0], values[-1])
+
+
+def net_params(args: argparse.Namespace) -> NetParams:
+    """The impairments, passivity layer and watchdog the flags ask for."""
+    delay, jitter = _two(args.delay_ms, "--delay-ms"), _two(args.jitter_ms, "--jitter-ms")
+    loss = _two(args.loss, "--loss")
+    params = [
+        ChannelParams(1e-3 * delay[i], 1e-3 * jitter[i], args.jitter, loss[i]) for i in (0, 1)
+    ]
+    for name, value in (
+        ("--watchdog-ms", args.watchdog_ms),
+        ("--fade-ms", args.fade_ms),
+        ("--connect-timeout", args.connect_timeout),
+        ("--peer-timeout", args.peer_timeout),
+    ):
+        if not value > 0:
+            raise ConfigError(f"{name} = {value!r} must be positive")
+    watchdog = WatchdogParams(
+        1e-3 * args.watchdog_ms,
+        min(0.01, 0.2e-3 * args.watchdog_ms),
+        1e-3 * args.fade_ms,
+        args.peer_timeout,
+        args.connect_timeout,
+    )
+    return NetParams(params[0], params[1], args.seed, args.passivity, watchdog)
+
+
+def _peer(text: str | None, role: str) -> tuple[str, int] | None:
+    if role == "slave":
+        return None if text is None else _peer(text, "master")
+    if text is None:
+        raise ConfigError("teleop site master needs --peer HOST:PORT (the slave site's)")
+    host, _, port = text.rpartition(":")
+    if not host or not port.isdigit() or not 0 < int(port) < 65536:
+        raise ConfigError(f"--peer {text!r} is not HOST:PORT; e.g. --peer 192.168.1.20:47001")
+    return host, int(port)
+
+
+class SiteRecord:
+    """What ``write_run`` needs of a site's run: its config and its summary."""
+
+    def __init__(self, scenario: Scenario, run: SiteRun, net: NetParams):
+        self.config, self._run, self._net = scenario.config, run, net
+
+    def summary(self, result) -> dict:
+        """The site's summary (``result`` is the run's, already in it)."""
+        c = self.config
+        head = {
+            "name": c["name"],
+            "control_rate_hz": c["control_rate_hz"],
+            "physics_rate_hz": c["physics_rate_hz"],
+            "net": self._net.block(),
+        }
+        return head | self._run.summary
+
+
+def run(args: argparse.Namespace) -> int:
+    """Check the inputs, wait for the peer, run, write the site's run folder."""
+    if args.role == "slave" and args.listen is None:
+        raise ConfigError("teleop site slave needs --listen PORT (where the master sends)")
+    peer = _peer(args.peer, args.role)
+    net = net_params(args)
+    config = config_from_args(args)
+    config_file = Path(args.config) if Path(args.config).is_file() else None
+    name = f"{config['name']}-{args.role}"
+    folder = OutputFolder.check(args.out, name, config_file, args.force)
+    scenario = Scenario.from_config(config)
+    endpoint = UdpEndpoint(args.listen or 0, peer, args.host)
+    try:
+        loop = site_loop(args.role, scenario, endpoint, net)
+        print(
+            f"teleop site {args.role}: UDP port {endpoint.port}, waiting for the peer", flush=True
+        )
+        with StopRequest() as stop:
+            outcome = loop.run(float(config["duration_s"]), stop)
+    finally:
+        endpoint.close()
+    if outcome.result is None:
+        print(f"teleop site {args.role}: {outcome.message}", file=sys.stderr)
+        return outcome.status
+    staging = folder.stage()
+    try:
+        write_run(SiteRecord(scenario, outcome, net), outcome.result, staging, plots=False)
+        out = folder.commit(staging)
+        staging = None
+    finally:
+        discard(staging)
+    loop_stats = outcome.summary["loop"]
+    print(
+        f"teleop site {args.role}: {loop_stats['ticks']} ticks, median period "
+        f"{1e3 * loop_stats['median_period_s']:.3f} ms, {loop_stats['deadline_misses']} "
+        f"deadline misses; run in {out}"
+    )
+    if outcome.message is not None:
+        print(f"teleop site {args.role}: {outcome.message}; log kept in {out}", file=sys.stderr)
+    return outcome.status

@@ -1,0 +1,91 @@
+"""A site's loop from a scenario and the network options (docs/network.md)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from teleop.link.channel import Link
+from teleop.link.simulated_channel import ChannelParams, simulated_link
+from teleop.net.master_loop import MasterLoop
+from teleop.net.site_loop import SiteLoop
+from teleop.net.slave_loop import SlaveLoop
+from teleop.net.udp_channel import UdpChannel, UdpEndpoint
+from teleop.net.watchdog import WatchdogParams
+from teleop.simulation.scenario import Scenario
+from teleop.sites.build import build_split
+from teleop.sites.layouts import force_layout, state_layout
+
+ROLES = ("master", "slave")
+
+
+@dataclass(frozen=True)
+class NetParams:
+    """What the link does besides the sockets.
+
+    Attributes:
+        master_to_slave: Impairment the slave site applies to what it receives.
+        slave_to_master: Impairment the master site applies to what it receives.
+        seed: Seed of the impairments' generators.
+        passivity: ``"none"``, ``"tdpa"`` or ``"tank"``.
+        watchdog: The watchdog's thresholds.
+    """
+
+    master_to_slave: ChannelParams = ChannelParams()
+    slave_to_master: ChannelParams = ChannelParams()
+    seed: int = 0
+    passivity: str = "none"
+    watchdog: WatchdogParams = field(default_factory=WatchdogParams)
+
+    def block(self) -> dict:
+        """The summary's description of the impairments and the passivity layer."""
+        a, b = self.master_to_slave, self.slave_to_master
+        return {
+            "delay_ms": [1e3 * a.delay_s, 1e3 * b.delay_s],
+            "jitter_ms": [1e3 * a.jitter_s, 1e3 * b.jitter_s],
+            "jitter": a.jitter,
+            "loss": [a.loss, b.loss],
+            "seed": self.seed,
+            "passivity": self.passivity,
+        }
+
+
+def warm_up(scenario: Scenario, passivity: str, ticks: int = 10) -> None:
+    """Run a few ticks of a copy of the split loop, so the loop's first ticks are not slow.
+
+    The first calls of the compiled kernels load them (tens of ms each); a loop paced to
+    wall-clock time would start late by that much. The copy is built from the config: the
+    site's own objects are untouched.
+    """
+    copy = Scenario.from_config(scenario.config)
+    controller = copy.controller
+    observer, controller.observer = controller.observer, None
+    no_delay = simulated_link(ChannelParams(), ChannelParams())
+    copy.simulator.controller = build_split(controller, observer, no_delay, passivity)
+    copy.simulator.run(ticks * copy.simulator.control_dt, copy.q1_0, copy.q2_0)
+
+
+def site_loop(role: str, scenario: Scenario, endpoint: UdpEndpoint, net: NetParams) -> SiteLoop:
+    """The loop of the master or the slave site of ``scenario`` over ``endpoint``.
+
+    The observer moves from the controller to the master site (as in the simulated split);
+    each site applies the channel model to what it receives.
+    """
+    warm_up(scenario, net.passivity)
+    controller = scenario.controller
+    observer, controller.observer = controller.observer, None
+    master = scenario.master
+    states = state_layout(master.update(scenario.q1_0, np.zeros(master.nv)))
+    forces = force_layout(master.task_dim)
+    rng_ms, rng_sm = (np.random.default_rng(s) for s in np.random.SeedSequence(net.seed).spawn(2))
+    slave_rx = role == "slave"
+    link = Link(
+        UdpChannel(endpoint, states, net.master_to_slave if slave_rx else None, rng_ms),
+        UdpChannel(endpoint, forces, None if slave_rx else net.slave_to_master, rng_sm),
+    )
+    saturate = scenario.config.model.saturate_torques
+    split = build_split(controller, observer, link, net.passivity, saturate=saturate)
+    if role == "master":
+        return MasterLoop(scenario, split.master_site, endpoint, link, net.watchdog)
+    return SlaveLoop(scenario, split.slave_site, endpoint, link, net.watchdog)

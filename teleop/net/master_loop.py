@@ -1,0 +1,135 @@
+"""`MasterLoop`: the haptic device's site in wall-clock time (docs/network.md).
+
+The scripted operator acts on the master's plant here. While it waits for the slave site the
+master sends a *hello* every 10 ms: its start state with the stamp -1 (a negative stamp is
+not a clock reading). Each tick it senses and sends its state packet, takes the newest
+force packet, scales the received force by the watchdog's gain (1 while the link is up,
+fading to 0 over ``fade_s`` once it is lost) and applies the master site's torque.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from teleop.link.packet import Packet
+from teleop.net.site_log import master_layout
+from teleop.net.site_loop import SiteLoop, finite_cause
+from teleop.net.watchdog import WatchdogParams
+from teleop.plants.plant import StepStart
+from teleop.simulation.log_layout import LogLayout
+from teleop.simulation.run_log import RunLog
+from teleop.sites.layouts import state_packet
+from teleop.sites.master_site import MasterSite
+
+HELLO_S = 0.01  # hello period while connecting [s]
+HELLO_STAMP = -1.0
+
+
+class MasterLoop(SiteLoop):
+    """The master site's loop (arguments as :class:`SiteLoop`, plus the master site)."""
+
+    name = "master"
+
+    def __init__(
+        self, scenario, site: MasterSite, endpoint, link, watchdog: WatchdogParams | None = None
+    ):
+        super().__init__(scenario, endpoint, link, watchdog)
+        self.site, self.robot = site, site.robot
+        sim = scenario.simulator
+        self.plant, self.operator = sim.master_plant, sim.operator
+        self.true_torque = sim.use_true_human_torque
+        self.q, self.v = scenario.q1_0.copy(), np.zeros(self.robot.nv)
+        self.plant.reset(self.q, self.v)
+        s1 = self.robot.update(self.q, self.v)
+        site.start(s1)
+        if self.operator is not None:
+            self.operator.start(s1.R)
+        self._start, self._seq, self._next_hello = s1, 0, 0.0
+        self._f1 = site.force_layout.slices()["f1"]
+        self.W_ctrl = self.W_human = self.W_port = 0.0
+
+    @property
+    def incoming(self):
+        """Slave -> master."""
+        return self.link.slave_to_master
+
+    @property
+    def outgoing(self):
+        """Master -> slave."""
+        return self.link.master_to_slave
+
+    def layout(self) -> LogLayout:
+        """The master site's columns."""
+        r = self.robot
+        return master_layout(r.nv, r.task_dim, len(r.task.position_rows))
+
+    def connect_step(self) -> None:
+        """Send a hello (the start state, stamp -1) every HELLO_S."""
+        if time.perf_counter() < self._next_hello:
+            return
+        self._next_hello = time.perf_counter() + HELLO_S
+        zeros = np.zeros(self.robot.nv)
+        hello = state_packet(
+            self.site.state_layout, self._seq, HELLO_STAMP, self._start, zeros, False, 0.0
+        )
+        self.outgoing.send(0.0, hello)
+        self._seq += 1
+
+    def tick(self, k: int, t: float, log: RunLog) -> str | None:
+        """Sense and send, receive, apply J1^T f1 (+ g1), log, advance the plant."""
+        s1 = self.robot.update(self.q, self.v)
+        load = self.plant.load(t, s1)
+        clutch = self.operator.clutch_pressed(t) if self.operator is not None else False
+        out = self.outgoing
+        packet = self.site.sense(
+            t, self._seq, s1, self.dt, load.tau if self.true_torque else None, clutch, out.ready(t)
+        )
+        self._seq += 1
+        out.send(t, packet)
+        rx, state, gain = self.receive()
+        act = self.site.act(s1, self._faded(rx, gain), self.dt)
+        self.W_port -= float(act.f1 @ s1.xdot) * self.dt
+        e = self.plant.energy(s1)
+        p = self.site.passivity
+        tau_h_hat = self.site.state_layout.field(packet, "tau_h")
+        link = (
+            self.W_port,
+            p.E_pc,
+            p.level,
+            -1 if rx is None else rx.seq,
+            np.nan if rx is None else rx.stamp,
+            state,
+            gain,
+        )
+        scalars = np.array(
+            (float(clutch), act.saturated, e.kinetic, e.potential, self.W_ctrl, self.W_human, *link)
+        )
+        log.append(
+            np.array((t, self.now())),
+            self.robot.angles(self.q),
+            self.v,
+            s1.task_coordinates,
+            act.tau1,
+            load.tau,
+            tau_h_hat,
+            act.f1_rx,
+            act.f1,
+            scalars,
+        )
+        cause = finite_cause(act.tau1, e.kinetic, self.scenario.simulator.energy_limit_J)
+        start = StepStart(s1, load) if self.plant.model is self.robot else None
+        step = self.plant.advance(t, act.tau1, self.h, self.substeps, start)
+        self.q, self.v = step.q, step.v
+        self.W_ctrl += step.W_control
+        self.W_human += step.W_external
+        return cause
+
+    def _faded(self, rx: Packet | None, gain: float) -> Packet | None:
+        """The force packet with f1 scaled by the watchdog's gain (the same packet at 1)."""
+        if rx is None or gain == 1.0:
+            return rx
+        payload = rx.payload.copy()
+        payload[self._f1] *= gain
+        return Packet(rx.seq, rx.stamp, payload)

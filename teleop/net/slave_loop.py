@@ -1,0 +1,128 @@
+"""`SlaveLoop`: the robot's site in wall-clock time, where the decomposition runs.
+
+It waits for the master's first packet (a hello or a state packet), then runs. While the
+watchdog reports the link ``lost`` the slave site is given the newest state packet with its
+clutch flag set: the controller holds the slave where it is with its task PD (the clutch
+hold) and sends f1 = 0; when packets come back the clutch releases and the controller
+re-latches the mapping, so the slave does not jump to where the master went meanwhile
+(docs/network.md).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from teleop.link.packet import Packet
+from teleop.net.site_log import slave_layout
+from teleop.net.site_loop import SiteLoop, finite_cause
+from teleop.net.watchdog import LOST, WatchdogParams
+from teleop.plants.plant import StepStart
+from teleop.simulation.log_layout import LogLayout
+from teleop.simulation.run_log import RunLog
+from teleop.sites.slave_site import SlaveSite
+
+
+class SlaveLoop(SiteLoop):
+    """The slave site's loop (arguments as :class:`SiteLoop`, plus the slave site)."""
+
+    name = "slave"
+
+    def __init__(
+        self, scenario, site: SlaveSite, endpoint, link, watchdog: WatchdogParams | None = None
+    ):
+        super().__init__(scenario, endpoint, link, watchdog)
+        self.site, self.robot = site, site.controller.slave
+        sim = scenario.simulator
+        self.plant = sim.slave_plant
+        self.q, self.v = scenario.q2_0.copy(), np.zeros(self.robot.nv)
+        self.plant.reset(self.q, self.v)
+        master = site.controller.master
+        site.start(scenario.q1_0, np.zeros(master.nv), self.q, self.v)
+        self.k = len(master.task.position_rows)
+        self._x1_start = master.update(scenario.q1_0, np.zeros(master.nv)).x[: self.k]
+        self._clutch = site.state_layout.slices()["clutch"]
+        self._x = site.state_layout.slices()["x"]
+        self.W_ctrl = self.W_env = self.W_port = 0.0
+
+    @property
+    def incoming(self):
+        """Master -> slave."""
+        return self.link.master_to_slave
+
+    @property
+    def outgoing(self):
+        """Slave -> master."""
+        return self.link.slave_to_master
+
+    def layout(self) -> LogLayout:
+        """The slave site's columns."""
+        r = self.robot
+        return slave_layout(r.nv, r.task_dim, self.k)
+
+    def connect_step(self) -> None:
+        """Nothing to send before the master is heard from."""
+
+    def tick(self, k: int, t: float, log: RunLog) -> str | None:
+        """Receive, control (hold while lost), send f1, log, advance the plant."""
+        s2 = self.robot.update(self.q, self.v)
+        load = self.plant.load(t, s2)
+        rx, state, gain = self.receive()
+        packet = self._held(rx) if state == LOST else rx
+        step = self.site.control(packet, s2, load.tau, self.dt)
+        out = self.outgoing
+        out.send(t, self.site.packet(t, k, step.f1, out.ready(t)))
+        self.W_port += float(step.f1_held @ step.xdot1_used) * self.dt
+        o = step.out
+        e = self.plant.energy(s2)
+        p = self.site.passivity
+        x1 = self._x1_start if packet is None else packet.payload[self._x][: self.k]
+        f_e = np.zeros(self.k) if load.f is None else load.f
+        link = (
+            self.W_port,
+            p.E_pc,
+            p.level,
+            -1 if rx is None else rx.seq,
+            np.nan if rx is None else rx.stamp,
+            state,
+            gain,
+        )
+        scalars = np.array(
+            (
+                o.clutched,
+                o.saturated,
+                o.damped,
+                e.kinetic,
+                e.potential,
+                self.W_ctrl,
+                self.W_env,
+                *link,
+            ),
+            dtype=float,
+        )
+        log.append(
+            np.array((t, self.now())),
+            self.robot.angles(self.q),
+            self.v,
+            s2.task_coordinates,
+            o.tau2,
+            load.tau,
+            f_e,
+            o.xE,
+            x1,
+            scalars,
+        )
+        cause = finite_cause(o.tau2, e.kinetic, self.scenario.simulator.energy_limit_J)
+        start = StepStart(s2, load) if self.plant.model is self.robot else None
+        step2 = self.plant.advance(t, o.tau2, self.h, self.substeps, start)
+        self.q, self.v = step2.q, step2.v
+        self.W_ctrl += step2.W_control
+        self.W_env += step2.W_external
+        return cause
+
+    def _held(self, rx: Packet | None) -> Packet | None:
+        """The newest state packet with its clutch flag set (the slave holds)."""
+        if rx is None:
+            return None
+        payload = rx.payload.copy()
+        payload[self._clutch] = 1.0
+        return Packet(rx.seq, rx.stamp, payload)
