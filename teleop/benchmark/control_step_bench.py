@@ -31,7 +31,7 @@ import numpy as np
 import pinocchio as pin
 
 from teleop.configs.pair_config import PairConfig
-from teleop.simulation.integrators import INTEGRATORS
+from teleop.plants.pinocchio_plant import INTEGRATORS
 from teleop.simulation.scenario import Scenario
 from teleop.simulation.summary import energy_figures
 
