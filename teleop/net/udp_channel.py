@@ -24,6 +24,7 @@ from teleop.link.simulated_channel import ChannelParams, SimulatedChannel
 
 MAX_DATAGRAM = 65507  # largest UDP payload over IPv4 [bytes]
 MAX_DRAIN = 10000  # datagrams read per receive at most (a flood cannot stall the loop)
+RCVBUF = 1 << 20  # socket receive buffer asked for [bytes] (the kernel may cap it)
 _SEQ_WINDOW = 4096  # sequence numbers remembered to tell a duplicate from a reordered one
 
 
@@ -50,6 +51,7 @@ class UdpEndpoint:
                 "give a free port or 0"
             ) from None
         self.sock.setblocking(False)
+        self.sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, RCVBUF)
         self.peer = peer
         self.send_errors = 0
 
@@ -167,7 +169,7 @@ class UdpChannel(SimulatedChannel):
     def _book(self, seq: int) -> None:
         """Count distinct sequence numbers (for the wire loss)."""
         self.arrived += 1
-        if self._first_seq is None:
+        if self._first_seq is None or seq < self._first_seq:
             self._first_seq = seq
         if seq not in self._seen:
             self._seen.add(seq)
@@ -179,7 +181,7 @@ class UdpChannel(SimulatedChannel):
 
     @property
     def wire_lost(self) -> int:
-        """Sequence numbers between the first and the newest that never arrived."""
+        """Sequence numbers between the lowest and the highest seen that never arrived."""
         if self._first_seq is None:
             return 0
         return max(0, self._max_seq - self._first_seq + 1 - self._unique)
