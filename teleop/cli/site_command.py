@@ -118,6 +118,13 @@ def _peer(text: str | None, role: str) -> tuple[str, int] | None:
     return host, int(port)
 
 
+def _running(role: str):
+    def say() -> None:
+        print(f"teleop site {role}: the peer answered, running", flush=True)
+
+    return say
+
+
 class SiteRecord:
     """What ``write_run`` needs of a site's run: its config and its summary."""
 
@@ -154,7 +161,7 @@ def run(args: argparse.Namespace) -> int:
             f"teleop site {args.role}: UDP port {endpoint.port}, waiting for the peer", flush=True
         )
         with StopRequest() as stop:
-            outcome = loop.run(float(config["duration_s"]), stop)
+            outcome = loop.run(float(config["duration_s"]), stop, on_start=_running(args.role))
     finally:
         endpoint.close()
     if outcome.result is None:

@@ -106,13 +106,22 @@ class SiteLoop(ABC):
                 self.one_way_min_s = min(self.one_way_min_s, now - rx.stamp)
         return rx, state, self.watchdog.gain
 
-    def run(self, duration_s: float, stop, log_folder=None) -> SiteRun:
-        """Wait for the peer, then run the ticks of ``duration_s`` [s] in wall-clock time."""
+    def run(self, duration_s: float, stop, log_folder=None, on_start=None) -> SiteRun:
+        """Wait for the peer, then run the ticks of ``duration_s`` [s] in wall-clock time.
+
+        Args:
+            duration_s: Run time [s].
+            stop: Checked at every tick (a callable returning True to stop).
+            log_folder: Where the log streams its rows (None: a temporary folder).
+            on_start: Called once when the peer has answered, before tick 0.
+        """
         if not self._connect(stop):
             why = "stopped" if stop() else "never answered"
             timeout = self.watchdog.params.connect_timeout_s
             msg = f"the peer {why} within {timeout:g} s (connect timeout); nothing was run"
             return SiteRun(None, self.summary(EXIT_PEER_LOST, msg), EXIT_PEER_LOST, msg)
+        if on_start is not None:
+            on_start()
         log = RunLog(self.layout(), log_folder)
         ticks = int(round(duration_s / self.dt))
         status, message, diverged = EXIT_DONE, None, None

@@ -1,0 +1,153 @@
+"""The two sites as two processes over loopback UDP, merged into one run (docs/network.md).
+
+Every process is started on 127.0.0.1 and killed by its PID on the way out; every wait is
+bounded. The machine may be busy: deadline misses are reported, not asserted to be zero.
+"""
+
+import signal
+import time
+
+import numpy as np
+import pytest
+from net_helpers import first_index, site_log, site_pair, summary
+
+from teleop.cli.main import main
+from teleop.configs import PairConfig
+from teleop.link.packet import PacketLayout
+from teleop.net.watchdog import LOST
+from teleop.simulation import Scenario
+from teleop.simulation.run_log import RunLog
+
+EXIT_PEER_LOST = 4
+RUN_S = 5.0
+
+
+def _junk(port: int) -> dict:
+    """Send wrong-version, truncated and random datagrams to a site's port; what was sent."""
+    import socket
+
+    good = PacketLayout(1, (("x", 3),)).pack(
+        PacketLayout(1, (("x", 3),)).compose(0, 0.0, x=[1, 2, 3])
+    )
+    wrong = good[:4] + bytes([7]) + good[5:]
+    rng = np.random.default_rng(5)
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+        for data in (wrong, wrong, good[:12], good[:20], rng.bytes(64), rng.bytes(300)):
+            s.sendto(data, ("127.0.0.1", port))
+    return {"wrong_version": 2, "truncated": 2, "garbage": 2}
+
+
+def test_two_site_processes_match_the_simulated_run(tmp_path):
+    settle = ["--set", "settling_time_s=4.0"]
+    with site_pair(tmp_path, "paper", RUN_S, settle) as (master, slave, port):
+        master.wait_for("running")
+        sent = _junk(port)
+        assert master.finish(RUN_S + 60) == 0, master.stderr
+        assert slave.finish(30) == 0, slave.stderr
+    assert main(["merge", str(tmp_path / "master"), str(tmp_path / "slave"), "--out",
+                 str(tmp_path / "merged")]) == 0  # fmt: skip
+    merged = summary(tmp_path / "merged")
+    config = PairConfig.load("paper").with_overrides(duration_s=RUN_S, settling_time_s=4.0)
+    ref = Scenario.from_config(config)
+    expected = ref.summary(ref.run())["coordination_error_m"]
+    got = merged["coordination_error_m"]
+    assert abs(got["settled"] - expected["settled"]) < 0.5e-3
+    assert abs(got["final"] - expected["final"]) < 0.5e-3
+    for site in ("master", "slave"):
+        net = merged["net"][site]
+        assert net["packets"]["lost"] == 0 and net["packets"]["sent"] > 0.9 * RUN_S * 1000
+        assert net["watchdog"]["watchdog_fired"] == 0
+        assert net["loop"]["deadline_misses"] >= 0 and net["loop"]["ticks"] == RUN_S * 1000 + 1
+    assert merged["net"]["slave"]["rejected"] == sent  # counted and ignored, the run went on
+    log = RunLog.read(tmp_path / "merged")  # a normal run folder: log, layout and plots
+    assert log.rows > 0.99 * RUN_S * 1000 and (tmp_path / "merged" / "plots").is_dir()
+
+
+FAST_PATH = ("operator.waypoints=[[0.0, 'start'], [0.5, 'start'], [3.0, 0.02, -0.19], "
+             "[4.0, 0.02, -0.215], [7.0, 0.02, -0.215]]")  # fmt: skip
+
+
+@pytest.mark.parametrize("passivity", ["tdpa", "tank"])
+def test_a_delayed_lossy_real_link_stays_passive_with_wall_contact(tmp_path, passivity):
+    duration = 7.0
+    extra = ["--set", FAST_PATH, "--set", "settling_time_s=5.0", "--delay-ms", "25",
+             "--loss", "0.05", "--passivity", passivity, "--seed", "3"]  # fmt: skip
+    with site_pair(tmp_path, "paper", duration, extra) as (master, slave, _):
+        assert master.finish(duration + 90) == 0, master.stderr
+        assert slave.finish(30) == 0, slave.stderr
+    assert main(["merge", str(tmp_path / "master"), str(tmp_path / "slave"), "--out",
+                 str(tmp_path / "merged"), "--no-plots"]) == 0  # fmt: skip
+    s = summary(tmp_path / "merged")
+    assert s["diverged"] is None
+    assert s["link"]["W_link_J"]["min"] >= -1e-6
+    assert s["wall_contact_s"] > 2.0
+    lost = s["net"]["slave"]["packets"]["impairment_lost"]
+    assert 0.02 * duration * 1000 < lost < 0.08 * duration * 1000  # 5 % of ~7000 packets
+    if passivity == "tank":
+        assert s["link"]["H_J"]["min"] >= 0.0
+
+
+def test_the_slave_holds_when_the_master_is_killed_and_stops_with_its_log(tmp_path):
+    extra = ["--peer-timeout", "1.5"]
+    with site_pair(tmp_path, "paper", 20.0, extra) as (master, slave, _):
+        master.wait_for("running")
+        time.sleep(2.5)
+        master.kill()  # SIGKILL
+        assert master.proc.returncode == -signal.SIGKILL
+        assert slave.finish(60) == EXIT_PEER_LOST, slave.stderr
+    assert "peer lost" in slave.stderr and "Traceback" not in slave.stderr
+    s = summary(tmp_path / "slave")
+    assert s["exit"]["status"] == EXIT_PEER_LOST and s["watchdog"]["watchdog_fired"] == 1
+    log = site_log(tmp_path / "slave")
+    wall, seq, state = log.column("t_wall"), log.column("rx_seq"), log.column("link_state")
+    last_rx = wall[first_index(seq == seq.max())]
+    fire = first_index(state == LOST)
+    period = wall[fire] - wall[fire - 1]
+    assert 0.05 < wall[fire] - last_rx <= 0.05 + max(1e-3, period) + 1e-3
+    after = (wall >= wall[fire]) & (wall <= wall[fire] + 1.0)
+    x2 = log.block("x2")[after]
+    assert np.max(np.linalg.norm(x2 - x2[0], axis=1)) < 1e-3
+    assert np.all(log.column("clutch")[fire + 1 :] == 1.0)  # held until the end
+
+
+def test_the_master_fades_its_force_when_the_slave_is_killed(tmp_path):
+    extra = ["--peer-timeout", "1.0"]
+    with site_pair(tmp_path, "paper", 20.0, extra) as (master, slave, _):
+        master.wait_for("running")
+        time.sleep(2.0)
+        slave.kill()
+        assert master.finish(60) == EXIT_PEER_LOST, master.stderr
+    assert "Traceback" not in master.stderr
+    log = site_log(tmp_path / "master")
+    wall, state = log.column("t_wall"), log.column("link_state")
+    fire = first_index(state == LOST)
+    f1 = np.linalg.norm(log.block("f1_k"), axis=1)
+    assert f1[fire - 1] > 0.0
+    faded = wall >= wall[fire] + 0.02 + 2e-3  # fade time 20 ms, one tick more
+    assert np.all(f1[faded] == 0.0) and np.all(log.block("tau1")[faded] == 0.0)
+    assert np.all(np.diff(log.column("gain")[fire:]) <= 0.0)  # a fade, not a jump
+
+
+def test_a_site_whose_peer_never_comes_stops_after_the_connect_timeout(tmp_path, capsys):
+    out = tmp_path / "alone"
+    status = main(["site", "slave", "paper", "--listen", "0", "--host", "127.0.0.1",
+                   "--connect-timeout", "0.3", "--out", str(out)])  # fmt: skip
+    assert status == EXIT_PEER_LOST and not out.exists()
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "connect timeout" in err[0]
+
+
+@pytest.mark.parametrize(
+    "argv, needle",
+    [
+        (["site", "master", "paper"], "--peer"),
+        (["site", "master", "paper", "--peer", "localhost"], "HOST:PORT"),
+        (["site", "slave", "paper"], "--listen"),
+        (["site", "slave", "paper", "--listen", "0", "--delay-ms", "1", "2", "3"], "--delay-ms"),
+        (["site", "slave", "paper", "--listen", "0", "--watchdog-ms", "0"], "--watchdog-ms"),
+    ],
+)
+def test_bad_site_flags_are_one_line_and_exit_2(argv, needle, capsys, tmp_path):
+    assert main([*argv, "--out", str(tmp_path / "x")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and needle in err[0] and not (tmp_path / "x").exists()
