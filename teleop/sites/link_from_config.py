@@ -5,10 +5,14 @@ from __future__ import annotations
 import math
 
 from teleop.configs.link_config import LinkConfig
+from teleop.control.teleop_controller import TeleopController
 from teleop.link.channel import Link
 from teleop.link.simulated_channel import ChannelParams, simulated_link
+from teleop.observer.human_torque_observer import HumanTorqueObserver
 from teleop.passivity.energy_tank import TankParams
 from teleop.passivity.tdpa import TdpaParams
+from teleop.sites.build import build_split
+from teleop.sites.split_controller import SplitController
 
 
 def channel_params(cfg: LinkConfig, index: int, control_rate_hz: float) -> ChannelParams:
@@ -42,3 +46,17 @@ def tdpa_params(cfg: LinkConfig) -> TdpaParams:
     values = cfg.tdpa.model_dump()
     values["damping_max"] = math.inf if values["damping_max"] is None else values["damping_max"]
     return TdpaParams(**values)
+
+
+def split_from_config(
+    controller: TeleopController,
+    observer: HumanTorqueObserver | None,
+    cfg: LinkConfig,
+    control_rate_hz: float,
+    saturate: bool,
+) -> SplitController:
+    """The two sites of the table around ``controller`` (built without an observer)."""
+    link = link_from_config(cfg, control_rate_hz)
+    return build_split(
+        controller, observer, link, cfg.passivity, tdpa_params(cfg), tank_params(cfg), saturate
+    )
