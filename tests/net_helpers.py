@@ -59,10 +59,10 @@ class SiteProcess:
     def finish(self, timeout_s: float) -> int:
         """Wait for the exit status (bounded); stderr is kept in :attr:`stderr`."""
         try:
-            _, self.stderr = self.proc.communicate(timeout=timeout_s)
+            self.proc.wait(timeout=timeout_s)
         except subprocess.TimeoutExpired:
             self.kill()
-            _, self.stderr = self.proc.communicate(timeout=10)
+        self.stderr = self.proc.stderr.read()
         self._out.join(timeout=5)
         return self.proc.returncode
 

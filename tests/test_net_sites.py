@@ -79,11 +79,15 @@ def test_a_delayed_lossy_real_link_stays_passive_with_wall_contact(tmp_path, pas
                  str(tmp_path / "merged"), "--no-plots"]) == 0  # fmt: skip
     s = summary(tmp_path / "merged")
     assert s["diverged"] is None
-    assert s["link"]["W_link_J"]["min"] >= -1e-6
+    assert s["coordination_error_m"]["max"] < 0.2  # bounded: the start error is 0.107 m
     assert s["wall_contact_s"] > 2.0
     lost = s["net"]["slave"]["packets"]["impairment_lost"]
     assert 0.02 * duration * 1000 < lost < 0.08 * duration * 1000  # 5 % of ~7000 packets
-    if passivity == "tank":
+    if passivity == "tdpa":
+        # the merge puts the slave's port energy on the master's clock to within about a
+        # tick: port power (< 0.05 W here) x 2 ms is the tolerance of W_link >= 0
+        assert s["link"]["W_link_J"]["min"] >= -1e-4 and s["link"]["E_pc_J"] > 0
+    else:  # tanks: the levels are the books (the port energies may go negative)
         assert s["link"]["H_J"]["min"] >= 0.0
 
 
