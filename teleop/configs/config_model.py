@@ -129,6 +129,24 @@ class NullSpaceConfig(Section):
     natural_frequency_hz: Positive = Field(1.0, description="[Hz], for computed gains")
     damping_ratio: NonNegative = Field(1.0, description="[-], for computed gains")
     tasks: list[SecondaryTaskConfig] = [JointCentering(type="joint_centering")]
+    passivity: Literal["none", "tank"] = Field(
+        "none", description="'tank': the gradient torque spends only a tank's energy"
+    )
+    tank_initial_J: NonNegative = Field(1e-3, description="the tank's initial budget H(0) [J]")
+    tank_low_J: NonNegative = Field(1e-4, description="H_low: the gradient torque is 0 here [J]")
+    tank_band_J: NonNegative = Field(1e-3, description="[J] above H_low to full torque")
+    tank_max_J: Positive = Field(0.1, description="H_max: dissipated above it [J]")
+
+    @model_validator(mode="after")
+    def _tank_levels(self) -> NullSpaceConfig:
+        if self.tank_low_J + self.tank_band_J > self.tank_max_J:
+            raise invalid(
+                f"must be at least tank_low_J + tank_band_J = "
+                f"{self.tank_low_J + self.tank_band_J!r}",
+                self.tank_max_J,
+                ".tank_max_J",
+            )
+        return self
 
 
 class ObserverConfig(Section):
@@ -164,6 +182,17 @@ class WallConfig(Section):
     damping: Gain = Field(0.0, description="Kd diagonal [N s/m]")
 
 
+class CircleConfig(Section):
+    """The hand on a steady circle through its start point (instead of waypoints or a CSV)."""
+
+    radius_m: Positive = Field(description="[m]")
+    frequency_hz: Positive = Field(description="turns per second [Hz]")
+    axes: Annotated[list[Annotated[int, Field(ge=0)]], entries(2, "a, b")] = Field(
+        [0, 1], description="indices of the plane's two task coordinates"
+    )
+    ramp_s: NonNegative = Field(1.0, description="time to reach the steady rate [s]")
+
+
 class OperatorConfig(Section):
     """The scripted hand: an impedance pulling the master along a timed path."""
 
@@ -177,6 +206,7 @@ class OperatorConfig(Section):
     interpolation: Literal["minjerk", "linear"] = "minjerk"
     waypoints: list[list[Any]] | None = Field(None, description="[[t_s, x...], [t_s, 'start']]")
     csv: str | None = Field(None, min_length=1, description="a CSV of t [s], x [m] columns")
+    circle: CircleConfig | None = Field(None, description="a steady circle through the start")
     clutch: list[Annotated[list[NonNegative], entries(2, "press_s, release_s")]] = Field(
         [], description="[[press_s, release_s], ...]"
     )

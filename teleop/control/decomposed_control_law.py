@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from teleop.control.control_law import Law, LawTorques
+from teleop.control.energy_terms import LAW_TERMS, NULL_DAMPING, NULL_GRADIENT
 from teleop.control.gains import ShapeGains
 from teleop.control.null_space_controller import NullSpaceController
 from teleop.decomposition.passive_decomposition import PassiveDecomposition
@@ -24,6 +25,11 @@ class StandardLaw(Law):
         tau_E = Cbar_EL xL_dot - Kv xE_dot - Kp xE - tau_fE                        (32)
         tau_L = Cbar_LE xE_dot                                                     (35)
         tau_null = N (-K_null grad g - D_null v_N)                                 (37)
+
+    With a tank on the null-space controller the projected gradient torque is scaled by the
+    tank's factor (:mod:`teleop.control.null_space_tank`); without one, the torques are those
+    of the kernel. The term torques for the energy books come with them
+    (:attr:`LawTorques.terms`).
 
     Substituted in (30)-(31) the shape system becomes Mbar_E xE_ddot + (Cbar_E + Kv) xE_dot
     + Kp xE = 0 (33), and the operator feels the locked inertia M1b + M2b (36).
@@ -58,11 +64,15 @@ class StandardLaw(Law):
         else:
             tau_n, damping = null.gradient_torque(s2), null.gains.damping
         out = np.empty(n1 + 2 * n2 + 2 * m)
+        terms = np.empty((len(LAW_TERMS), n1 + n2))
         damped = decomposed_control(
             s1.J, s1.Jdot, s1.M, s1.C, s1.xdot,
             s2.J, s2.Jdot, s2.M, s2.C, s2.xdot, s2.v,
             xE, tau_h, tau_e, self.shape.kp, self.shape.kv, tau_n, damping,
-            decomposer.mode_code, decomposer.singular_threshold, out,
+            decomposer.mode_code, decomposer.singular_threshold, out, terms,
         )  # fmt: skip
         a, b, c, d = n1, n1 + n2, n1 + n2 + m, n1 + n2 + 2 * m
-        return LawTorques(out[:a], out[a:b], out[b:c], out[c:d], out[d:], damped)
+        tau_null = out[d:]
+        if null is not None and null.tank is not None:
+            tau_null = null.tank.scaled(terms[NULL_GRADIENT, n1:], terms[NULL_DAMPING, n1:], s2.v)
+        return LawTorques(out[:a], out[a:b], out[b:c], out[c:d], tau_null, damped, terms)

@@ -7,6 +7,7 @@ from collections.abc import Callable
 import numpy as np
 
 from teleop.control.gains import NullSpaceGains
+from teleop.control.null_space_tank import NullSpaceTank
 from teleop.control.secondary.secondary_task import SecondaryTask
 from teleop.robot.robot_state import RobotState
 
@@ -28,6 +29,8 @@ class NullSpaceController:
         damping: Diagonal of D_null (n2,) or a scalar [N m s/rad].
         angles: q -> joint coordinates (nv,) that the task is a function of (default q;
             ``robot.angles`` for arms with continuous joints).
+        tank: An energy tank guarding the gradient term (``null_space.passivity = "tank"``,
+            :mod:`teleop.control.null_space_tank`), or None (the law as printed).
     """
 
     def __init__(
@@ -36,9 +39,11 @@ class NullSpaceController:
         gain: float | np.ndarray = 1.0,
         damping: float | np.ndarray = 0.0,
         angles: Callable[[np.ndarray], np.ndarray] | None = None,
+        tank: NullSpaceTank | None = None,
     ):
         self.task = task
         self.angles = angles
+        self.tank = tank
         self.gains = NullSpaceGains(gain, damping)
 
     def gradient_torque(self, state: RobotState) -> np.ndarray:

@@ -8,6 +8,15 @@ import numpy as np
 
 from teleop.control.control_law import Law, LawTorques
 from teleop.control.decomposed_control_law import StandardLaw
+from teleop.control.energy_terms import (
+    GRAVITY,
+    LAW_TERMS,
+    NULL_DAMPING,
+    NULL_GRADIENT,
+    OTHER,
+    SATURATION,
+    EnergyLedger,
+)
 from teleop.control.gains import ShapeGains
 from teleop.control.null_space_controller import NullSpaceController
 from teleop.decomposition.passive_decomposition import Decomposition, PassiveDecomposition
@@ -37,6 +46,10 @@ class ControlOutput:
         saturated: Some torque hit the URDF's effort limit and was clipped.
         damped: Some task inverse was damped near a singularity.
         clutched: The clutch was pressed (slave holding, master free).
+        works_J: Cumulative work of each term of the applied torques through this tick
+            (len(TERMS),) [J] (:mod:`teleop.control.energy_terms`).
+        null_tank_J: Level of the null-space tank H_null [J] (nan: no tank).
+        null_scale: The tank's factor on the null-space gradient torque (1: no tank).
     """
 
     tau1: np.ndarray
@@ -52,6 +65,9 @@ class ControlOutput:
     saturated: bool = False
     damped: bool = False
     clutched: bool = False
+    works_J: np.ndarray | None = None
+    null_tank_J: float = float("nan")
+    null_scale: float = 1.0
     decomposer: PassiveDecomposition | None = field(default=None, repr=False)
     _decomposition: Decomposition | None = field(default=None, repr=False)
 
@@ -71,7 +87,9 @@ class TeleopController:
 
     The law gives ``[tau1; tau2] = S^T [tau_L; tau_E]`` (S^T inverts eq. (29), S S_inv = I)
     and the null-space torque (37); the controller adds g to compensate gravity when the
-    models have it and clips the torques to the URDF's effort limits. While the clutch is
+    models have it and clips the torques to the URDF's effort limits. It keeps the energy
+    books of the applied torques term by term (:class:`EnergyLedger`, ``docs/energy.md``) and
+    feeds the null-space tank, if any, with the null-space torque's work. While the clutch is
     pressed the master only gets its gravity compensation (it moves freely) and the slave
     holds the task position it had when the clutch was pressed; on release the mapping
     re-latches, so the coordination error restarts at zero.
@@ -118,6 +136,8 @@ class TeleopController:
         self._clutch_wanted = self._clutched = False
         self._hold: RobotState | None = None
         self.master_state: RobotState | None = None
+        wrap = master.nq != master.nv or slave.nq != slave.nv
+        self.energy = EnergyLedger(master.nv, slave.nv, wrap)
 
     def start(self, q1, v1, q2, v2) -> None:
         """Reset the observer and latch the mapping (relative anchoring) at the start."""
@@ -127,6 +147,9 @@ class TeleopController:
             self.observer.reset(s1.v)
         self.mapping.start(s1, s2)
         self._clutch_wanted = self._clutched = False
+        self.energy.start(self._angles(s1, s2))
+        if self._tank is not None:
+            self._tank.reset()
 
     def set_clutch(self, pressed: bool) -> None:
         """Press or release the clutch; it takes effect at the next control tick."""
@@ -166,6 +189,7 @@ class TeleopController:
             tau_h = np.zeros(self.master.nv)
         else:
             tau_h = np.asarray(tau_h_true, dtype=float)
+        self._book_energy(s1, s2)
         self._update_clutch(s1, s2)
         s1m = self.mapping.apply(s1)
         xE = task_error(s1m.x, s1m.R, s2.x, s2.R)
@@ -175,27 +199,80 @@ class TeleopController:
             law = self._hold_torques(d, s2)
         else:
             law = self.law.evaluate(s1m, s2, xE, tau_h, tau_e, self.decomposition)
-        tau1, tau2, tau_L, tau_E, tau_null, damped = law
-        tau1 = tau1 + s1.g if self.master.has_gravity else tau1
-        tau2 = tau2 + tau_null + s2.g if self.slave.has_gravity else tau2 + tau_null
+        tau1, tau2, tau_L, tau_E, tau_null, damped, _ = law
+        terms = self._law_terms(law)
+        n1 = len(tau1)
+        if self._clutched:  # the hold is no term of the decomposed law
+            terms[OTHER, n1:] = tau2
+        if self.master.has_gravity:
+            tau1 = tau1 + s1.g
+            terms[GRAVITY, :n1] = s1.g
+        if self.slave.has_gravity:
+            tau2 = tau2 + tau_null + s2.g
+            terms[GRAVITY, n1:] = s2.g
+        else:
+            tau2 = tau2 + tau_null
         saturated = self._saturate(tau1, tau2)
+        if saturated:  # the clipped-off torque, so that the terms add up to the applied
+            terms[SATURATION] = np.concatenate((tau1, tau2)) - terms.sum(axis=0)
+        self.energy.hold(terms)
         if self.observer is not None:
             self.observer.commit(tau1)
+        tank = self._tank
         return ControlOutput(
             tau1, tau2, tau_L, tau_E, tau_null, tau_h, xE, s1, s2, s1m,
-            saturated, damped, self._clutched, self.decomposition, d,
+            saturated, damped, self._clutched, self.energy.works.copy(),
+            float("nan") if tank is None else tank.level_J,
+            1.0 if tank is None else tank.scale,
+            self.decomposition, d,
         )  # fmt: skip
 
-    def _hold_torques(self, d: Decomposition, s2: RobotState) -> LawTorques:
-        """While clutched: master free, slave held (:meth:`_hold_torque`), null space on."""
-        null = self.null_space
-        if null is None:
-            tau_null = np.zeros(len(s2.v))
+    @property
+    def _tank(self):
+        """The null-space tank, or None."""
+        return None if self.null_space is None else self.null_space.tank
+
+    def _angles(self, s1: RobotState, s2: RobotState) -> np.ndarray:
+        """[theta1; theta2] (n1 + n2,) [rad], the coordinates the energy books use."""
+        return np.concatenate((self.master.angles(s1.q), self.slave.angles(s2.q)))
+
+    def _book_energy(self, s1: RobotState, s2: RobotState) -> None:
+        """Book the last period's works; feed the null-space tank its torque's work."""
+        interval = self.energy.advance(self._angles(s1, s2))
+        if self._tank is not None:
+            self._tank.book(interval[NULL_GRADIENT] + interval[NULL_DAMPING])
+
+    def _law_terms(self, law: LawTorques) -> np.ndarray:
+        """The term torques of the law's output (a law without terms: all as ``other``)."""
+        terms = self.energy.new_terms()
+        if law.terms is not None:
+            terms[: len(LAW_TERMS)] = law.terms
         else:
-            tau_null = d.slave.null_torque(s2.v, null.gradient_torque(s2), null.gains.damping)
+            n1 = len(law.tau1)
+            terms[OTHER, :n1] = law.tau1
+            terms[OTHER, n1:] = law.tau2 + law.tau_null
+        return terms
+
+    def _hold_torques(self, d: Decomposition, s2: RobotState) -> LawTorques:
+        """While clutched: master free, slave held (:meth:`_hold_torque`), null space on.
+
+        Terms: the hold torque as ``other``, the null-space torque's two parts as in the law.
+        """
+        null = self.null_space
+        n1, n2 = len(d.master.Jinv), len(s2.v)
+        terms = np.zeros((len(LAW_TERMS), n1 + n2))
+        if null is None:
+            tau_null = np.zeros(n2)
+        else:
+            tau_n = null.gradient_torque(s2)
+            tau_null = d.slave.null_torque(s2.v, tau_n, null.gains.damping)
+            grad = terms[NULL_GRADIENT, n1:] = d.slave.null_torque(s2.v, tau_n, np.zeros(1))
+            damp = terms[NULL_DAMPING, n1:] = tau_null - grad
+            if null.tank is not None:
+                tau_null = null.tank.scaled(terms[NULL_GRADIENT, n1:], damp, s2.v)
         zeros = np.zeros(len(d.xE))
-        tau1 = np.zeros(len(d.master.Jinv))
-        return LawTorques(tau1, self._hold_torque(s2, d), zeros, zeros.copy(), tau_null, d.damped)
+        tau2 = self._hold_torque(s2, d)
+        return LawTorques(np.zeros(n1), tau2, zeros, zeros.copy(), tau_null, d.damped, terms)
 
     def _update_clutch(self, s1: RobotState, s2: RobotState) -> None:
         if self._clutch_wanted and not self._clutched:

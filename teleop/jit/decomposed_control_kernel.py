@@ -7,9 +7,16 @@ of S (:mod:`teleop.jit.decomposition_blocks`, shared with the full decomposition
     tau_E = C_EL xL_dot - Kv xE_dot - Kp xE - tau_fE,  C_EL xL_dot = shape rows of
             Cbar [xL_dot; 0],  tau_fE = shape rows of S_inv^T [tau_h; tau_e]          (32)
     [tau1; tau2] = S^T [tau_L; tau_E],   tau_null = N (tau_n - D v_N)                 (37)
+
+On request (a ``terms`` buffer with rows) the kernel also gives each term's joint torque, S^T
+of its task force (shape spring, shape damping, force cancellation, coupling) or the
+null-space torque's two parts, for the energy books (``docs/energy.md``); the torques in
+``out`` are computed the same way with or without it.
 """
 
 from __future__ import annotations
+
+import numpy as np
 
 from teleop.jit.compile import njit
 from teleop.jit.decomposition_blocks import (
@@ -29,7 +36,7 @@ from teleop.jit.decomposition_blocks import (
 def decomposed_control(
     J1, J1d, M1, C1, xd1,
     J2, J2d, M2, C2, xd2, v2,
-    xE, tau_h, tau_e, kp, kv, tau_n, null_damping, mode, threshold, out,
+    xE, tau_h, tau_e, kp, kv, tau_n, null_damping, mode, threshold, out, terms,
 ) -> bool:  # fmt: skip
     """Torques of one control tick (before gravity compensation and saturation).
 
@@ -55,6 +62,10 @@ def decomposed_control(
         mode: PAPER or CONSISTENT (:mod:`teleop.jit.task_inverse`).
         threshold: Singular value [m/rad] below which an inverse is damped.
         out: Filled with [tau1 (n1), tau2 (n2), tau_L (m), tau_E (m), tau_null (n2)].
+        terms: (0, n1 + n2) for none, or (6, n1 + n2): filled with the joint torques [N m]
+            of (:data:`teleop.control.energy_terms.LAW_TERMS`) shape spring S^T [0; -Kp xE],
+            shape damping S^T [0; -Kv xE_dot], force cancellation S^T [0; -tau_fE], coupling
+            S^T [tau_L; C_EL xL_dot], null gradient [0; N tau_n], null damping [0; -N D v_N].
 
     Returns:
         Whether some task inverse was damped near a singularity.
@@ -71,12 +82,22 @@ def decomposed_control(
     tau_L = cbar_locked(C1, C2, Jinv1, Jinv2, J1, J1d, J2, J2d, Phi, Psi, Phid, ML, u1, u2)
     u1, u2 = s_inv_locked(Jinv1, Jinv2, xL_dot)
     tau_fE = s_inv_t_shape(Jinv1, Jinv2, Phi, Psi, tau_h, tau_e)
-    tau_E = cbar_shape(C1, C2, Jinv1, Jinv2, J1d, J2d, Phi, Psi, ME, u1, u2)
-    tau_E = tau_E - kv * xE_dot - kp * xE - tau_fE
+    c_EL = cbar_shape(C1, C2, Jinv1, Jinv2, J1d, J2d, Phi, Psi, ME, u1, u2)
+    tau_E = c_EL - kv * xE_dot - kp * xE - tau_fE
     tau1, tau2 = s_t_apply(J1, J2, Phi, Psi, tau_L, tau_E)
     out[:n1] = tau1
     out[n1 : n1 + n2] = tau2
     out[n1 + n2 : n1 + n2 + m] = tau_L
     out[n1 + n2 + m : n1 + n2 + 2 * m] = tau_E
     out[n1 + n2 + 2 * m :] = null_torque(J2, inv2.Jinv, inv2.N, v2, tau_n, null_damping)
+    if terms.shape[0] > 0:
+        zero = np.zeros(m)
+        forces = ((zero, -kp * xE), (zero, -kv * xE_dot), (zero, -tau_fE), (tau_L, c_EL))
+        for row in range(4):
+            t1, t2 = s_t_apply(J1, J2, Phi, Psi, forces[row][0], forces[row][1])
+            terms[row, :n1] = t1
+            terms[row, n1:] = t2
+        terms[4:, :n1] = 0.0
+        terms[4, n1:] = null_torque(J2, inv2.Jinv, inv2.N, v2, tau_n, np.zeros(1))
+        terms[5, n1:] = out[n1 + n2 + 2 * m :] - terms[4, n1:]
     return damped1 or damped2

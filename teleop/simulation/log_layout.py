@@ -135,8 +135,13 @@ class LogLayout:
             ) from None
 
 
-def log_layout(n1: int, n2: int, m: int, k: int | None = None) -> LogLayout:
+def log_layout(
+    n1: int, n2: int, m: int, k: int | None = None, extra_scalars: tuple = ()
+) -> LogLayout:
     """The layout of a pair with n1, n2 joints, task dimension m, k position coordinates.
+
+    ``extra_scalars``: (name, unit) pairs of further scalar columns after ``W_env`` (the
+    simulator's: the controller's works by term and the null-space tank, ``docs/energy.md``).
 
     ``x1``, ``x2`` are each arm's own task coordinates; ``xE`` the coordination error in
     the mapped coordinates; ``clutch``, ``saturated``, ``damped`` 0/1 flags of the tick;
@@ -161,6 +166,7 @@ def log_layout(n1: int, n2: int, m: int, k: int | None = None) -> LogLayout:
     ]
     scalars = [("clutch", "1"), ("saturated", "1"), ("damped", "1")]
     scalars += [("E_kin", "J"), ("E_pot", "J"), ("W_ctrl", "J"), ("W_human", "J"), ("W_env", "J")]
+    scalars += list(extra_scalars)
     groups = [Group("t", 1, "s", scalar=True)]
     groups += [Group(name, size, unit) for name, size, unit in vectors]
     groups += [Group(name, 1, unit, scalar=True) for name, unit in scalars]

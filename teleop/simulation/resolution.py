@@ -140,6 +140,9 @@ def _check_path(c: PairConfigModel, k: int, source: str) -> None:
     if op.csv is not None:
         check_operator_csv(op.csv, k)
         return
+    if op.circle is not None and max(op.circle.axes) >= k:
+        need = f"must be two indices below the task's {k} position coordinates"
+        raise bad_value("operator.circle.axes", need, op.circle.axes, source)
     for j, row in enumerate(op.waypoints or []):
         if row[1:] != ["start"] and len(row) != k + 1:
             need = f"must be [t_s, 'start'] or [t_s, x_0 .. x_{k - 1}] ({k} positions [m])"
@@ -200,7 +203,7 @@ def _shape_gains(c: PairConfigModel, d0, pose: bool) -> dict:
 def _operator_defaults(c: PairConfigModel, start: StartState, pose: bool) -> dict:
     op, k = c.operator, len(start.s1.x)
     out: dict[str, Any] = {}
-    if op.waypoints is None and op.csv is None:
+    if op.waypoints is None and op.csv is None and op.circle is None:
         out["operator.waypoints"] = default_waypoints(c.duration_s, k)
         out["operator.origin"] = "start"
     diag = np.diag(start.d0.M_L)

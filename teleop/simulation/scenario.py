@@ -9,6 +9,7 @@ import numpy as np
 from teleop.configs.config_model import ArmConfig, NullSpaceConfig, OperatorConfig, WallConfig
 from teleop.configs.pair_config import PairConfig
 from teleop.control import NullSpaceController, ShapeGains
+from teleop.control.null_space_tank import NullSpaceTank
 from teleop.control.secondary import (
     JointDifferenceTask,
     JointLimitTask,
@@ -21,6 +22,8 @@ from teleop.control.teleop_controller import TeleopController
 from teleop.environment import CompositeEnvironment, Wall
 from teleop.observer import HumanTorqueObserver
 from teleop.operator import ImpedanceOperator, ReferencePath
+from teleop.operator.circle_path import CirclePath
+from teleop.passivity.energy_tank import TankParams
 from teleop.robot.loading import load_robot
 from teleop.robot.robot import Robot
 from teleop.simulation.resolution import default_waypoints, resolve, start_state
@@ -72,7 +75,7 @@ class Scenario:
             slave,
             start.decomposition,
             ShapeGains(_vec(c.shape.kp, m), _vec(c.shape.kv, m)),
-            _null_space(c.null_space, slave, start.s2),
+            _null_space(c.null_space, slave, start.s2, 1.0 / c.control_rate_hz),
             _observer(c.observer, master) if c.observer.enabled else None,
             mapping=start.mapping,
             saturate=c.saturate_torques,
@@ -95,7 +98,7 @@ class Scenario:
         """The summary figures of a run of this scenario (see :func:`summarize`)."""
         c = self.config
         null = self.controller.null_space
-        return summarize(
+        figures = summarize(
             result,
             mode=c["mode"],
             control_rate_hz=c["control_rate_hz"],
@@ -105,6 +108,26 @@ class Scenario:
             limits=(self.master.limits, self.slave.limits),
             integrator=c["integrator"],
         )
+        figures["energy"] |= self._energy_bound(result, figures["energy"]["W_ctrl_max_J"])
+        return figures
+
+    def _energy_bound(self, result: RunResult, w_ctrl_max_J: float) -> dict:
+        """The initial shape energy and, with a null-space tank, the bound of eq. (15).
+
+        E_shape(0) = 1/2 xE(0)^T Kp xE(0) [J]; bound W_ctrl <= H_null(0) + E_shape(0) [J],
+        and max_t W_ctrl(t) minus it (``docs/energy.md``).
+        """
+        first = next(result.log.chunks(rows=1), None)
+        if first is None:
+            return {}
+        xE0 = first.block("xE")[0]
+        shape0 = 0.5 * float(xE0 @ (self.controller.shape.kp * xE0))
+        figures = {"shape_energy_0_J": shape0}
+        null = self.controller.null_space
+        if null is not None and null.tank is not None:
+            bound = min(null.tank.params.initial_J, null.tank.params.max_J) + shape0
+            figures |= {"W_ctrl_bound_J": bound, "W_ctrl_over_bound_J": w_ctrl_max_J - bound}
+        return figures
 
     def run(self, progress=None, on_tick=None, **options) -> RunResult:
         """Simulate the config's duration from the initial configurations.
@@ -139,7 +162,9 @@ def _arm(section: ArmConfig, axes: str) -> Robot:
     )
 
 
-def _null_space(section: NullSpaceConfig, slave: Robot, s2) -> NullSpaceController | None:
+def _null_space(
+    section: NullSpaceConfig, slave: Robot, s2, period_s: float
+) -> NullSpaceController | None:
     tasks: list[tuple[float, SecondaryTask]] = []
     theta0 = slave.angles(s2.q)
     for spec in section.tasks:
@@ -163,7 +188,16 @@ def _null_space(section: NullSpaceConfig, slave: Robot, s2) -> NullSpaceControll
         np.asarray(section.gain, float),
         np.asarray(section.damping, float),
         angles=slave.angles,
+        tank=_null_tank(section, period_s),
     )
+
+
+def _null_tank(section: NullSpaceConfig, period_s: float) -> NullSpaceTank | None:
+    """The null-space tank of ``passivity = "tank"`` (docs/energy.md), or None."""
+    if section.passivity != "tank":
+        return None
+    levels = (section.tank_initial_J, section.tank_low_J, section.tank_band_J, section.tank_max_J)
+    return NullSpaceTank(TankParams(*levels), period_s)
 
 
 def _observer(section, master: Robot) -> HumanTorqueObserver:
@@ -180,7 +214,10 @@ def _walls(specs: list[WallConfig]) -> CompositeEnvironment | None:
 
 def _operator(section: OperatorConfig, x1_0: np.ndarray) -> ImpedanceOperator:
     k = len(x1_0)
-    if section.csv is not None:
+    if section.circle is not None:
+        spec = section.circle
+        path = CirclePath(x1_0, spec.radius_m, spec.frequency_hz, tuple(spec.axes), spec.ramp_s)
+    elif section.csv is not None:
         path = ReferencePath.from_csv(section.csv)
         if section.origin == "start":
             path = path.shifted(x1_0)

@@ -8,10 +8,13 @@ from __future__ import annotations
 
 import numpy as np
 
+from teleop.control.energy_terms import COLUMNS
 from teleop.simulation.run_log import LogView, RunLog
 from teleop.simulation.simulator import RunResult
 
 WORKS = ("W_ctrl", "W_human", "W_env")
+#: The controller's works by term (:mod:`teleop.control.energy_terms`), when logged.
+TERM_WORKS = COLUMNS
 
 
 def _limit_excess(angles: np.ndarray, limits) -> float:
@@ -182,6 +185,17 @@ class _EnergyBooks:
         for j, name in enumerate(WORKS):
             self.works.add(name, works[:, j])
         self.works.add("E_kin", chunk.column("E_kin"))
+        self._add_terms(chunk)
+
+    def _add_terms(self, chunk: LogView) -> None:
+        """The works by term and the null-space tank, if the log has them (docs/energy.md)."""
+        names = set(chunk.layout.columns)
+        for name in TERM_WORKS:
+            if name in names:
+                self.works.add(name, chunk.column(name))
+        if "H_null" in names and not np.isnan(chunk.column("H_null")).all():
+            self.works.add("H_null", -chunk.column("H_null"))  # max of -H: the minimum
+            self.works.add("null_scale", -chunk.column("null_scale"))
 
     def figures(self) -> dict:
         """The energy figures."""
@@ -195,7 +209,27 @@ class _EnergyBooks:
             "W_human_J": w.last["W_human"],
             "W_env_J": w.last["W_env"],
             "E_kin_max_J": w.max["E_kin"],
+        } | self._term_figures()
+
+    def _term_figures(self) -> dict:
+        """``by_term``: each term's final work [J], their sum and its gap to W_ctrl; the tank."""
+        w = self.works
+        if TERM_WORKS[0] not in w.last:
+            return {}
+        by_term = {name[2:] + "_J": w.last[name] for name in TERM_WORKS}
+        total = sum(by_term.values())
+        figures = {
+            "by_term": by_term,
+            "by_term_sum_J": total,
+            "by_term_gap_J": w.last["W_ctrl"] - total,
         }
+        if "H_null" in w.last:
+            figures["null_tank"] = {
+                "final_J": -w.last["H_null"],
+                "min_J": -w.max["H_null"],
+                "min_scale": -w.max["null_scale"],
+            }
+        return figures
 
 
 def energy_figures(log: RunLog) -> dict:

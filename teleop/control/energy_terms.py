@@ -1,0 +1,85 @@
+"""The controller's work term by term: the energy books of the decomposed law (docs/energy.md).
+
+Each control tick k holds its torque over the control period (zero-order hold). A term's
+joint torque tau_i(k) (for the decomposed law S^T of its task force: tau1 = J1^T (Psi^T f_L +
+f_E), tau2 = J2^T (Phi^T f_L - f_E), eq. 29; the null-space parts are joint torques already)
+then does the exact work
+
+    W_i(k) = tau_i(k)^T (q(k+1) - q(k))            [J]
+
+over the period, whatever the motion within it (q in joint coordinates; for continuous
+joints the displacement in velocity space). The terms add up to the applied torque, so their
+works add up to the sampled control work, which the plants integrate as W_ctrl (to the
+integrator's accuracy).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+#: Terms the standard law's kernel gives (rows of :attr:`LawTorques.terms`).
+LAW_TERMS = (
+    "shape_spring",
+    "shape_damping",
+    "force_cancel",
+    "coupling",
+    "null_gradient",
+    "null_damping",
+)
+#: All terms of the applied torque: the law's, gravity compensation, the torque removed by
+#: saturation (applied minus commanded), and ``other`` (a law in Python, the clutch's hold).
+TERMS = LAW_TERMS + ("gravity_comp", "saturation", "other")
+#: Log columns of the cumulative works [J], in :data:`TERMS` order.
+COLUMNS = tuple(f"W_{name}" for name in TERMS)
+GRAVITY, SATURATION, OTHER = (TERMS.index(n) for n in ("gravity_comp", "saturation", "other"))
+NULL_GRADIENT, NULL_DAMPING = LAW_TERMS.index("null_gradient"), LAW_TERMS.index("null_damping")
+
+
+class EnergyLedger:
+    """Cumulative works of the terms of the held torques (see the module).
+
+    Args:
+        n1: Master joints (velocity dimension).
+        n2: Slave joints.
+        wrap: Wrap displacements to (-pi, pi] (some joint is continuous, its angle jumps
+            by 2 pi where it crosses pi; a control period's displacement is far below pi).
+
+    Attributes:
+        works: Cumulative work of each term (len(TERMS),) [J], through the last advance.
+        interval: Work of each term over the last period (len(TERMS),) [J].
+    """
+
+    def __init__(self, n1: int, n2: int, wrap: bool = False):
+        self.n1, self.n2, self.wrap = n1, n2, wrap
+        self.start(None)
+
+    def start(self, angles: np.ndarray | None) -> None:
+        """Reset the books at the joint coordinates [theta1; theta2] (n1 + n2,) [rad]."""
+        self.works = np.zeros(len(TERMS))
+        self.interval = np.zeros(len(TERMS))
+        self._held = np.zeros((len(TERMS), self.n1 + self.n2))
+        self._angles = None if angles is None else np.array(angles, dtype=float)
+
+    def new_terms(self) -> np.ndarray:
+        """A zeroed (len(TERMS), n1 + n2) array for the coming tick's term torques [N m]."""
+        return np.zeros((len(TERMS), self.n1 + self.n2))
+
+    def advance(self, angles: np.ndarray) -> np.ndarray:
+        """Book the held torques over the motion to ``angles`` [rad]; the period's works [J]."""
+        angles = np.array(angles, dtype=float)
+        if self._angles is not None:
+            dq = angles - self._angles
+            if self.wrap:
+                dq = np.remainder(dq + np.pi, 2.0 * np.pi) - np.pi
+            self.interval = self._held @ dq
+            self.works += self.interval
+        self._angles = angles
+        return self.interval
+
+    def hold(self, terms: np.ndarray) -> None:
+        """The term torques (len(TERMS), n1 + n2) [N m] held over the coming period."""
+        self._held = terms
+
+    def by_term(self) -> dict[str, float]:
+        """Cumulative works by term name [J]."""
+        return {name: float(w) for name, w in zip(TERMS, self.works, strict=True)}
