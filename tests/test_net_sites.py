@@ -4,6 +4,7 @@ Every process is started on 127.0.0.1 and killed by its PID on the way out; ever
 bounded. The machine may be busy: deadline misses are reported, not asserted to be zero.
 """
 
+import os
 import signal
 import time
 
@@ -155,3 +156,26 @@ def test_bad_site_flags_are_one_line_and_exit_2(argv, needle, capsys, tmp_path):
     assert main([*argv, "--out", str(tmp_path / "x")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and needle in err[0] and not (tmp_path / "x").exists()
+
+
+def test_when_packets_come_back_the_slave_relatches_instead_of_jumping(tmp_path):
+    with site_pair(tmp_path, "paper", 5.0, []) as (master, slave, _):
+        master.wait_for("running")
+        time.sleep(1.5)
+        os.kill(master.pid, signal.SIGSTOP)  # the master goes silent ...
+        try:
+            time.sleep(0.4)
+        finally:
+            os.kill(master.pid, signal.SIGCONT)  # ... and comes back
+        assert master.finish(60) == 0, master.stderr
+        assert slave.finish(30) == 0, slave.stderr
+    log = site_log(tmp_path / "slave")
+    state, clutch = log.column("link_state"), log.column("clutch")
+    fire = first_index(state == LOST)
+    back = fire + first_index(state[fire:] != LOST)
+    err = np.linalg.norm(log.block("xE_delayed"), axis=1)
+    assert err[fire - 1] > 0.01  # still converging from the start error when it went silent
+    assert np.all(clutch[fire + 1 : back] == 1.0) and clutch[back + 1] == 0.0
+    assert err[back + 1] < 1e-3  # re-latched: the mapped master is where the slave is
+    x2 = log.block("x2")
+    assert np.max(np.linalg.norm(np.diff(x2[fire - 5 : back + 200], axis=0), axis=1)) < 1e-4
