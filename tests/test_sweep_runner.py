@@ -147,11 +147,11 @@ def test_resume_after_an_interrupted_sweep_runs_only_the_missing_points(tmp_path
             assert sweep.poll() is None and time.monotonic() < deadline, "no point finished"
             time.sleep(0.05)
         os.kill(sweep.pid, signal.SIGINT)
-        assert sweep.wait(timeout=60) == 130
+        code = sweep.wait(timeout=60)
     finally:
         _stop(sweep)
     done = _finished(out)
-    assert 1 <= len(done) < 4
+    assert code == 130 and 1 <= len(done) < 4, (code, sorted(done))
     assert main(["sweep", str(spec), "--out", str(out), "--resume", "--quiet"]) == 0
     report = next(x for x in capsys.readouterr().out.splitlines() if "points run" in x)
     assert f"{4 - len(done)} points run, {len(done)} skipped" in report
