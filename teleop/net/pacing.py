@@ -34,11 +34,12 @@ class RateLimiter:
         self.tick = 0
         self.misses = self.late_ticks = 0
         self._starts: list[float] = []
+        self._busy: list[float] = []
 
     def restart(self) -> None:
         """Make now the start of tick 0 (after a wait for the peer)."""
         self.t0, self.tick, self.misses, self.late_ticks = self.clock(), 0, 0, 0
-        self._starts = [0.0]
+        self._starts, self._busy = [0.0], []
 
     def now(self) -> float:
         """Wall-clock time since tick 0 [s]."""
@@ -46,6 +47,8 @@ class RateLimiter:
 
     def sleep(self) -> float:
         """Wait for the next tick's deadline; return the tick's start since tick 0 [s]."""
+        if self._starts:
+            self._busy.append(self.clock() - self.t0 - self._starts[-1])
         self.tick += 1
         deadline = self.t0 + self.tick * self.period_s
         remaining = deadline - self.clock()
@@ -62,9 +65,18 @@ class RateLimiter:
         return start
 
     def stats(self) -> dict:
-        """Period statistics of the ticks so far: median, p99, max [s], deadline misses."""
+        """Period statistics so far: median, p99, max [s], deadline misses, late ticks.
+
+        ``*_busy_s``: the time from a tick's start to its call of :meth:`sleep` (the work of
+        the tick) [s].
+        """
         stats = period_stats(np.asarray(self._starts), self.period_s, self.misses)
-        return stats | {"late_ticks": self.late_ticks}
+        busy = np.asarray(self._busy) if self._busy else np.full(1, np.nan)
+        return stats | {
+            "late_ticks": self.late_ticks,
+            "median_busy_s": float(np.median(busy)),
+            "p99_busy_s": float(np.percentile(busy, 99)),
+        }
 
 
 def period_stats(starts: np.ndarray, period_s: float, misses: int) -> dict:
