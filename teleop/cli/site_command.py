@@ -8,6 +8,7 @@ nothing written; lost for the peer timeout: the log so far is written), 130 inte
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
 
@@ -73,6 +74,13 @@ def add_parser(sub) -> None:
     p.add_argument("--fade-ms", type=float, default=20.0, help="master force fade [ms]")
     p.add_argument("--connect-timeout", type=float, default=10.0, help="wait for the peer [s]")
     p.add_argument("--peer-timeout", type=float, default=2.0, help="stop when lost for [s]")
+    p.add_argument(
+        "--nice",
+        type=int,
+        default=0,
+        help="change the process priority by this nice increment (< 0: higher, needs "
+        "root or CAP_SYS_NICE)",
+    )
     p.set_defaults(handler=run, true_human_torque=False, **dict.fromkeys(_PAIR_FLAGS))
 
 
@@ -118,6 +126,19 @@ def _peer(text: str | None, role: str) -> tuple[str, int] | None:
     return host, int(port)
 
 
+def _renice(increment: int) -> None:
+    """Raise or lower the process priority (a real-time loop on a shared machine)."""
+    if increment == 0:
+        return
+    try:
+        os.nice(increment)
+    except OSError as err:
+        raise ConfigError(
+            f"--nice {increment}: {err.strerror}; a negative increment needs root or "
+            "CAP_SYS_NICE, or drop --nice"
+        ) from None
+
+
 def _running(role: str):
     def say() -> None:
         print(f"teleop site {role}: the peer answered, running", flush=True)
@@ -153,6 +174,7 @@ def run(args: argparse.Namespace) -> int:
     config_file = Path(args.config) if Path(args.config).is_file() else None
     name = f"{config['name']}-{args.role}"
     folder = OutputFolder.check(args.out, name, config_file, args.force)
+    _renice(args.nice)
     scenario = Scenario.from_config(config)
     endpoint = UdpEndpoint(args.listen or 0, peer, args.host)
     try:

@@ -7,12 +7,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from teleop.link.channel import Link
-from teleop.link.simulated_channel import ChannelParams, simulated_link
+from teleop.link.simulated_channel import ChannelParams
 from teleop.net.master_loop import MasterLoop
 from teleop.net.site_loop import SiteLoop
 from teleop.net.slave_loop import SlaveLoop
 from teleop.net.udp_channel import UdpChannel, UdpEndpoint
 from teleop.net.watchdog import WatchdogParams
+from teleop.simulation.run_log import RunLog
 from teleop.simulation.scenario import Scenario
 from teleop.sites.build import build_split
 from teleop.sites.layouts import force_layout, state_layout
@@ -51,28 +52,41 @@ class NetParams:
         }
 
 
-def warm_up(scenario: Scenario, passivity: str, ticks: int = 10) -> None:
-    """Run a few ticks of a copy of the split loop, so the loop's first ticks are not slow.
+def warm_up(config, net: NetParams, ticks: int = 10) -> None:
+    """Run a few ticks of both sites' loops on throwaway copies over a loopback pair.
 
     The first calls of the compiled kernels load them (tens of ms each); a loop paced to
-    wall-clock time would start late by that much. The copy is built from the config: the
-    site's own objects are untouched.
+    wall-clock time would start late by that much. The copies are built from the config
+    (the site's own objects are untouched) and ticked back to back, without pacing.
     """
-    copy = Scenario.from_config(scenario.config)
-    controller = copy.controller
-    observer, controller.observer = controller.observer, None
-    no_delay = simulated_link(ChannelParams(), ChannelParams())
-    copy.simulator.controller = build_split(controller, observer, no_delay, passivity)
-    copy.simulator.run(ticks * copy.simulator.control_dt, copy.q1_0, copy.q2_0)
+    a, b = UdpEndpoint(0, None, "127.0.0.1"), UdpEndpoint(0, None, "127.0.0.1")
+    try:
+        a.peer, b.peer = ("127.0.0.1", b.port), ("127.0.0.1", a.port)
+        quiet = NetParams(passivity=net.passivity, watchdog=net.watchdog)
+        loops = [
+            _build(role, Scenario.from_config(config), e, quiet)
+            for role, e in zip(ROLES, (a, b), strict=True)
+        ]
+        logs = [RunLog(loop.layout()) for loop in loops]
+        for k in range(ticks):
+            for loop, log in zip(loops, logs, strict=True):
+                loop.tick(k, k * loop.dt, log)
+    finally:
+        a.close()
+        b.close()
 
 
 def site_loop(role: str, scenario: Scenario, endpoint: UdpEndpoint, net: NetParams) -> SiteLoop:
-    """The loop of the master or the slave site of ``scenario`` over ``endpoint``.
+    """The loop of the master or the slave site of ``scenario`` over ``endpoint``, warmed up.
 
     The observer moves from the controller to the master site (as in the simulated split);
     each site applies the channel model to what it receives.
     """
-    warm_up(scenario, net.passivity)
+    warm_up(scenario.config, net)
+    return _build(role, scenario, endpoint, net)
+
+
+def _build(role: str, scenario: Scenario, endpoint: UdpEndpoint, net: NetParams) -> SiteLoop:
     controller = scenario.controller
     observer, controller.observer = controller.observer, None
     master = scenario.master

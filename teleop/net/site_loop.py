@@ -11,6 +11,7 @@ supply the tick. Exit statuses: 0 done, 3 diverged, 4 peer lost (never came, or 
 
 from __future__ import annotations
 
+import gc
 import math
 import time
 from abc import ABC, abstractmethod
@@ -115,18 +116,20 @@ class SiteLoop(ABC):
             log_folder: Where the log streams its rows (None: a temporary folder).
             on_start: Called once when the peer has answered, before tick 0.
         """
+        log = RunLog(self.layout(), log_folder)
+        gc.collect()
+        gc.freeze()  # what exists now is never scanned again: shorter collections in the loop
         if not self._connect(stop):
             why = "stopped" if stop() else "never answered"
             timeout = self.watchdog.params.connect_timeout_s
             msg = f"the peer {why} within {timeout:g} s (connect timeout); nothing was run"
             return SiteRun(None, self.summary(EXIT_PEER_LOST, msg), EXIT_PEER_LOST, msg)
-        if on_start is not None:
-            on_start()
-        log = RunLog(self.layout(), log_folder)
         ticks = int(round(duration_s / self.dt))
         status, message, diverged = EXIT_DONE, None, None
         wall = time.perf_counter()
         self.limiter.restart()
+        if on_start is not None:
+            on_start()
         for k in range(ticks + 1):
             cause = self.tick(k, k * self.dt, log)
             if cause is not None:
