@@ -188,3 +188,38 @@ def test_a_law_in_python_is_what_runs_when_chosen():
         d.S.T @ np.concatenate([-3.0 * d.xL_dot, np.zeros(len(d.xE))]),
         atol=1e-9,
     )
+
+
+@pytest.mark.parametrize("mode", ["paper", "consistent"])
+@pytest.mark.parametrize("pair", sorted(PAIRS))
+def test_term_torques_are_s_transpose_of_each_task_force_and_add_up_to_the_law(pair, mode):
+    scenario = _scenario(pair, mode)
+    c = scenario.controller
+    law = StandardLaw(c.shape, c.null_space)
+    rng = np.random.default_rng(11)
+    for q1, v1, q2, v2, tau_e in _random_states(scenario, rng, 10):
+        s1, s2 = c.master.update(q1, v1), c.slave.update(q2, v2)
+        c.mapping.start(s1, s2)
+        s1m = c.mapping.apply(s1)
+        d = c.decomposition.decompose(s1m, s2)
+        out = law.evaluate(s1m, s2, d.xE, v1.copy(), tau_e, c.decomposition)
+        tau_fE = (d.S_inv.T @ np.concatenate([v1, tau_e]))[len(d.xE) :]
+        zero = np.zeros(len(d.xE))
+        forces = [
+            (zero, -c.shape.kp * d.xE),
+            (zero, -c.shape.kv * d.xE_dot),
+            (zero, -tau_fE),
+            (d.C_LE @ d.xE_dot, d.C_EL @ d.xL_dot),
+        ]
+        for row, (f_L, f_E) in enumerate(forces):
+            want = d.S.T @ np.concatenate([f_L, f_E])
+            assert np.allclose(out.terms[row], want, rtol=1e-9, atol=1e-12 * np.abs(want).max())
+        total = out.terms.sum(axis=0)
+        n1 = len(v1)
+        assert np.allclose(total[:n1], out.tau1, atol=1e-12 * max(np.abs(out.tau1).max(), 1))
+        assert np.allclose(total[n1:], out.tau2 + out.tau_null, atol=1e-12 * np.abs(total).max())
+        v_null = s2.v - d.slave.Jinv @ (s2.J @ s2.v)
+        grad = d.slave.N @ c.null_space.gradient_torque(s2)
+        damp = -d.slave.N @ (c.null_space.gains.damping * v_null)
+        assert np.allclose(out.terms[4, n1:], grad, atol=1e-12 * max(np.abs(grad).max(), 1e-9))
+        assert np.allclose(out.terms[5, n1:], damp, atol=1e-10 * max(np.abs(damp).max(), 1e-9))

@@ -144,7 +144,7 @@ class NullSpaceConfig(Section):
                 f"must be at least tank_low_J + tank_band_J = "
                 f"{self.tank_low_J + self.tank_band_J!r}",
                 self.tank_max_J,
-                ".tank_max_J",
+                "tank_max_J",
             )
         return self
 

@@ -35,6 +35,16 @@ GRAVITY, SATURATION, OTHER = (TERMS.index(n) for n in ("gravity_comp", "saturati
 NULL_GRADIENT, NULL_DAMPING = LAW_TERMS.index("null_gradient"), LAW_TERMS.index("null_damping")
 
 
+def log_columns(tank: bool) -> tuple[tuple[str, str], ...]:
+    """(name, unit) of the log's energy columns.
+
+    The works by term [J] (:data:`COLUMNS`), and with a null-space tank its level ``H_null``
+    [J] and its factor ``null_scale`` on the gradient torque.
+    """
+    extra = (("H_null", "J"), ("null_scale", "1")) if tank else ()
+    return tuple((c, "J") for c in COLUMNS) + extra
+
+
 class EnergyLedger:
     """Cumulative works of the terms of the held torques (see the module).
 
@@ -79,6 +89,17 @@ class EnergyLedger:
     def hold(self, terms: np.ndarray) -> None:
         """The term torques (len(TERMS), n1 + n2) [N m] held over the coming period."""
         self._held = terms
+
+    def law_terms(self, law) -> np.ndarray:
+        """The term torques of a :class:`LawTorques` (without terms: all as ``other``)."""
+        terms = self.new_terms()
+        if law.terms is not None:
+            terms[: len(LAW_TERMS)] = law.terms
+        else:
+            n1 = len(law.tau1)
+            terms[OTHER, :n1] = law.tau1
+            terms[OTHER, n1:] = law.tau2 + law.tau_null
+        return terms
 
     def by_term(self) -> dict[str, float]:
         """Cumulative works by term name [J]."""

@@ -16,6 +16,7 @@ from teleop.control.energy_terms import (
     OTHER,
     SATURATION,
     EnergyLedger,
+    log_columns,
 )
 from teleop.control.gains import ShapeGains
 from teleop.control.null_space_controller import NullSpaceController
@@ -48,7 +49,7 @@ class ControlOutput:
         clutched: The clutch was pressed (slave holding, master free).
         works_J: Cumulative work of each term of the applied torques through this tick
             (len(TERMS),) [J] (:mod:`teleop.control.energy_terms`).
-        null_tank_J: Level of the null-space tank H_null [J] (nan: no tank).
+        null_tank_J: Level of the null-space tank H_null [J] (None: no tank).
         null_scale: The tank's factor on the null-space gradient torque (1: no tank).
     """
 
@@ -66,10 +67,15 @@ class ControlOutput:
     damped: bool = False
     clutched: bool = False
     works_J: np.ndarray | None = None
-    null_tank_J: float = float("nan")
+    null_tank_J: float | None = None
     null_scale: float = 1.0
     decomposer: PassiveDecomposition | None = field(default=None, repr=False)
     _decomposition: Decomposition | None = field(default=None, repr=False)
+
+    def energy_row(self) -> list[float]:
+        """The log's values of :meth:`TeleopController.energy_columns` for this tick."""
+        works = self.works_J.tolist()
+        return works if self.null_tank_J is None else works + [self.null_tank_J, self.null_scale]
 
     @property
     def decomposition(self) -> Decomposition:
@@ -200,18 +206,15 @@ class TeleopController:
         else:
             law = self.law.evaluate(s1m, s2, xE, tau_h, tau_e, self.decomposition)
         tau1, tau2, tau_L, tau_E, tau_null, damped, _ = law
-        terms = self._law_terms(law)
+        terms = self.energy.law_terms(law)
         n1 = len(tau1)
         if self._clutched:  # the hold is no term of the decomposed law
             terms[OTHER, n1:] = tau2
+        tau2 = tau2 + tau_null
         if self.master.has_gravity:
-            tau1 = tau1 + s1.g
-            terms[GRAVITY, :n1] = s1.g
+            tau1, terms[GRAVITY, :n1] = tau1 + s1.g, s1.g
         if self.slave.has_gravity:
-            tau2 = tau2 + tau_null + s2.g
-            terms[GRAVITY, n1:] = s2.g
-        else:
-            tau2 = tau2 + tau_null
+            tau2, terms[GRAVITY, n1:] = tau2 + s2.g, s2.g
         saturated = self._saturate(tau1, tau2)
         if saturated:  # the clipped-off torque, so that the terms add up to the applied
             terms[SATURATION] = np.concatenate((tau1, tau2)) - terms.sum(axis=0)
@@ -222,14 +225,17 @@ class TeleopController:
         return ControlOutput(
             tau1, tau2, tau_L, tau_E, tau_null, tau_h, xE, s1, s2, s1m,
             saturated, damped, self._clutched, self.energy.works.copy(),
-            float("nan") if tank is None else tank.level_J,
+            None if tank is None else tank.level_J,
             1.0 if tank is None else tank.scale,
             self.decomposition, d,
         )  # fmt: skip
 
+    def energy_columns(self) -> tuple[tuple[str, str], ...]:
+        """(name, unit) of the log's energy columns (:func:`log_columns`)."""
+        return log_columns(self._tank is not None)
+
     @property
-    def _tank(self):
-        """The null-space tank, or None."""
+    def _tank(self):  # the null-space tank, or None
         return None if self.null_space is None else self.null_space.tank
 
     def _angles(self, s1: RobotState, s2: RobotState) -> np.ndarray:
@@ -241,17 +247,6 @@ class TeleopController:
         interval = self.energy.advance(self._angles(s1, s2))
         if self._tank is not None:
             self._tank.book(interval[NULL_GRADIENT] + interval[NULL_DAMPING])
-
-    def _law_terms(self, law: LawTorques) -> np.ndarray:
-        """The term torques of the law's output (a law without terms: all as ``other``)."""
-        terms = self.energy.new_terms()
-        if law.terms is not None:
-            terms[: len(LAW_TERMS)] = law.terms
-        else:
-            n1 = len(law.tau1)
-            terms[OTHER, :n1] = law.tau1
-            terms[OTHER, n1:] = law.tau2 + law.tau_null
-        return terms
 
     def _hold_torques(self, d: Decomposition, s2: RobotState) -> LawTorques:
         """While clutched: master free, slave held (:meth:`_hold_torque`), null space on.

@@ -17,7 +17,6 @@ from typing import NamedTuple
 
 import numpy as np
 
-from teleop.control.energy_terms import COLUMNS as WORK_COLUMNS
 from teleop.control.teleop_controller import TeleopController
 from teleop.environment.environment import Environment
 from teleop.errors import ConfigError, listing
@@ -30,10 +29,6 @@ from teleop.robot.robot import Robot
 from teleop.simulation.log_layout import log_layout
 from teleop.simulation.run_log import RunLog
 from teleop.simulation.run_result import Divergence, RunResult
-
-#: Scalar log columns after W_env: the controller's works by term (docs/energy.md) [J], the
-#: null-space tank's level H_null [J] (nan: none) and its factor on the gradient torque.
-ENERGY_SCALARS = tuple((c, "J") for c in WORK_COLUMNS) + (("H_null", "J"), ("null_scale", "1"))
 
 #: A stop request checked at every tick: a ``threading.Event`` or a callable returning True.
 StopRequest = threading.Event | Callable[[], bool] | None
@@ -128,7 +123,8 @@ class Simulator:
     def log_layout(self):
         """The layout of this simulator's log (:func:`log_layout`)."""
         m, s = self.master, self.slave
-        return log_layout(m.nv, s.nv, m.task_dim, len(m.task.position_rows), ENERGY_SCALARS)
+        energy = self.controller.energy_columns()  # works by term, null-space tank
+        return log_layout(m.nv, s.nv, m.task_dim, len(m.task.position_rows), energy)
 
     # --------------------------------------------------------------------- run
     def run(
@@ -220,7 +216,7 @@ class Simulator:
         e_kin = e1.kinetic + e2.kinetic
         scalars = np.array(
             [out.clutched, out.saturated, out.damped, e_kin, e1.potential + e2.potential, *works]
-            + [*out.works_J, out.null_tank_J, out.null_scale],
+            + out.energy_row(),
             dtype=float,
         )
         f_e = np.zeros(len(s2.x)) if load2.f is None else load2.f

@@ -193,7 +193,7 @@ class _EnergyBooks:
         for name in TERM_WORKS:
             if name in names:
                 self.works.add(name, chunk.column(name))
-        if "H_null" in names and not np.isnan(chunk.column("H_null")).all():
+        if "H_null" in names:
             self.works.add("H_null", -chunk.column("H_null"))  # max of -H: the minimum
             self.works.add("null_scale", -chunk.column("null_scale"))
 
