@@ -70,8 +70,9 @@ def test_an_ideal_link_at_the_control_rate_gives_todays_run(spec):
     got = dict(_figures(scenario.summary(scenario.run())))
     assert got.keys() == expected.keys()
     for key, value in expected.items():
-        # a residual is a difference of works: compared against the total work
-        scale = expected["energy.total_abs_work_J"] if "residual" in key else abs(value)
+        # energy figures (residuals, gaps: differences of works) against the total work
+        work = expected["energy.total_abs_work_J"] if key.startswith("energy.") else 0.0
+        scale = max(abs(value), work)
         tol = 1e-12 * max(scale, 1e-300)
         assert abs(got[key] - value) <= tol, (key, got[key], value)
     stats = split.packet_stats()

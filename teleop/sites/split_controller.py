@@ -100,6 +100,10 @@ class SplitController:
         mp, sp = self.master_site.passivity, self.slave_site.passivity
         return LinkRecord(self._W, mp.E_pc + sp.E_pc, mp.level, sp.level, f1, xE_delayed)
 
+    def energy_columns(self) -> tuple[tuple[str, str], ...]:
+        """The slave site's controller's energy columns (its works by term, as it sees them)."""
+        return self.slave_site.controller.energy_columns()
+
     def log_groups(self) -> tuple[tuple[str, int, str, bool], ...]:
         """The log columns a split run adds: (name, size, unit, scalar) in :meth:`log_row` order."""
         robot = self.master_site.robot
