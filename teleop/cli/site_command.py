@@ -18,6 +18,7 @@ from teleop.cli.stop_request import StopRequest
 from teleop.errors import ConfigError
 from teleop.link.simulated_channel import JITTERS, ChannelParams
 from teleop.net.build import ROLES, NetParams, site_loop
+from teleop.net.ros2_joint_states import JointStatePublisher
 from teleop.net.site_loop import SiteRun
 from teleop.net.udp_channel import UdpEndpoint
 from teleop.net.watchdog import WatchdogParams
@@ -80,6 +81,15 @@ def add_parser(sub) -> None:
         default=0,
         help="change the process priority by this nice increment (< 0: higher, needs "
         "root or CAP_SYS_NICE)",
+    )
+    p.add_argument(
+        "--ros2",
+        action="store_true",
+        help="publish the arm's sensor_msgs/JointState on rt/teleop/<site>/joint_states "
+        "(Cyclone DDS, docs/network.md)",
+    )
+    p.add_argument(
+        "--ros2-every", type=int, default=10, help="publish every N ticks (10: 100 Hz at 1 kHz)"
     )
     p.set_defaults(handler=run, true_human_torque=False, **dict.fromkeys(_PAIR_FLAGS))
 
@@ -170,6 +180,8 @@ def run(args: argparse.Namespace) -> int:
         raise ConfigError("teleop site slave needs --listen PORT (where the master sends)")
     peer = _peer(args.peer, args.role)
     net = net_params(args)
+    if args.ros2_every < 1:
+        raise ConfigError(f"--ros2-every {args.ros2_every}: give a number of ticks >= 1")
     config = config_from_args(args)
     config_file = Path(args.config) if Path(args.config).is_file() else None
     name = f"{config['name']}-{args.role}"
@@ -179,6 +191,8 @@ def run(args: argparse.Namespace) -> int:
     endpoint = UdpEndpoint(args.listen or 0, peer, args.host)
     try:
         loop = site_loop(args.role, scenario, endpoint, net)
+        if args.ros2:
+            loop.publisher = JointStatePublisher(args.role, loop.robot.joint_names, args.ros2_every)
         print(
             f"teleop site {args.role}: UDP port {endpoint.port}, waiting for the peer", flush=True
         )

@@ -49,6 +49,7 @@ class MasterLoop(SiteLoop):
         self._start, self._seq, self._next_hello = s1, 0, 0.0
         self._f1 = site.force_layout.slices()["f1"]
         self.W_ctrl = self.W_human = self.W_port = 0.0
+        self.tau = np.zeros(self.robot.nv)  # the torque applied at the last tick [N m]
 
     @property
     def incoming(self):
@@ -90,6 +91,7 @@ class MasterLoop(SiteLoop):
         out.send(t, packet)
         rx, state, gain = self.receive()
         act = self.site.act(s1, self._faded(rx, gain), self.dt)
+        self.tau = act.tau1
         self.W_port -= float(act.f1 @ s1.xdot) * self.dt
         e = self.plant.energy(s1)
         p = self.site.passivity

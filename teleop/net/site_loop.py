@@ -65,6 +65,7 @@ class SiteLoop(ABC):
         self.dt, self.h, self.substeps = sim.control_dt, sim.physics_dt, sim.substeps
         self.limiter = RateLimiter(self.dt)
         self.watchdog = Watchdog(watchdog)
+        self.publisher = None  # a JointStatePublisher (``--ros2``), or None
         self.one_way_min_s = math.inf  # min over packets of (receive time - sender's stamp)
         self._rx_seq = -1
 
@@ -143,6 +144,8 @@ class SiteLoop(ABC):
                     f"{self.watchdog.params.peer_timeout_s:g} s (peer timeout)"
                 )
                 break
+            if self.publisher is not None:
+                self.publisher.tick(k, self.robot.angles(self.q), self.v, self.tau)
             if stop():
                 status, message = EXIT_INTERRUPTED, f"interrupted at t = {k * self.dt:.3f} s"
                 break
@@ -185,6 +188,9 @@ class SiteLoop(ABC):
             "rejected": rx.rejects()._asdict(),
             "one_way_min_s": None if math.isinf(self.one_way_min_s) else self.one_way_min_s,
             "exit": {"status": status, "message": message},
+            "ros2": None
+            if self.publisher is None
+            else {"topic": self.publisher.topic, "published": self.publisher.published},
         }
 
 

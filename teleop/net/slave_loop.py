@@ -43,6 +43,7 @@ class SlaveLoop(SiteLoop):
         self._clutch = site.state_layout.slices()["clutch"]
         self._x = site.state_layout.slices()["x"]
         self.W_ctrl = self.W_env = self.W_port = 0.0
+        self.tau = np.zeros(self.robot.nv)  # the torque applied at the last tick [N m]
 
     @property
     def incoming(self):
@@ -73,6 +74,7 @@ class SlaveLoop(SiteLoop):
         out.send(t, self.site.packet(t, k, step.f1, out.ready(t)))
         self.W_port += float(step.f1_held @ step.xdot1_used) * self.dt
         o = step.out
+        self.tau = o.tau2
         e = self.plant.energy(s2)
         p = self.site.passivity
         x1 = self._x1_start if packet is None else packet.payload[self._x][: self.k]
