@@ -12,26 +12,26 @@ from teleop.simulation import Scenario
 
 def test_ledger_books_the_held_torque_times_the_displacement():
     ledger = EnergyLedger(1, 2)
-    ledger.start(np.array([0.0, 1.0, 2.0]))
+    ledger.start(np.array([0.0]), np.array([1.0, 2.0]))
     terms = ledger.new_terms()
     terms[0] = [1.0, 2.0, 3.0]
     terms[5] = [0.0, -1.0, 0.5]
     ledger.hold(terms)
-    interval = ledger.advance(np.array([0.1, 1.2, 1.9]))
+    interval = ledger.advance(np.array([0.1]), np.array([1.2, 1.9]))
     assert interval[0] == pytest.approx(0.1 + 0.4 - 0.3)
     assert interval[5] == pytest.approx(-0.2 - 0.05)
-    ledger.advance(np.array([0.2, 1.2, 1.9]))  # the same torques held again
+    ledger.advance(np.array([0.2]), np.array([1.2, 1.9]))  # the same torques held again
     assert ledger.works[0] == pytest.approx(0.2 + 0.1)
     assert ledger.by_term()[TERMS[5]] == pytest.approx(-0.25)
 
 
 def test_ledger_wraps_a_continuous_joint_crossing_pi():
     ledger = EnergyLedger(1, 0, wrap=True)
-    ledger.start(np.array([np.pi - 0.01]))
+    ledger.start(np.array([np.pi - 0.01]), np.zeros(0))
     terms = ledger.new_terms()
     terms[0] = [2.0]
     ledger.hold(terms)
-    ledger.advance(np.array([-np.pi + 0.01]))  # moved +0.02 rad across the cut
+    ledger.advance(np.array([-np.pi + 0.01]), np.zeros(0))  # moved +0.02 rad across the cut
     assert ledger.works[0] == pytest.approx(0.04)
 
 

@@ -65,8 +65,9 @@ class LawTorques(NamedTuple):
         tau_null: Projected null-space torque (n2,) [N m], eq. (37), added to the slave's.
         damped: Some task inverse was damped near a singularity.
         terms: Joint torques of the law's terms (len(LAW_TERMS), n1 + n2) [N m] that add up
-            to [tau1; tau2 + tau_null] (:mod:`teleop.control.energy_terms`), or None: the
-            energy books then hold the law's torque as one term, ``other``.
+            to [tau1; tau2 + tau_null] (:mod:`teleop.control.energy_terms`; or all
+            len(TERMS) rows, the others zero), or None: the energy books then hold the
+            law's torque as one term, ``other``.
     """
 
     tau1: np.ndarray

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from teleop.control.control_law import Law, LawTorques
-from teleop.control.energy_terms import LAW_TERMS, NULL_DAMPING, NULL_GRADIENT
+from teleop.control.energy_terms import LAW_TERMS, NULL_DAMPING, NULL_GRADIENT, TERMS
 from teleop.control.gains import ShapeGains
 from teleop.control.null_space_controller import NullSpaceController
 from teleop.decomposition.passive_decomposition import PassiveDecomposition
@@ -64,12 +64,12 @@ class StandardLaw(Law):
         else:
             tau_n, damping = null.gradient_torque(s2), null.gains.damping
         out = np.empty(n1 + 2 * n2 + 2 * m)
-        terms = np.empty((len(LAW_TERMS), n1 + n2))
+        terms = np.zeros((len(TERMS), n1 + n2))  # the kernel fills the law's rows
         damped = decomposed_control(
             s1.J, s1.Jdot, s1.M, s1.C, s1.xdot,
             s2.J, s2.Jdot, s2.M, s2.C, s2.xdot, s2.v,
             xE, tau_h, tau_e, self.shape.kp, self.shape.kv, tau_n, damping,
-            decomposer.mode_code, decomposer.singular_threshold, out, terms,
+            decomposer.mode_code, decomposer.singular_threshold, out, terms[: len(LAW_TERMS)],
         )  # fmt: skip
         a, b, c, d = n1, n1 + n2, n1 + n2 + m, n1 + n2 + 2 * m
         tau_null = out[d:]

@@ -17,6 +17,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from teleop.jit.energy_kernel import book_period
+
 #: Terms the standard law's kernel gives (rows of :attr:`LawTorques.terms`).
 LAW_TERMS = (
     "shape_spring",
@@ -63,27 +65,28 @@ class EnergyLedger:
         self.n1, self.n2, self.wrap = n1, n2, wrap
         self.start(None)
 
-    def start(self, angles: np.ndarray | None) -> None:
-        """Reset the books at the joint coordinates [theta1; theta2] (n1 + n2,) [rad]."""
+    def start(self, theta1: np.ndarray | None, theta2: np.ndarray | None = None) -> None:
+        """Reset the books at the joint coordinates theta1 (n1,), theta2 (n2,) [rad]."""
         self.works = np.zeros(len(TERMS))
         self.interval = np.zeros(len(TERMS))
         self._held = np.zeros((len(TERMS), self.n1 + self.n2))
-        self._angles = None if angles is None else np.array(angles, dtype=float)
+        self._angles = None if theta1 is None else np.concatenate((theta1, theta2))
 
     def new_terms(self) -> np.ndarray:
         """A zeroed (len(TERMS), n1 + n2) array for the coming tick's term torques [N m]."""
         return np.zeros((len(TERMS), self.n1 + self.n2))
 
-    def advance(self, angles: np.ndarray) -> np.ndarray:
-        """Book the held torques over the motion to ``angles`` [rad]; the period's works [J]."""
-        angles = np.array(angles, dtype=float)
-        if self._angles is not None:
-            dq = angles - self._angles
-            if self.wrap:
-                dq = np.remainder(dq + np.pi, 2.0 * np.pi) - np.pi
-            self.interval = self._held @ dq
-            self.works += self.interval
-        self._angles = angles
+    def advance(self, theta1: np.ndarray, theta2: np.ndarray) -> np.ndarray:
+        """Book the held torques over the motion to theta1, theta2 [rad]; the period's works.
+
+        Returns:
+            The works of the period by term (len(TERMS),) [J].
+        """
+        if self._angles is None:
+            self._angles = np.concatenate((theta1, theta2))
+        else:
+            args = self._held, self._angles, theta1, theta2, self.wrap, self.works, self.interval
+            book_period(*args)
         return self.interval
 
     def hold(self, terms: np.ndarray) -> None:
@@ -91,7 +94,12 @@ class EnergyLedger:
         self._held = terms
 
     def law_terms(self, law) -> np.ndarray:
-        """The term torques of a :class:`LawTorques` (without terms: all as ``other``)."""
+        """The term torques of a :class:`LawTorques` (without terms: all as ``other``).
+
+        Terms of all :data:`TERMS` rows are used as they are (the rows after the law's zero).
+        """
+        if law.terms is not None and law.terms.shape[0] == len(TERMS):
+            return law.terms
         terms = self.new_terms()
         if law.terms is not None:
             terms[: len(LAW_TERMS)] = law.terms

@@ -153,7 +153,7 @@ class TeleopController:
             self.observer.reset(s1.v)
         self.mapping.start(s1, s2)
         self._clutch_wanted = self._clutched = False
-        self.energy.start(self._angles(s1, s2))
+        self.energy.start(*self._angles(s1, s2))
         if self._tank is not None:
             self._tank.reset()
 
@@ -238,13 +238,13 @@ class TeleopController:
     def _tank(self):  # the null-space tank, or None
         return None if self.null_space is None else self.null_space.tank
 
-    def _angles(self, s1: RobotState, s2: RobotState) -> np.ndarray:
-        """[theta1; theta2] (n1 + n2,) [rad], the coordinates the energy books use."""
-        return np.concatenate((self.master.angles(s1.q), self.slave.angles(s2.q)))
+    def _angles(self, s1: RobotState, s2: RobotState) -> tuple[np.ndarray, np.ndarray]:
+        """(theta1, theta2) [rad], the joint coordinates the energy books use."""
+        return self.master.angles(s1.q), self.slave.angles(s2.q)
 
     def _book_energy(self, s1: RobotState, s2: RobotState) -> None:
         """Book the last period's works; feed the null-space tank its torque's work."""
-        interval = self.energy.advance(self._angles(s1, s2))
+        interval = self.energy.advance(*self._angles(s1, s2))
         if self._tank is not None:
             self._tank.book(interval[NULL_GRADIENT] + interval[NULL_DAMPING])
 
