@@ -62,6 +62,9 @@ def test_two_site_processes_match_the_simulated_run(tmp_path):
     assert merged["net"]["slave"]["rejected"] == sent  # counted and ignored, the run went on
     log = RunLog.read(tmp_path / "merged")  # a normal run folder: log, layout and plots
     assert log.rows > 0.99 * RUN_S * 1000 and (tmp_path / "merged" / "plots").is_dir()
+    page = tmp_path / "replay.html"
+    assert main(["replay", str(tmp_path / "merged"), "--html", str(page)]) == 0
+    assert page.stat().st_size > 0
 
 
 FAST_PATH = ("operator.waypoints=[[0.0, 'start'], [0.5, 'start'], [3.0, 0.02, -0.19], "

@@ -10,7 +10,6 @@ ROS 2 type names (``<package>::msg::dds_::<Type>_``), which is what lets ROS 2 m
 The participant is created before the loop (about 150 ms).
 """
 
-
 import time
 from dataclasses import dataclass
 
