@@ -98,3 +98,36 @@ def test_without_the_tank_the_secondary_task_holds_closely(runs):
     log, _ = runs["none"]
     t, q2 = log.column("t"), log.block("q2")
     assert np.abs(q2[t >= 5.0, 1] - q2[t >= 5.0, 2]).max() < 0.02  # [rad]
+
+
+def _omni3_panda_circle(duration_s: float) -> dict:
+    """phantom_omni_3dof -> panda (xyz, gravity on), steady circle, joint centering."""
+    return {
+        "name": "omni3_panda_circle",
+        "mode": "consistent",
+        "duration_s": duration_s,
+        "integrator": "semi_implicit",
+        "task": {"axes": "xyz"},
+        "master": {"urdf": "phantom_omni_3dof"},
+        "slave": {"urdf": "panda"},
+        "observer": {"enabled": False},
+        "null_space": {"passivity": "tank", "tasks": [{"type": "joint_centering"}]},
+        "operator": {"circle": {"radius_m": 0.02, "frequency_hz": 0.2, "ramp_s": 2.0}},
+    }
+
+
+def test_on_a_spatial_pair_the_tank_bounds_w_ctrl_less_gravity_and_the_arm_keeps_centered():
+    scenario = Scenario.from_config(PairConfig.from_dict(_omni3_panda_circle(30.0)))
+    result = scenario.run()
+    energy = scenario.summary(result)["energy"]
+    log = result.log
+    net = log.column("W_ctrl") - log.column("W_gravity_comp")  # gravity's: the change of E_pot
+    assert np.all(net <= energy["W_ctrl_bound_J"] + 1e-6)
+    assert energy["W_ctrl_over_bound_J"] <= 1e-6
+    t = log.column("t")
+    late = t >= 5.0
+    error = np.linalg.norm(log.block("xE")[late], axis=1).max()
+    excursion = np.abs(log.block("q2")[late] - log.block("q2")[0]).max()
+    print(f"omni3 -> panda: xE {1e3 * error:.5f} mm, joints within {excursion:.3f} rad")
+    assert error < 1e-3  # [m]
+    assert excursion < 0.5  # [rad]: the centering keeps the arm near q2(0)

@@ -108,14 +108,16 @@ class Scenario:
             limits=(self.master.limits, self.slave.limits),
             integrator=c["integrator"],
         )
-        figures["energy"] |= self._energy_bound(result, figures["energy"]["W_ctrl_max_J"])
+        energy = figures["energy"]
+        energy |= self._energy_bound(result, energy.get("W_ctrl_less_gravity_max_J"))
         return figures
 
-    def _energy_bound(self, result: RunResult, w_ctrl_max_J: float) -> dict:
+    def _energy_bound(self, result: RunResult, w_ctrl_max_J: float | None) -> dict:
         """The initial shape energy and, with a null-space tank, the bound of eq. (15).
 
-        E_shape(0) = 1/2 xE(0)^T Kp xE(0) [J]; bound W_ctrl <= H_null(0) + E_shape(0) [J],
-        and max_t W_ctrl(t) minus it (``docs/energy.md``).
+        E_shape(0) = 1/2 xE(0)^T Kp xE(0) [J]; bound W_ctrl <= H_null(0) + E_shape(0) [J]
+        (W_ctrl less the gravity compensation's work, the change of E_pot), and max_t of
+        W_ctrl(t) less gravity minus it (``docs/energy.md``).
         """
         first = next(result.log.chunks(rows=1), None)
         if first is None:
@@ -124,7 +126,7 @@ class Scenario:
         shape0 = 0.5 * float(xE0 @ (self.controller.shape.kp * xE0))
         figures = {"shape_energy_0_J": shape0}
         null = self.controller.null_space
-        if null is not None and null.tank is not None:
+        if null is not None and null.tank is not None and w_ctrl_max_J is not None:
             bound = min(null.tank.params.initial_J, null.tank.params.max_J) + shape0
             figures |= {"W_ctrl_bound_J": bound, "W_ctrl_over_bound_J": w_ctrl_max_J - bound}
         return figures

@@ -193,6 +193,9 @@ class _EnergyBooks:
         for name in TERM_WORKS:
             if name in names:
                 self.works.add(name, chunk.column(name))
+        if "W_gravity_comp" in names:  # its work is the change of E_pot, which E carries
+            net = chunk.column("W_ctrl") - chunk.column("W_gravity_comp")
+            self.works.add("W_ctrl_less_gravity", net)
         if "H_null" in names:
             self.works.add("H_null", -chunk.column("H_null"))  # max of -H: the minimum
             self.works.add("null_scale", -chunk.column("null_scale"))
@@ -222,6 +225,7 @@ class _EnergyBooks:
             "by_term": by_term,
             "by_term_sum_J": total,
             "by_term_gap_J": w.last["W_ctrl"] - total,
+            "W_ctrl_less_gravity_max_J": w.max["W_ctrl_less_gravity"],
         }
         if "H_null" in w.last:
             figures["null_tank"] = {
