@@ -10,7 +10,7 @@ import time
 
 import numpy as np
 import pytest
-from net_helpers import first_index, site_log, site_pair, summary
+from net_helpers import PRIORITY, SiteProcess, first_index, free_port, site_log, site_pair, summary
 
 from teleop.cli.main import main
 from teleop.configs import PairConfig
@@ -45,8 +45,18 @@ def test_two_site_processes_match_the_simulated_run(tmp_path):
         sent = _junk(port)
         assert master.finish(RUN_S + 60) == 0, master.stderr
         assert slave.finish(30) == 0, slave.stderr
-    assert main(["merge", str(tmp_path / "master"), str(tmp_path / "slave"), "--out",
-                 str(tmp_path / "merged")]) == 0  # fmt: skip
+    assert (
+        main(
+            [
+                "merge",
+                str(tmp_path / "master"),
+                str(tmp_path / "slave"),
+                "--out",
+                str(tmp_path / "merged"),
+            ]
+        )
+        == 0
+    )
     merged = summary(tmp_path / "merged")
     config = PairConfig.load("paper").with_overrides(duration_s=RUN_S, settling_time_s=4.0)
     ref = Scenario.from_config(config)
@@ -67,20 +77,45 @@ def test_two_site_processes_match_the_simulated_run(tmp_path):
     assert page.stat().st_size > 0
 
 
-FAST_PATH = ("operator.waypoints=[[0.0, 'start'], [0.5, 'start'], [3.0, 0.02, -0.19], "
-             "[4.0, 0.02, -0.215], [7.0, 0.02, -0.215]]")  # fmt: skip
+FAST_PATH = (
+    "operator.waypoints=[[0.0, 'start'], [0.5, 'start'], [3.0, 0.02, -0.19], "
+    "[4.0, 0.02, -0.215], [7.0, 0.02, -0.215]]"
+)
 
 
 @pytest.mark.parametrize("passivity", ["tdpa", "tank"])
 def test_a_delayed_lossy_real_link_stays_passive_with_wall_contact(tmp_path, passivity):
     duration = 7.0
-    extra = ["--set", FAST_PATH, "--set", "settling_time_s=5.0", "--delay-ms", "25",
-             "--loss", "0.05", "--passivity", passivity, "--seed", "3"]  # fmt: skip
+    extra = [
+        "--set",
+        FAST_PATH,
+        "--set",
+        "settling_time_s=5.0",
+        "--delay-ms",
+        "25",
+        "--loss",
+        "0.05",
+        "--passivity",
+        passivity,
+        "--seed",
+        "3",
+    ]
     with site_pair(tmp_path, "paper", duration, extra) as (master, slave, _):
         assert master.finish(duration + 90) == 0, master.stderr
         assert slave.finish(30) == 0, slave.stderr
-    assert main(["merge", str(tmp_path / "master"), str(tmp_path / "slave"), "--out",
-                 str(tmp_path / "merged"), "--no-plots"]) == 0  # fmt: skip
+    assert (
+        main(
+            [
+                "merge",
+                str(tmp_path / "master"),
+                str(tmp_path / "slave"),
+                "--out",
+                str(tmp_path / "merged"),
+                "--no-plots",
+            ]
+        )
+        == 0
+    )
     s = summary(tmp_path / "merged")
     assert s["diverged"] is None
     assert s["coordination_error_m"]["max"] < 0.2  # bounded: the start error is 0.107 m
@@ -138,8 +173,21 @@ def test_the_master_fades_its_force_when_the_slave_is_killed(tmp_path):
 
 def test_a_site_whose_peer_never_comes_stops_after_the_connect_timeout(tmp_path, capsys):
     out = tmp_path / "alone"
-    status = main(["site", "slave", "paper", "--listen", "0", "--host", "127.0.0.1",
-                   "--connect-timeout", "0.3", "--out", str(out)])  # fmt: skip
+    status = main(
+        [
+            "site",
+            "slave",
+            "paper",
+            "--listen",
+            "0",
+            "--host",
+            "127.0.0.1",
+            "--connect-timeout",
+            "0.3",
+            "--out",
+            str(out),
+        ]
+    )
     assert status == EXIT_PEER_LOST and not out.exists()
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "connect timeout" in err[0]
@@ -182,3 +230,37 @@ def test_when_packets_come_back_the_slave_relatches_instead_of_jumping(tmp_path)
     assert err[back + 1] < 1e-3  # re-latched: the mapped master is where the slave is
     x2 = log.block("x2")
     assert np.max(np.linalg.norm(np.diff(x2[fire - 5 : back + 200], axis=0), axis=1)) < 1e-4
+
+
+def test_a_master_started_before_its_slave_waits_for_it(tmp_path):
+    port = free_port()
+    common = ["--duration", "2", *PRIORITY]
+    master = SiteProcess(
+        [
+            "master",
+            "paper",
+            "--peer",
+            f"127.0.0.1:{port}",
+            "--out",
+            str(tmp_path / "master"),
+            *common,
+        ],
+        tmp_path,
+    )
+    slave = None
+    try:
+        master.wait_for("waiting for the peer")
+        time.sleep(1.0)  # hellos go to a closed port meanwhile
+        assert master.proc.poll() is None
+        slave = SiteProcess(
+            ["slave", "paper", "--listen", str(port), "--out", str(tmp_path / "slave"), *common],
+            tmp_path,
+        )
+        assert master.finish(90) == 0, master.stderr
+        assert slave.finish(30) == 0, slave.stderr
+    finally:
+        for p in (master, slave):
+            if p is not None:
+                p.kill()
+    s = summary(tmp_path / "master")
+    assert s["loop"]["ticks"] == 2001 and s["watchdog"]["ticks"]["connecting"] == 0
