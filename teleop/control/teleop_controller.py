@@ -2,11 +2,10 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-
 import numpy as np
 
 from teleop.control.control_law import Law, LawTorques
+from teleop.control.control_output import ControlOutput
 from teleop.control.decomposed_control_law import StandardLaw
 from teleop.control.energy_terms import (
     GRAVITY,
@@ -27,65 +26,6 @@ from teleop.observer.human_torque_observer import HumanTorqueObserver
 from teleop.robot.robot import Robot
 from teleop.robot.robot_state import RobotState
 from teleop.robot.task_space import task_error
-
-
-@dataclass(eq=False, slots=True)
-class ControlOutput:
-    """What one control step computed.
-
-    Attributes:
-        tau1: Master joint torque to apply (n1,) [N m], after saturation.
-        tau2: Slave joint torque to apply (n2,) [N m], after saturation.
-        tau_L: Locked-system force (m,) [N], eq. (35).
-        tau_E: Shape-system force (m,) [N], eq. (32).
-        tau_null: Projected null-space torque (n2,) [N m], eq. (37).
-        tau_h_used: Human joint torque the controller used (estimate or true) [N m].
-        xE: Coordination error x1 - x2 (m,) [m] (master mapped), eq. (34).
-        master: The master's state (its own coordinates).
-        slave: The slave's state.
-        mapped_master: The master's state in the slave's task coordinates.
-        saturated: Some torque hit the URDF's effort limit and was clipped.
-        damped: Some task inverse was damped near a singularity.
-        clutched: The clutch was pressed (slave holding, master free).
-        works_J: Cumulative work of each term of the applied torques through this tick
-            (len(TERMS),) [J] (:mod:`teleop.control.energy_terms`).
-        null_tank_J: Level of the null-space tank H_null [J] (None: no tank).
-        null_scale: The tank's factor on the null-space gradient torque (1: no tank).
-    """
-
-    tau1: np.ndarray
-    tau2: np.ndarray
-    tau_L: np.ndarray
-    tau_E: np.ndarray
-    tau_null: np.ndarray
-    tau_h_used: np.ndarray
-    xE: np.ndarray
-    master: RobotState
-    slave: RobotState
-    mapped_master: RobotState
-    saturated: bool = False
-    damped: bool = False
-    clutched: bool = False
-    works_J: np.ndarray | None = None
-    null_tank_J: float | None = None
-    null_scale: float = 1.0
-    decomposer: PassiveDecomposition | None = field(default=None, repr=False)
-    _decomposition: Decomposition | None = field(default=None, repr=False)
-
-    def energy_row(self) -> list[float]:
-        """The log's values of :meth:`TeleopController.energy_columns` for this tick."""
-        works = self.works_J.tolist()
-        return works if self.null_tank_J is None else works + [self.null_tank_J, self.null_scale]
-
-    @property
-    def decomposition(self) -> Decomposition:
-        """The full decomposition at this state, computed on first access.
-
-        The control step itself forms only what its torques need.
-        """
-        if self._decomposition is None:
-            self._decomposition = self.decomposer.decompose(self.mapped_master, self.slave)
-        return self._decomposition
 
 
 class TeleopController:
@@ -153,7 +93,7 @@ class TeleopController:
             self.observer.reset(s1.v)
         self.mapping.start(s1, s2)
         self._clutch_wanted = self._clutched = False
-        self.energy.start(*self._angles(s1, s2))
+        self.energy.start(self.master.angles(s1.q), self.slave.angles(s2.q))
         if self._tank is not None:
             self._tank.reset()
 
@@ -205,12 +145,27 @@ class TeleopController:
             law = self._hold_torques(d, s2)
         else:
             law = self.law.evaluate(s1m, s2, xE, tau_h, tau_e, self.decomposition)
-        tau1, tau2, tau_L, tau_E, tau_null, damped, _ = law
-        terms = self.energy.law_terms(law)
-        n1 = len(tau1)
+        tau1, tau2, saturated = self._apply(law, s1, s2)
+        if self.observer is not None:
+            self.observer.commit(tau1)
+        tank = self._tank
+        return ControlOutput(
+            tau1, tau2, law.tau_L, law.tau_E, law.tau_null, tau_h, xE, s1, s2, s1m,
+            saturated, law.damped, self._clutched, self.energy.works.copy(),
+            None if tank is None else tank.level_J,
+            1.0 if tank is None else tank.scale,
+            self.decomposition, d,
+        )  # fmt: skip
+
+    def _apply(self, law: LawTorques, s1: RobotState, s2: RobotState):
+        """(tau1, tau2, saturated): the law's torques with gravity compensation, clipped.
+
+        Their terms (the law's, gravity, what was clipped off) are held for the energy books.
+        """
+        tau1, tau2 = law.tau1, law.tau2 + law.tau_null
+        terms, n1 = self.energy.law_terms(law), len(tau1)
         if self._clutched:  # the hold is no term of the decomposed law
-            terms[OTHER, n1:] = tau2
-        tau2 = tau2 + tau_null
+            terms[OTHER, n1:] = law.tau2
         if self.master.has_gravity:
             tau1, terms[GRAVITY, :n1] = tau1 + s1.g, s1.g
         if self.slave.has_gravity:
@@ -219,16 +174,7 @@ class TeleopController:
         if saturated:  # the clipped-off torque, so that the terms add up to the applied
             terms[SATURATION] = np.concatenate((tau1, tau2)) - terms.sum(axis=0)
         self.energy.hold(terms)
-        if self.observer is not None:
-            self.observer.commit(tau1)
-        tank = self._tank
-        return ControlOutput(
-            tau1, tau2, tau_L, tau_E, tau_null, tau_h, xE, s1, s2, s1m,
-            saturated, damped, self._clutched, self.energy.works.copy(),
-            None if tank is None else tank.level_J,
-            1.0 if tank is None else tank.scale,
-            self.decomposition, d,
-        )  # fmt: skip
+        return tau1, tau2, saturated
 
     def energy_columns(self) -> tuple[tuple[str, str], ...]:
         """(name, unit) of the log's energy columns (:func:`log_columns`)."""
@@ -238,13 +184,9 @@ class TeleopController:
     def _tank(self):  # the null-space tank, or None
         return None if self.null_space is None else self.null_space.tank
 
-    def _angles(self, s1: RobotState, s2: RobotState) -> tuple[np.ndarray, np.ndarray]:
-        """(theta1, theta2) [rad], the joint coordinates the energy books use."""
-        return self.master.angles(s1.q), self.slave.angles(s2.q)
-
     def _book_energy(self, s1: RobotState, s2: RobotState) -> None:
         """Book the last period's works; feed the null-space tank its torque's work."""
-        interval = self.energy.advance(*self._angles(s1, s2))
+        interval = self.energy.advance(self.master.angles(s1.q), self.slave.angles(s2.q))
         if self._tank is not None:
             self._tank.book(interval[NULL_GRADIENT] + interval[NULL_DAMPING])
 
