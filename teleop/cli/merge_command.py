@@ -86,8 +86,8 @@ def run(args: argparse.Namespace) -> int:
     config = PairConfig.load(str(Path(args.master_dir) / CONFIG_FILE))
     folder = OutputFolder.check(args.out, config["name"], None, args.force)
     scenario = Scenario.from_config(config)
-    theta = clock_offset(master, slave)
     mlog, slog = RunLog.read(args.master_dir), RunLog.read(args.slave_dir)
+    theta = clock_offset(mlog.view(), slog.view(), scenario.simulator.control_dt)
     log = merge_logs(scenario, mlog.view(), slog.view(), theta)
     if log.rows == 0:
         raise ConfigError(f"{args.master_dir!r} and {args.slave_dir!r} share no time span")

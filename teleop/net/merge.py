@@ -1,12 +1,17 @@
 """Join a master site's and a slave site's run folders into one run's log (docs/network.md).
 
-The sites stamp their packets with their own tick clocks. Each site records the smallest
-(receive time - sender's stamp) over the packets it got: at the slave d_ms = theta + delta_ms,
-at the master d_sm = -theta + delta_sm, with theta the slave's clock minus the master's and
-delta the smallest one-way delays. With equal smallest delays both ways (a symmetric
-network, as NTP assumes) theta = (d_ms - d_sm) / 2. The slave's rows are put on the master's
-clock (t - theta) and interpolated linearly at the master's ticks, over the time both logs
-cover. The result has the log layout of ``teleop run`` plus the link's columns.
+The rows are joined on wall-clock time: a site that falls behind its schedule (a stall, then
+the catch-up) keeps its tick times but not their relation to the other site's, while the
+packets cross at wall-clock instants. Each row holds the sender's stamp of the newest packet
+(``rx_stamp``, the sender's tick time k T, so the sender's row k and its ``t_wall`` say when
+it was sent). Over all rows, d_ms = min(slave t_wall - master t_wall at sending) = theta +
+delta_ms and d_sm = min(master t_wall - slave t_wall at sending) = -theta + delta_sm, with
+theta the slave's wall clock (since its tick 0) minus the master's and delta the smallest
+one-way delays (quantised to the receiving tick). With equal smallest delays both ways (a
+symmetric network, as NTP assumes) theta = (d_ms - d_sm) / 2. The slave's rows are put on
+the master's wall clock (t_wall - theta) and interpolated linearly at the master's ticks,
+over the time both logs cover. The result has the log layout of ``teleop run`` plus the
+link's columns; its ``t`` is the master's tick time.
 """
 
 from __future__ import annotations
@@ -20,12 +25,24 @@ from teleop.simulation.scenario import Scenario
 from teleop.sites.build import build_split
 
 
-def clock_offset(master: dict, slave: dict) -> float:
-    """Theta [s], the slave's clock minus the master's, from the sites' summaries."""
-    d_ms, d_sm = slave.get("one_way_min_s"), master.get("one_way_min_s")
-    if d_ms is None or d_sm is None:
+def clock_offset(master: LogView, slave: LogView, dt: float) -> float:
+    """Theta [s]: the slave's wall clock minus the master's (module docstring); dt [s]."""
+    d_ms, d_sm = _min_age(slave, master, dt), _min_age(master, slave, dt)
+    if not (np.isfinite(d_ms) and np.isfinite(d_sm)):
         return 0.0
     return 0.5 * (d_ms - d_sm)
+
+
+def _min_age(receiver: LogView, sender: LogView, dt: float) -> float:
+    """The smallest (receiver's t_wall - sender's t_wall at sending) over the rows [s]."""
+    stamp = receiver.column("rx_stamp")
+    valid = np.isfinite(stamp) & (stamp >= 0)
+    k = np.round(stamp[valid] / dt).astype(int)
+    inside = k < sender.rows
+    if not inside.any():
+        return float("nan")
+    sent = sender.column("t_wall")[k[inside]]
+    return float(np.min(receiver.column("t_wall")[valid][inside] - sent))
 
 
 def merged_layout(scenario: Scenario) -> LogLayout:
@@ -39,18 +56,25 @@ def merged_layout(scenario: Scenario) -> LogLayout:
 
 
 def merge_logs(scenario: Scenario, master: LogView, slave: LogView, theta: float) -> RunLog:
-    """The run's log: the master's ticks, the slave's rows interpolated at them."""
-    tm = master.column("t")
-    ts = slave.column("t") - theta
-    keep = (tm >= ts[0]) & (tm <= ts[-1])
-    tm = tm[keep]
+    """The run's log: the master's ticks, the slave's rows interpolated at their instants.
+
+    Args:
+        scenario: The run's scenario (robots, mapping).
+        master: The master site's log.
+        slave: The slave site's log.
+        theta: The slave's wall clock minus the master's [s] (:func:`clock_offset`).
+    """
+    wall = master.column("t_wall")
+    ts = slave.column("t_wall") - theta
+    keep = (wall >= ts[0]) & (wall <= ts[-1])
+    tw, tm = wall[keep], master.column("t")[keep]
 
     def mc(name):
         return master.block(name)[keep]
 
     def sc(name):
         block = slave.block(name)
-        return np.column_stack([np.interp(tm, ts, block[:, j]) for j in range(block.shape[1])])
+        return np.column_stack([np.interp(tw, ts, block[:, j]) for j in range(block.shape[1])])
 
     def ss(name):
         return sc(name)[:, 0]
