@@ -238,6 +238,7 @@ class PythonStandardLaw(ControlLaw):
         self.shape, self.null_space = shape, null_space
 
     def torques(self, d, inputs):
+        \"\"\"The torques of the three laws at the decomposition d.\"\"\"
         _, tau_fE = d.split_forces(inputs.tau_h, inputs.tau_e)  # (28)-(29)
         tau_E = d.C_EL @ d.xL_dot - self.shape.kv * d.xE_dot - self.shape.kp * d.xE - tau_fE
         tau_L = d.C_LE @ d.xE_dot
