@@ -17,9 +17,10 @@ import numpy as np
 
 from teleop.simulation.run_log import RunLog
 
-#: The sites' priority: raised when the tests run as root, as a lab runs a real-time loop on a
-#: shared computer (the machine running the tests is shared with other jobs).
-PRIORITY = ["--nice", "-10"] if os.geteuid() == 0 else []
+#: The sites' scheduling: the real-time policy when the tests run as root, as a lab runs a
+#: real-time loop on a shared computer (the machine running the tests is shared with other
+#: jobs: at the normal policy a site may lose the processor for more than the watchdog time).
+PRIORITY = ["--realtime", "10"] if os.geteuid() == 0 else []
 STARTUP_S = 90.0  # bound on a site's start (imports, model loading, warm-up) on a busy machine
 
 

@@ -83,6 +83,14 @@ def add_parser(sub) -> None:
         "root or CAP_SYS_NICE)",
     )
     p.add_argument(
+        "--realtime",
+        type=int,
+        default=None,
+        metavar="PRIORITY",
+        help="run the loop under the SCHED_RR real-time policy at PRIORITY (1-99; needs root "
+        "or CAP_SYS_NICE)",
+    )
+    p.add_argument(
         "--ros2",
         action="store_true",
         help="publish the arm's sensor_msgs/JointState on rt/teleop/<site>/joint_states "
@@ -149,6 +157,22 @@ def _renice(increment: int) -> None:
         ) from None
 
 
+def _realtime(priority: int | None) -> None:
+    """Put the process under the round-robin real-time policy (Linux)."""
+    if priority is None:
+        return
+    if not 1 <= priority <= 99:
+        raise ConfigError(f"--realtime {priority}: give a priority in 1 .. 99")
+    try:
+        os.sched_setscheduler(0, os.SCHED_RR, os.sched_param(priority))
+    except (OSError, AttributeError) as err:
+        why = getattr(err, "strerror", None) or "not supported here"
+        raise ConfigError(
+            f"--realtime {priority}: {why}; it needs Linux and root or CAP_SYS_NICE, or drop "
+            "--realtime"
+        ) from None
+
+
 def _running(role: str):
     def say() -> None:
         print(f"teleop site {role}: the peer answered, running", flush=True)
@@ -187,6 +211,7 @@ def run(args: argparse.Namespace) -> int:
     name = f"{config['name']}-{args.role}"
     folder = OutputFolder.check(args.out, name, config_file, args.force)
     _renice(args.nice)
+    _realtime(args.realtime)
     scenario = Scenario.from_config(config)
     endpoint = UdpEndpoint(args.listen or 0, peer, args.host)
     try:
