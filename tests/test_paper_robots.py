@@ -91,3 +91,12 @@ def test_omni3_follows_the_published_kinematics(omni3, rng):
 def test_fitted_links_are_physical():
     for link in (*generate.master_links(), *generate.slave_links(generate.fit_slave_lumped())):
         assert link.mass > 0 and link.izz > 0
+
+
+def test_master_coriolis_is_the_corrected_c1_not_eq40(master, rng):
+    """docs/paper_models.md: the Christoffel-consistent C1 of eq. (39)'s inertia."""
+    for _ in range(20):
+        q, w = rng.uniform(-1.5, 1.5, 2), rng.uniform(-2.0, 2.0, 2)
+        c = 0.5 * K1 * np.cos(q[0] - q[1])
+        expected = np.array([[0.0, c * w[1]], [-c * w[0], 0.0]])
+        np.testing.assert_allclose(master.update(q, w).C, expected, rtol=0, atol=1e-12)
