@@ -133,27 +133,31 @@ class SiteLoop(ABC):
             on_start()
         for k in range(ticks + 1):
             cause = self.tick(k, k * self.dt, log)
-            if cause is not None:
-                diverged = Divergence(k * self.dt, cause)
-                status, message = EXIT_DIVERGED, f"diverged at t = {k * self.dt:.3f} s: {cause}"
-                break
-            if self.watchdog.gone(self.now()):
-                status = EXIT_PEER_LOST
-                message = (
-                    f"peer lost at t = {k * self.dt:.3f} s: no packet for "
-                    f"{self.watchdog.params.peer_timeout_s:g} s (peer timeout)"
-                )
-                break
-            if self.publisher is not None:
+            if self.publisher is not None and cause is None:
                 self.publisher.tick(k, self.robot.angles(self.q), self.v, self.tau)
-            if stop():
-                status, message = EXIT_INTERRUPTED, f"interrupted at t = {k * self.dt:.3f} s"
+            status, message = self._ending(k * self.dt, cause, stop)
+            if status != EXIT_DONE:
+                diverged = None if cause is None else Divergence(k * self.dt, cause)
                 break
             if k < ticks:
                 self.limiter.sleep()
         log.flush()
         result = RunResult(log, diverged, time.perf_counter() - wall, status == EXIT_INTERRUPTED)
         return SiteRun(result, self.summary(status, message), status, message)
+
+    def _ending(self, t: float, cause: str | None, stop) -> tuple[int, str | None]:
+        """(exit status, message) if the loop ends after the tick at t [s], else (0, None)."""
+        if cause is not None:
+            return EXIT_DIVERGED, f"diverged at t = {t:.3f} s: {cause}"
+        if self.watchdog.gone(self.now()):
+            timeout = self.watchdog.params.peer_timeout_s
+            return (
+                EXIT_PEER_LOST,
+                f"peer lost at t = {t:.3f} s: no packet for {timeout:g} s (peer timeout)",
+            )
+        if stop():
+            return EXIT_INTERRUPTED, f"interrupted at t = {t:.3f} s"
+        return EXIT_DONE, None
 
     def _connect(self, stop) -> bool:
         """Poll until a packet of the peer arrives (or the connect timeout, or a stop)."""
