@@ -63,14 +63,15 @@ def add_parser(sub) -> None:
         "--delay-ms",
         type=float,
         nargs="+",
-        default=[0.0],
-        help="receive-side one-way delay [ms]: one value, or master->slave slave->master",
+        default=None,
+        help="receive-side one-way delay [ms]: one value, or master->slave slave->master "
+        "(default: the config's [link] table, else 0)",
     )
-    p.add_argument("--jitter-ms", type=float, nargs="+", default=[0.0], help="delay std [ms]")
-    p.add_argument("--jitter", choices=JITTERS, default="uniform", help="jitter distribution")
-    p.add_argument("--loss", type=float, nargs="+", default=[0.0], help="loss probability")
-    p.add_argument("--seed", type=int, default=0, help="seed of the impairments")
-    p.add_argument("--passivity", choices=PASSIVITY, default="none", help="passivity layer")
+    p.add_argument("--jitter-ms", type=float, nargs="+", default=None, help="delay std [ms]")
+    p.add_argument("--jitter", choices=JITTERS, default=None, help="jitter distribution")
+    p.add_argument("--loss", type=float, nargs="+", default=None, help="loss probability")
+    p.add_argument("--seed", type=int, default=None, help="seed of the impairments")
+    p.add_argument("--passivity", choices=PASSIVITY, default=None, help="passivity layer")
     p.add_argument("--watchdog-ms", type=float, default=50.0, help="link lost after [ms]")
     p.add_argument("--fade-ms", type=float, default=20.0, help="master force fade [ms]")
     p.add_argument("--connect-timeout", type=float, default=10.0, help="wait for the peer [s]")
@@ -102,19 +103,40 @@ def add_parser(sub) -> None:
     p.set_defaults(handler=run, true_human_torque=False, **dict.fromkeys(_PAIR_FLAGS))
 
 
-def _two(values: list[float], flag: str) -> tuple[float, float]:
-    if len(values) not in (1, 2):
-        raise ConfigError(f"{flag} takes one value or two (master->slave slave->master)")
-    return (values[0], values[-1])
+def net_params(args: argparse.Namespace, table=None) -> NetParams:
+    """The impairments, passivity layer and watchdog: the flags, else the ``[link]`` table."""
+    delay = _directions(args.delay_ms, table, "delay_ms")
+    jitter = _directions(args.jitter_ms, table, "jitter_ms")
+    loss = _directions(args.loss, table, "loss")
+    kind = _scalar(args.jitter, table, "jitter", "uniform")
+    params = [ChannelParams(1e-3 * delay[i], 1e-3 * jitter[i], kind, loss[i]) for i in (0, 1)]
+    seed, passivity = (
+        _scalar(args.seed, table, "seed", 0),
+        _scalar(args.passivity, table, "passivity", "none"),
+    )
+    return NetParams(params[0], params[1], seed, passivity, _watchdog(args))
 
 
-def net_params(args: argparse.Namespace) -> NetParams:
-    """The impairments, passivity layer and watchdog the flags ask for."""
-    delay, jitter = _two(args.delay_ms, "--delay-ms"), _two(args.jitter_ms, "--jitter-ms")
-    loss = _two(args.loss, "--loss")
-    params = [
-        ChannelParams(1e-3 * delay[i], 1e-3 * jitter[i], args.jitter, loss[i]) for i in (0, 1)
-    ]
+def _directions(flag: list[float] | None, table, key: str) -> tuple[float, float]:
+    """(master->slave, slave->master) from a flag's one or two values, or the table, or 0."""
+    if flag is not None:
+        if len(flag) not in (1, 2):
+            name = "--" + key.replace("_", "-")
+            raise ConfigError(f"{name} takes one value or two (master->slave slave->master)")
+        return flag[0], flag[-1]
+    if table is None:
+        return 0.0, 0.0
+    return table.direction(key, 0), table.direction(key, 1)
+
+
+def _scalar(flag, table, key: str, default):
+    """A flag's value, or the table's, or the default."""
+    if flag is not None:
+        return flag
+    return default if table is None else getattr(table, key)
+
+
+def _watchdog(args: argparse.Namespace) -> WatchdogParams:
     for name, value in (
         ("--watchdog-ms", args.watchdog_ms),
         ("--fade-ms", args.fade_ms),
@@ -123,14 +145,13 @@ def net_params(args: argparse.Namespace) -> NetParams:
     ):
         if not value > 0:
             raise ConfigError(f"{name} = {value!r} must be positive")
-    watchdog = WatchdogParams(
+    return WatchdogParams(
         1e-3 * args.watchdog_ms,
         min(0.01, 0.2e-3 * args.watchdog_ms),
         1e-3 * args.fade_ms,
         args.peer_timeout,
         args.connect_timeout,
     )
-    return NetParams(params[0], params[1], args.seed, args.passivity, watchdog)
 
 
 def _peer(text: str | None, role: str) -> tuple[str, int] | None:
@@ -203,10 +224,13 @@ def run(args: argparse.Namespace) -> int:
     if args.role == "slave" and args.listen is None:
         raise ConfigError("teleop site slave needs --listen PORT (where the master sends)")
     peer = _peer(args.peer, args.role)
-    net = net_params(args)
+    _watchdog(args)
     if args.ros2_every < 1:
         raise ConfigError(f"--ros2-every {args.ros2_every}: give a number of ticks >= 1")
-    config = config_from_args(args)
+    # the link flags are this command's (the real link's), not a simulated [link] table's
+    link_flags = dict.fromkeys(("delay_ms", "jitter_ms", "loss", "passivity"))
+    config = config_from_args(argparse.Namespace(**(vars(args) | link_flags)))
+    net = net_params(args, getattr(config.model, "link", None))
     config_file = Path(args.config) if Path(args.config).is_file() else None
     name = f"{config['name']}-{args.role}"
     folder = OutputFolder.check(args.out, name, config_file, args.force)

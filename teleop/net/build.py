@@ -17,6 +17,7 @@ from teleop.simulation.run_log import RunLog
 from teleop.simulation.scenario import Scenario
 from teleop.sites.build import build_split
 from teleop.sites.layouts import force_layout, state_layout
+from teleop.sites.split_controller import SplitController
 
 ROLES = ("master", "slave")
 
@@ -76,6 +77,14 @@ def warm_up(config, net: NetParams, ticks: int = 10) -> None:
         b.close()
 
 
+def _observer(scenario: Scenario):
+    """The human-torque observer: the controller's, or the master site's of a split scenario."""
+    loop = scenario.simulator.controller
+    if isinstance(loop, SplitController):  # the config has a [link] table
+        return loop.master_site.observer
+    return scenario.controller.observer
+
+
 def site_loop(role: str, scenario: Scenario, endpoint: UdpEndpoint, net: NetParams) -> SiteLoop:
     """The loop of the master or the slave site of ``scenario`` over ``endpoint``, warmed up.
 
@@ -88,7 +97,8 @@ def site_loop(role: str, scenario: Scenario, endpoint: UdpEndpoint, net: NetPara
 
 def _build(role: str, scenario: Scenario, endpoint: UdpEndpoint, net: NetParams) -> SiteLoop:
     controller = scenario.controller
-    observer, controller.observer = controller.observer, None
+    observer = _observer(scenario)
+    controller.observer = None
     master = scenario.master
     states = state_layout(master.update(scenario.q1_0, np.zeros(master.nv)))
     forces = force_layout(master.task_dim)
