@@ -19,6 +19,7 @@ from teleop.errors import ConfigError
 from teleop.simulation.run_folder import CONFIG_FILE, SUMMARY_FILE
 from teleop.simulation.scenario import Scenario
 from teleop.simulation.simulator import RunResult, terminal_progress
+from teleop.sites.site_passivity import PASSIVITY
 
 EXIT_DIVERGED = 3
 EXIT_INTERRUPTED = 130
@@ -66,6 +67,10 @@ def add_parser(sub) -> None:
         metavar="KEY=VALUE",
         help="set a config key, a TOML value (repeatable): --set shape.kp=[8.0,5.0]",
     )
+    p.add_argument("--delay-ms", type=float, default=None, help="[link] one-way delay [ms]")
+    p.add_argument("--jitter-ms", type=float, default=None, help="[link] delay std [ms]")
+    p.add_argument("--loss", type=float, default=None, help="[link] packet loss probability")
+    p.add_argument("--passivity", choices=PASSIVITY, default=None, help="[link] passivity layer")
     p.add_argument("--force", action="store_true", help="replace an earlier run in --out")
     p.add_argument(
         "--view",
@@ -117,6 +122,10 @@ def config_from_args(args: argparse.Namespace) -> PairConfig:
         "physics_rate_hz": physics,
         "integrator": args.integrator,
         "observer.enabled": False if args.true_human_torque else None,
+        "link.delay_ms": args.delay_ms,  # any of these creates a [link] table
+        "link.jitter_ms": args.jitter_ms,
+        "link.loss": args.loss,
+        "link.passivity": args.passivity,
     }
     changes |= dict(parse_assignment(text) for text in args.assignments)
     return config.with_overrides(changes)

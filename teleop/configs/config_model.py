@@ -27,6 +27,7 @@ from teleop.configs.config_types import (
     invalid,
     plain_name,
 )
+from teleop.configs.link_config import LinkConfig
 
 Mode = Literal["paper", "consistent"]
 IntegratorName = Literal["rk4", "semi_implicit"]
@@ -267,6 +268,7 @@ class PairConfigModel(Section):
     observer: ObserverConfig = ObserverConfig()
     walls: list[WallConfig] = []
     operator: OperatorConfig = OperatorConfig()
+    link: LinkConfig | None = Field(None, description="two sites and a link (docs/delay.md)")
 
     @field_validator("name")
     @classmethod

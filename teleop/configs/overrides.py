@@ -35,14 +35,16 @@ def with_changes(data: dict, changes: dict[str, Any]) -> dict:
         ConfigError: a key that names no entry (the message lists the valid ones).
     """
     out = copy.deepcopy(data)
+    fresh: set[int] = set()  # tables created here: any key may go into them
     for dotted, value in changes.items():
         *parents, last = dotted.split(".")
         node, created = out, False
         for depth, part in enumerate(parents):
             if isinstance(node, dict) and part in node and node[part] is None:
                 node[part], created = {}, True
+                fresh.add(id(node[part]))
             node = _child(node, part, dotted, ".".join(parents[:depth]))
-        if not created:
+        if not created and id(node) not in fresh:
             _child(node, last, dotted, ".".join(parents))  # the key must exist already
         if isinstance(node, list):
             node[int(last)] = copy.deepcopy(value)

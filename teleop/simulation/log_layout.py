@@ -136,12 +136,19 @@ class LogLayout:
 
 
 def log_layout(
-    n1: int, n2: int, m: int, k: int | None = None, extra_scalars: tuple = ()
+    n1: int,
+    n2: int,
+    m: int,
+    k: int | None = None,
+    extra_scalars: tuple = (),
+    extra_groups: tuple = (),
 ) -> LogLayout:
     """The layout of a pair with n1, n2 joints, task dimension m, k position coordinates.
 
     ``extra_scalars``: (name, unit) pairs of further scalar columns after ``W_env`` (the
     simulator's: the controller's works by term and the null-space tank, ``docs/energy.md``).
+    ``extra_groups``: (name, size, unit, scalar) groups after them (a split run's link
+    columns, ``docs/delay.md``).
 
     ``x1``, ``x2`` are each arm's own task coordinates; ``xE`` the coordination error in
     the mapped coordinates; ``clutch``, ``saturated``, ``damped`` 0/1 flags of the tick;
@@ -170,4 +177,5 @@ def log_layout(
     groups = [Group("t", 1, "s", scalar=True)]
     groups += [Group(name, size, unit) for name, size, unit in vectors]
     groups += [Group(name, 1, unit, scalar=True) for name, unit in scalars]
+    groups += [Group(*group) for group in extra_groups]
     return LogLayout(tuple(groups), k)

@@ -26,9 +26,11 @@ from teleop.operator.circle_path import CirclePath
 from teleop.passivity.energy_tank import TankParams
 from teleop.robot.loading import load_robot
 from teleop.robot.robot import Robot
+from teleop.simulation.link_summary import link_summary
 from teleop.simulation.resolution import default_waypoints, resolve, start_state
 from teleop.simulation.simulator import RunResult, Simulator
 from teleop.simulation.summary import summarize
+from teleop.sites.link_from_config import split_from_config
 
 __all__ = ["Scenario", "default_waypoints"]
 
@@ -70,20 +72,25 @@ class Scenario:
         q1, q2 = np.asarray(c.master.q0, float), np.asarray(c.slave.q0, float)
         start = start_state(c, master, slave, q1, q2)
         m = len(start.d0.xE)
+        observer = _observer(c.observer, master) if c.observer.enabled else None
         controller = TeleopController(
             master,
             slave,
             start.decomposition,
             ShapeGains(_vec(c.shape.kp, m), _vec(c.shape.kv, m)),
             _null_space(c.null_space, slave, start.s2, 1.0 / c.control_rate_hz),
-            _observer(c.observer, master) if c.observer.enabled else None,
+            observer if c.link is None else None,  # a split loop: at the master site
             mapping=start.mapping,
             saturate=c.saturate_torques,
         )
+        loop = controller
+        if c.link is not None:
+            rate, saturate = c.control_rate_hz, c.saturate_torques
+            loop = split_from_config(controller, observer, c.link, rate, saturate)
         simulator = Simulator(
             master,
             slave,
-            controller,
+            loop,
             _walls(c.walls),
             _operator(c.operator, start.s1.x),
             control_rate_hz=c.control_rate_hz,
@@ -110,6 +117,10 @@ class Scenario:
         )
         energy = figures["energy"]
         energy |= self._energy_bound(result, energy.get("W_ctrl_less_gravity_max_J"))
+        link = self.config.model.link
+        if link is not None:  # two sites: the link's books (docs/delay.md)
+            packets = self.simulator.controller.packet_stats()
+            figures |= link_summary(result.log, link, packets, self.settling_time_s)
         return figures
 
     def _energy_bound(self, result: RunResult, w_ctrl_max_J: float | None) -> dict:

@@ -29,6 +29,7 @@ from teleop.robot.robot import Robot
 from teleop.simulation.log_layout import log_layout
 from teleop.simulation.run_log import RunLog
 from teleop.simulation.run_result import Divergence, RunResult
+from teleop.sites.split_controller import SplitController
 
 #: A stop request checked at every tick: a ``threading.Event`` or a callable returning True.
 StopRequest = threading.Event | Callable[[], bool] | None
@@ -105,6 +106,7 @@ class Simulator:
             )
         self.master, self.slave = master, slave
         self.controller = controller
+        self._split = isinstance(controller, SplitController)  # two sites, a link
         self.environment, self.operator = environment, operator
         self.control_dt = 1.0 / control_rate_hz
         self.substeps = int(round(ratio))
@@ -124,7 +126,9 @@ class Simulator:
         """The layout of this simulator's log (:func:`log_layout`)."""
         m, s = self.master, self.slave
         energy = self.controller.energy_columns()  # works by term, null-space tank
-        return log_layout(m.nv, s.nv, m.task_dim, len(m.task.position_rows), energy)
+        link = self.controller.log_groups() if self._split else ()
+        k = len(m.task.position_rows)
+        return log_layout(m.nv, s.nv, m.task_dim, k, energy, link)
 
     # --------------------------------------------------------------------- run
     def run(
@@ -236,6 +240,7 @@ class Simulator:
             f_e,
             out.xE,
             scalars,
+            *((self.controller.log_row(),) if self._split else ()),
         )
         cause = None
         if not all_finite(out.tau1, out.tau2):
