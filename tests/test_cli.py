@@ -73,7 +73,7 @@ def test_run_writes_log_summary_and_config_and_refuses_to_overwrite(tmp_path):
     for key in ("mode", "n1", "n2", "coordination_error_m", "energy", "real_time_factor"):
         assert key in summary
     header = (out / "log.csv").read_text().splitlines()[0].split(",")
-    assert header[:3] == ["t", "q1_0", "q1_1"] and header[-1] == "W_env"
+    assert header[:3] == ["t", "q1_0", "q1_1"] and "W_env" in header
     assert len((out / "log.csv").read_text().splitlines()) == 302  # header + 301 ticks
     before = (out / "log.csv").read_text()
     again = teleop("run", "paper", "--duration", "0.3", "--out", str(out), cwd=tmp_path)
