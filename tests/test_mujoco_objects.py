@@ -5,9 +5,8 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 import pytest
-from pydantic import ValidationError
 
-from teleop.configs.config_errors import config_error
+from teleop.configs.pair_config import validate
 from teleop.environment.wall import Wall
 from teleop.errors import ConfigError
 from teleop.plants.objects import SceneObject, wall_box
@@ -78,11 +77,9 @@ def test_object_from_config_reads_sizes_friction_and_mass():
     ],
 )
 def test_bad_object_entries_name_the_key_and_the_way_out(entry, message):
-    with pytest.raises(ConfigError, match=message.replace(r"objects\[0\]\.", "")):
-        try:
-            ObjectConfig.model_validate(entry)
-        except ValidationError as err:
-            raise config_error(err) from None
+    raw = {"master": {"urdf": "planar_3r"}, "slave": {"urdf": "planar_3r"}, "objects": [entry]}
+    with pytest.raises(ConfigError, match=message):
+        validate(raw)
 
 
 def test_a_loose_object_falls_and_a_fixed_one_does_not():

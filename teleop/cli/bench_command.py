@@ -24,6 +24,12 @@ def add_parser(sub) -> None:
         help="instead: profile the control step of this pair by function (cProfile)",
     )
     p.add_argument(
+        "--mujoco",
+        action="store_true",
+        help="instead: the tick on the MuJoCo plant against the Pinocchio plant, with and "
+        "without contact (docs/mujoco.md)",
+    )
+    p.add_argument(
         "--memory",
         action="store_true",
         help="instead: peak memory of 'teleop run paper --no-plots' for 30 s and 300 s",
@@ -33,6 +39,12 @@ def add_parser(sub) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the benchmark and print it."""
+    if args.mujoco:
+        from teleop.plants.mujoco_bench import mujoco_benchmark, mujoco_table
+
+        figures = mujoco_benchmark(paper_seconds=args.sim_seconds)
+        print(json.dumps(figures, indent=2) if args.json else mujoco_table(figures))
+        return 0
     if args.memory:
         from teleop.benchmark.memory_bench import memory_figures, memory_table
 

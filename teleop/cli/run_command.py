@@ -12,7 +12,7 @@ from teleop.cli.headline import headline
 from teleop.cli.output_folder import OutputFolder, discard
 from teleop.cli.plot_command import write_plots
 from teleop.cli.stop_request import StopRequest
-from teleop.configs.config_model import IntegratorName, Mode
+from teleop.configs.config_model import IntegratorName, Mode, PlantName
 from teleop.configs.overrides import parse_assignment
 from teleop.configs.pair_config import PairConfig
 from teleop.errors import ConfigError
@@ -53,6 +53,12 @@ def add_parser(sub) -> None:
         choices=get_args(IntegratorName),
         default=None,
         help="rk4 (default: energy balance to ~1e-7) or semi_implicit (real time, ~1e-4)",
+    )
+    p.add_argument(
+        "--plant",
+        choices=get_args(PlantName),
+        default=None,
+        help="pinocchio (default) or mujoco: real contacts with [[objects]] (docs/mujoco.md)",
     )
     p.add_argument(
         "--true-human-torque",
@@ -121,6 +127,7 @@ def config_from_args(args: argparse.Namespace) -> PairConfig:
         "control_rate_hz": args.control_rate,
         "physics_rate_hz": physics,
         "integrator": args.integrator,
+        "plant": args.plant,
         "observer.enabled": False if args.true_human_torque else None,
         "link.delay_ms": args.delay_ms,  # any of these creates a [link] table
         "link.jitter_ms": args.jitter_ms,

@@ -27,10 +27,12 @@ from teleop.configs.config_types import (
     invalid,
     plain_name,
 )
+from teleop.plants.objects_config import ObjectConfig
 from teleop.configs.link_config import LinkConfig
 
 Mode = Literal["paper", "consistent"]
 IntegratorName = Literal["rk4", "semi_implicit"]
+PlantName = Literal["pinocchio", "mujoco"]
 Axes = Literal["x", "y", "z", "xy", "xz", "yz", "xyz", "pose"]
 
 
@@ -44,6 +46,9 @@ class ArmConfig(Section):
     locked_joints: list[str] | None = Field(None, description="joint names held fixed")
     base_xyz: Position3 = Field([0.0, 0.0, 0.0], description="base position in the scene [m]")
     base_rpy: Angles3 = Field([0.0, 0.0, 0.0], description="base roll, pitch, yaw [rad]")
+    payload_kg: NonNegative = Field(
+        0.0, description="point mass at the frame in the MuJoCo plant only [kg] (mismatch)"
+    )
 
 
 class TaskConfig(Section):
@@ -256,6 +261,7 @@ class PairConfigModel(Section):
     control_rate_hz: Rate = Field(1000.0, description="[Hz]")
     physics_rate_hz: Rate = Field(1000.0, description="[Hz], a multiple of the control rate")
     integrator: IntegratorName = "rk4"
+    plant: PlantName = Field("pinocchio", description="the arms' physics (docs/mujoco.md)")
     energy_limit_J: Positive = Field(1e3, description="kinetic energy that means runaway [J]")
     saturate_torques: bool = Field(True, description="clip torques to the URDF's efforts")
     singular_threshold: NonNegative = Field(1e-2, description="[m/rad] before damping")
@@ -267,6 +273,7 @@ class PairConfigModel(Section):
     null_space: NullSpaceConfig = NullSpaceConfig()
     observer: ObserverConfig = ObserverConfig()
     walls: list[WallConfig] = []
+    objects: list[ObjectConfig] = Field([], description="MuJoCo plant: slave's world")
     operator: OperatorConfig = OperatorConfig()
     link: LinkConfig | None = Field(None, description="two sites and a link (docs/delay.md)")
 
@@ -292,4 +299,11 @@ class PairConfigModel(Section):
                 self.duration_s,
                 "duration_s",
             )
+        if self.plant != "mujoco":
+            need = 'needs plant = "mujoco" (the Pinocchio plant has no objects or payloads)'
+            if self.objects:
+                raise invalid(need, "[[objects]]", "objects")
+            for arm in ("master", "slave"):
+                if getattr(self, arm).payload_kg:
+                    raise invalid(need, getattr(self, arm).payload_kg, f"{arm}.payload_kg")
         return self

@@ -87,17 +87,25 @@ class Scenario:
         if c.link is not None:
             rate, saturate = c.control_rate_hz, c.saturate_torques
             loop = split_from_config(controller, observer, c.link, rate, saturate)
+        walls, operator = _walls(c.walls), _operator(c.operator, start.s1.x)
+        plants = None
+        if c.plant == "mujoco":  # the walls become MuJoCo boxes (docs/mujoco.md)
+            from teleop.plants.mujoco_pair import plants_from_config  # imports MuJoCo
+
+            plants = plants_from_config(c, master, slave, operator, walls.parts if walls else [])
+            walls = None
         simulator = Simulator(
             master,
             slave,
             loop,
-            _walls(c.walls),
-            _operator(c.operator, start.s1.x),
+            walls,
+            operator,
             control_rate_hz=c.control_rate_hz,
             physics_rate_hz=c.physics_rate_hz,
             use_true_human_torque=not c.observer.enabled,
             energy_limit_J=c.energy_limit_J,
             integrator=c.integrator,
+            plants=plants,
         )
         return cls(resolved, master, slave, controller, simulator, q1, q2, c.settling_time_s)
 
@@ -117,6 +125,9 @@ class Scenario:
         )
         energy = figures["energy"]
         energy |= self._energy_bound(result, energy.get("W_ctrl_less_gravity_max_J"))
+        arms = (c.model.master, c.model.slave)
+        figures["plant"] = c["plant"]  # and the plant-only masses (model mismatch)
+        figures["payload_kg"] = [arm.payload_kg for arm in arms]
         link = self.config.model.link
         if link is not None:  # two sites: the link's books (docs/delay.md)
             packets = self.simulator.controller.packet_stats()
