@@ -27,8 +27,8 @@ from teleop.configs.config_types import (
     invalid,
     plain_name,
 )
-from teleop.plants.objects_config import ObjectConfig
 from teleop.configs.link_config import LinkConfig
+from teleop.plants.objects_config import ObjectConfig
 
 Mode = Literal["paper", "consistent"]
 IntegratorName = Literal["rk4", "semi_implicit"]
