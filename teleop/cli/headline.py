@@ -25,6 +25,19 @@ def headline(summary: dict, out: Path) -> str:
             f"{summary['observer_rms_error_Nm']:.2e} N m",
             f"energy balance residual {en['balance_residual_rel']:.2e} of the total work; "
             f"max W_ctrl {en['W_ctrl_max_J']:.3e} J",
+            *([_link_line(summary)] if summary.get("link") else []),
             f"in {out}/ ({', '.join(written)})",
         ]
+    )
+
+
+def _link_line(summary: dict) -> str:
+    """The delayed link's line (docs/delay.md): passivity, packets, energy books."""
+    link, p = summary["link"], summary["link"]["packets"]
+    tanks = "" if link["H_J"] is None else f", tanks min {link['H_J']['min']:.3g} J"
+    delayed = summary["delayed_coordination_error_m"]["max"]
+    return (
+        f"link {link['passivity']}, delay {link['delay_ms']} ms: {p['sent']} packets, "
+        f"{p['lost']} lost, {p['late_dropped']} late; W_link min {link['W_link_J']['min']:.3g} J, "
+        f"E_pc {link['E_pc_J']:.3g} J{tanks}; delayed error max {1e3 * delayed:.2f} mm"
     )
