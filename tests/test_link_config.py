@@ -5,6 +5,7 @@ import argparse
 import numpy as np
 import pytest
 
+from teleop.cli.headline import headline
 from teleop.cli.run_command import add_parser, config_from_args
 from teleop.configs import PairConfig
 from teleop.errors import ConfigError
@@ -55,6 +56,8 @@ def test_the_log_and_summary_carry_the_link_books():
     assert link["packets"]["lost"] > 0 and link["H_J"]["min"] >= 0
     assert link["W_link_J"]["final"] == result.log.column("W_link")[-1]
     assert set(summary["delayed_coordination_error_m"]) == {"max", "rms", "final", "settled"}
+    line = headline(summary, None).splitlines()[-2]
+    assert line.startswith("link tank, delay [5.0, 8.0] ms:") and "lost" in line
 
 
 @pytest.mark.parametrize(
