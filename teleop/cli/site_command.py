@@ -12,6 +12,7 @@ import os
 import sys
 from pathlib import Path
 
+from teleop.cli import run_command
 from teleop.cli.output_folder import OutputFolder, discard
 from teleop.cli.run_command import config_from_args, write_run
 from teleop.cli.stop_request import StopRequest
@@ -24,20 +25,6 @@ from teleop.net.udp_channel import UdpEndpoint
 from teleop.net.watchdog import WatchdogParams
 from teleop.simulation.scenario import Scenario
 from teleop.sites.site_passivity import PASSIVITY
-
-_PAIR_FLAGS = (
-    "master",
-    "slave",
-    "master_frame",
-    "slave_frame",
-    "master_q",
-    "slave_q",
-    "task",
-    "mode",
-    "control_rate",
-    "physics_rate",
-    "integrator",
-)
 
 
 def add_parser(sub) -> None:
@@ -100,7 +87,7 @@ def add_parser(sub) -> None:
     p.add_argument(
         "--ros2-every", type=int, default=10, help="publish every N ticks (10: 100 Hz at 1 kHz)"
     )
-    p.set_defaults(handler=run, true_human_torque=False, **dict.fromkeys(_PAIR_FLAGS))
+    p.set_defaults(handler=run)
 
 
 def net_params(args: argparse.Namespace, table=None) -> NetParams:
@@ -165,6 +152,13 @@ def _peer(text: str | None, role: str) -> tuple[str, int] | None:
     return host, int(port)
 
 
+def _run_defaults() -> dict:
+    """The values ``teleop run`` gives its flags when they are not given."""
+    parser = argparse.ArgumentParser(add_help=False)
+    run_command.add_parser(parser.add_subparsers())
+    return vars(parser.parse_args(["run"]))
+
+
 def _renice(increment: int) -> None:
     """Raise or lower the process priority (a real-time loop on a shared machine)."""
     if increment == 0:
@@ -227,9 +221,9 @@ def run(args: argparse.Namespace) -> int:
     _watchdog(args)
     if args.ros2_every < 1:
         raise ConfigError(f"--ros2-every {args.ros2_every}: give a number of ticks >= 1")
-    # the link flags are this command's (the real link's), not a simulated [link] table's
+    # teleop run's defaults for its flags; the link flags are this command's (the real link's)
     link_flags = dict.fromkeys(("delay_ms", "jitter_ms", "loss", "passivity"))
-    config = config_from_args(argparse.Namespace(**(vars(args) | link_flags)))
+    config = config_from_args(argparse.Namespace(**(_run_defaults() | vars(args) | link_flags)))
     net = net_params(args, getattr(config.model, "link", None))
     config_file = Path(args.config) if Path(args.config).is_file() else None
     name = f"{config['name']}-{args.role}"
