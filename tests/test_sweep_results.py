@@ -15,7 +15,7 @@ def _summary(**changes):
         "max_abs_tau2_Nm": 0.7,
         "wall_contact_s": 0.3,
         "max_wall_force_N": 0.2,
-        "energy": {"balance_residual_rel": 1e-5},
+        "energy": {"balance_residual_rel": 1e-5, "total_abs_work_J": 0.02},
         "wall_clock_s": 0.4,
     }
     return summary | changes
@@ -35,8 +35,8 @@ def test_figures_hold_every_numeric_column_and_nan_where_a_run_has_no_such_figur
 
 def test_status_separates_stable_unstable_diverged_and_failed():
     assert status(figures(_summary())) == "stable"
-    assert status(figures(_summary(link=_link(-1e-9)))) == "stable"  # round-off
-    assert status(figures(_summary(link=_link(-1e-3)))) == "unstable"  # the link generates
+    assert status(figures(_summary(link=_link(-1e-5)))) == "stable"  # 0.05 % of the work
+    assert status(figures(_summary(link=_link(-1e-3)))) == "unstable"  # 5 %: the link generates
     tank_ok = _summary(link=_link(-1e-3, {"min": 0.2, "final": 0.3}))
     assert status(figures(tank_ok)) == "stable"  # a tank's books, not W_link, bound it
     tank_empty = _summary(link=_link(0.0, {"min": -0.1, "final": 0.3}))

@@ -10,9 +10,10 @@ Status of a point:
 
 * ``failed``: the point raised (``cause`` holds the exception) or its worker was lost;
 * ``diverged``: the simulator stopped it (``cause`` holds the divergence cause);
-* ``unstable``: it ran to the end but the link generated energy (``W_link_min_J`` below
-  ``-W_LINK_TOL_J``, without tanks), a tank ran empty (``H_min_J < 0``), torques saturated or
-  a joint left its range;
+* ``unstable``: it ran to the end but the link generated energy (without tanks:
+  ``-W_link_min_J`` above ``W_LINK_TOL`` of the run's total absolute work, so that the tick of
+  sample-and-hold of a zero-delay link, ~1e-5 J on the paper pair, does not count), a tank ran
+  empty (``H_min_J < 0``), torques saturated or a joint left its range;
 * ``stable``: none of these.
 """
 
@@ -34,8 +35,9 @@ from teleop.sweep.point_run import FAILURE_FILE
 PARQUET_FILE = "results.parquet"
 CSV_FILE = "results.csv"
 STATUSES = ("stable", "unstable", "diverged", "failed")
-#: Net energy the link may show as generated before a point counts as unstable [J].
-W_LINK_TOL_J = 1e-6
+#: Energy the link may generate, as a fraction of the run's total absolute work, before a
+#: point counts as unstable [-].
+W_LINK_TOL = 0.01
 NAN = math.nan
 #: The numeric figures of a row (NaN for a failed point).
 NUMBERS = (
@@ -56,6 +58,7 @@ NUMBERS = (
     "wall_contact_s",
     "max_wall_force_N",
     "energy_residual_rel",
+    "total_abs_work_J",
     "wall_clock_s",
 )
 
@@ -86,6 +89,7 @@ def figures(summary: dict) -> dict[str, Any]:
         "wall_contact_s": summary["wall_contact_s"],
         "max_wall_force_N": summary["max_wall_force_N"],
         "energy_residual_rel": summary["energy"]["balance_residual_rel"],
+        "total_abs_work_J": summary["energy"]["total_abs_work_J"],
         "wall_clock_s": summary["wall_clock_s"],
     }
 
@@ -96,7 +100,8 @@ def status(row: dict[str, Any]) -> str:
         return "failed"
     if row["diverged"]:
         return "diverged"
-    link_generates = row["W_link_min_J"] < -W_LINK_TOL_J and math.isnan(row["H_min_J"])
+    tolerance = W_LINK_TOL * row["total_abs_work_J"]
+    link_generates = row["W_link_min_J"] < -tolerance and math.isnan(row["H_min_J"])
     if (
         link_generates
         or row["H_min_J"] < 0.0
