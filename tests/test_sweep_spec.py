@@ -70,3 +70,13 @@ def test_shipped_specs_load_by_name():
     assert isinstance(spec.base, dict) and spec.overrides["integrator"] == "semi_implicit"
     with pytest.raises(ConfigError, match="shipped sweeps: .*shape_gains"):
         SweepSpec.load("no_such_sweep")
+
+
+@pytest.mark.parametrize("name", ["delay_stability", "shape_gains"])
+def test_every_point_of_a_shipped_spec_resolves(name):
+    from teleop.sweep.plan import plan
+
+    spec = SweepSpec.load(name)
+    points = plan(spec)
+    assert len(points) == len(spec.points()) == {"delay_stability": 36, "shape_gains": 48}[name]
+    assert len({p.id for p in points}) == len(points)

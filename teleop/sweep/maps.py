@@ -113,7 +113,9 @@ def _map(ax, rows: list[dict], x: str, y: str, metric: str, spec: SweepSpec) -> 
         i, j = ys.index(r[y]), xs.index(r[x])
         code[i, j] = np.fmax(code[i, j], STATUSES.index(r["status"]))
         value[i, j] = np.fmax(value[i, j], _finite_metric(r, metric, ("stable",)))
-    ax.imshow(code, origin="lower", cmap=ListedColormap(COLOURS), vmin=-0.5, vmax=3.5)
+    ax.imshow(
+        code, origin="lower", cmap=ListedColormap(COLOURS), vmin=-0.5, vmax=3.5, aspect="auto"
+    )
     if len(xs) > 1 and len(ys) > 1 and np.isfinite(value).sum() >= 4:
         _contours(ax, np.arange(len(xs)), np.arange(len(ys)), value)
     ax.set_xticks(range(len(xs)), [f"{v:g}" if isinstance(v, float) else v for v in xs])
