@@ -12,7 +12,7 @@ import pytest
 
 from teleop.configs import PairConfig
 from teleop.simulation import RunLog, Scenario
-from teleop.viz.plots import FIGURES, write_figures
+from teleop.viz.plots import FIGURES, LINK_FIGURES, write_figures
 
 
 @pytest.fixture(scope="module")
@@ -23,10 +23,36 @@ def saved_run(tmp_path_factory):
     return folder
 
 
+@pytest.fixture(scope="module")
+def linked_run(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("linked")
+    config = PairConfig.load("paper_delayed").with_overrides(
+        {"link.passivity": "tank", "integrator": "semi_implicit"}, duration_s=1.0
+    )
+    Scenario.from_config(config).run().log.write(folder)
+    return folder
+
+
 def test_every_figure_is_written_from_a_read_back_log(saved_run, tmp_path):
     paths = write_figures(RunLog.read(saved_run), tmp_path)
     assert len(paths) == len(FIGURES)
     for path in paths:
+        image = mpimg.imread(path)
+        assert image.shape[0] > 100 and np.ptp(image) > 0  # drawn, not blank
+
+
+def test_a_run_without_a_link_draws_no_link_figure(saved_run, tmp_path):
+    names = {p.name for p in write_figures(RunLog.read(saved_run), tmp_path)}
+    assert "link_energy.png" not in names and "hand_and_wall_forces.png" not in names
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(names)
+
+
+def test_a_linked_run_also_draws_link_energy_and_hand_against_wall_force(linked_run, tmp_path):
+    paths = write_figures(RunLog.read(linked_run), tmp_path)
+    assert len(paths) == len(FIGURES) + len(LINK_FIGURES)
+    names = [p.name for p in paths]
+    assert names[-2:] == ["link_energy.png", "hand_and_wall_forces.png"]
+    for path in paths[-2:]:
         image = mpimg.imread(path)
         assert image.shape[0] > 100 and np.ptp(image) > 0  # drawn, not blank
 

@@ -1,8 +1,10 @@
-"""The paper's Figs. 4-9 in kind, and an energy figure, drawn from a run's log.
+"""The paper's Figs. 4-9 in kind, an energy figure, and a split run's link figures.
 
 The figures are plain ``matplotlib.figure.Figure`` objects saved to PNG: no pyplot, so
 importing this module selects no backend and leaves the caller's matplotlib state alone.
-The number of position coordinates comes from the log's layout (``layout.json``).
+The number of position coordinates comes from the log's layout (``layout.json``). A log
+with link columns (a run with ``[link]``, ``docs/delay.md``) gets two more figures; a log
+without them gets exactly the figures above.
 """
 
 from __future__ import annotations
@@ -140,6 +142,51 @@ def energy(log: RunLog, out: Path) -> Path:
     return _finish(fig, axes, out / "energy_and_passivity.png")
 
 
+def has_group(log: RunLog, name: str) -> bool:
+    """Whether the log's layout holds the group ``name``."""
+    return any(g.name == name for g in log.layout.groups)
+
+
+def link_energy(log: RunLog, out: Path) -> Path:
+    """The link's books: W_link (>= 0 while the link is passive), E_pc and tank levels [J].
+
+    W_link is the net energy both sites have put into the link so far, E_pc what the
+    passivity layer dissipated, H_master and H_slave the tank levels (drawn when a run has
+    tanks, i.e. the columns are not all nan).
+    """
+    t = log.column("t")
+    fig, axes = _subplots(2, 1, (8, 6), sharex=True)
+    axes[0].plot(t, log.column("W_link"), label="W_link (net energy into the link)")
+    axes[0].axhline(0.0, color="k", lw=0.8)
+    axes[0].set_ylabel("link energy [J]")
+    axes[0].set_title("Link energy: passive while W_link >= 0")
+    axes[1].plot(t, log.column("E_pc"), color="tab:red", label="E_pc (dissipated)")
+    for name in ("H_master", "H_slave"):
+        level = log.column(name) if has_group(log, name) else np.full_like(t, np.nan)
+        if np.any(np.isfinite(level)):
+            axes[1].plot(t, level, label=f"{name} (tank level)")
+    axes[1].set_ylabel("passivity layer [J]")
+    axes[1].set_xlabel("time [s]")
+    return _finish(fig, axes, out / "link_energy.png")
+
+
+def hand_and_wall_forces(log: RunLog, out: Path) -> Path:
+    """The task force the master received, f1_k, per axis, against the wall force f_e [N].
+
+    f1_k is what the hand feels through the link (the first k entries: the position axes);
+    f_e the force the wall applies to the slave, in the same task axes.
+    """
+    t, k = log.column("t"), log.layout.position_dim
+    fig, ax = _subplots(1, 1, (8, 4))
+    _lines(ax, t, log.block("f1_k")[:, :k], "f1_k ", labels=AXES)
+    if has_group(log, "f_e"):
+        _lines(ax, t, log.block("f_e")[:, :k], "f_e ", style="--", labels=AXES)
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("force [N]")
+    ax.set_title("Force at the hand (f1_k, received over the link) and wall force (f_e)")
+    return _finish(fig, [ax], out / "hand_and_wall_forces.png")
+
+
 FIGURES = (
     end_effector_positions,
     paths,
@@ -149,10 +196,20 @@ FIGURES = (
     slave_joints,
     energy,
 )
+"""The figures of every run."""
+
+LINK_FIGURES = (link_energy, hand_and_wall_forces)
+"""The figures of a run with a link (drawn when the log has ``W_link`` and ``f1_k``)."""
+
+
+def figures_for(log: RunLog) -> tuple:
+    """The figures a log can draw: :data:`FIGURES`, and :data:`LINK_FIGURES` with a link."""
+    linked = has_group(log, "W_link") and has_group(log, "f1_k")
+    return FIGURES + LINK_FIGURES if linked else FIGURES
 
 
 def write_figures(log: RunLog, out_dir: str | Path) -> list[Path]:
     """Write every figure of a run's log as PNG files into ``out_dir``; return their paths."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    return [figure(log, out) for figure in FIGURES]
+    return [figure(log, out) for figure in figures_for(log)]
