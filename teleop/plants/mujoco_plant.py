@@ -53,6 +53,7 @@ class MujocoPlant(Plant):
         robot: The controller's ``Robot``.
         arm: The compiled MuJoCo model and the coordinate map.
         data: MuJoCo's data (the plant's state; read-only outside this class).
+        loose_objects: Names of the loose objects (see :meth:`object_poses`).
     """
 
     def __init__(
@@ -73,6 +74,9 @@ class MujocoPlant(Plant):
             [d for d in range(model.nv) if model.dof_bodyid[d] in loose], int
         )
         self._object_bodies = np.array(loose, int)
+        #: Names of the loose objects (bodies on a free joint), in the config's order.
+        self.loose_objects = tuple(o.name for o in self.options.objects if o.loose)
+        self._loose_ids = np.array([model.body(n).id for n in self.loose_objects], int)
         self._arm_geoms = np.isin(model.geom_bodyid, arm.arm_bodies)
         self._iq, self._iv = _slice_if_contiguous(arm.qpos), _slice_if_contiguous(arm.dofs)
         self._motor_map = arm.A_pinv.T[arm.motors]  # ctrl = A^+T tau, per actuator
@@ -110,6 +114,15 @@ class MujocoPlant(Plant):
     def body_position(self, name: str) -> np.ndarray:
         """World position [m] of a MuJoCo body (e.g. a loose object) at the current state."""
         return self.data.xpos[self.arm.model.body(name).id].copy()
+
+    def object_poses(self) -> np.ndarray:
+        """Poses of the loose objects at the current state, (7 n,).
+
+        Per object (in :attr:`loose_objects` order) its position [m] in MuJoCo's world (the
+        arm's base frame) and its (w, x, y, z) quaternion; empty without loose objects.
+        """
+        ids = self._loose_ids
+        return np.hstack([self.data.xpos[ids], self.data.xquat[ids]]).ravel()
 
     # ------------------------------------------------------------------- step
     def step(

@@ -148,7 +148,8 @@ def log_layout(
     ``extra_scalars``: (name, unit) pairs of further scalar columns after ``W_env`` (the
     simulator's: the controller's works by term and the null-space tank, ``docs/energy.md``).
     ``extra_groups``: (name, size, unit, scalar) groups after them (a split run's link
-    columns, ``docs/delay.md``).
+    columns, ``docs/delay.md``; a MuJoCo slave's loose objects' poses ``pose_<name>``: position
+    [m] and (w, x, y, z) quaternion, ``docs/mujoco.md``).
 
     ``x1``, ``x2`` are each arm's own task coordinates; ``xE`` the coordination error in
     the mapped coordinates; ``clutch``, ``saturated``, ``damped`` 0/1 flags of the tick;

@@ -121,14 +121,17 @@ class Simulator:
                 plant(slave, None if environment is None else EnvironmentLoad(environment)),
             )
         self.master_plant, self.slave_plant = plants
+        # loose objects at the slave (MuJoCo plant): their poses are logged (pose_<name>)
+        self._loose = tuple(getattr(self.slave_plant, "loose_objects", ()))
 
     def log_layout(self):
         """The layout of this simulator's log (:func:`log_layout`)."""
         m, s = self.master, self.slave
         energy = self.controller.energy_columns()  # works by term, null-space tank
         link = self.controller.log_groups() if self._split else ()
+        poses = tuple((f"pose_{name}", 7, "m, 1") for name in self._loose)
         k = len(m.task.position_rows)
-        return log_layout(m.nv, s.nv, m.task_dim, k, energy, link)
+        return log_layout(m.nv, s.nv, m.task_dim, k, energy, (*link, *poses))
 
     # --------------------------------------------------------------------- run
     def run(
@@ -241,6 +244,7 @@ class Simulator:
             out.xE,
             scalars,
             *((self.controller.log_row(),) if self._split else ()),
+            *((self.slave_plant.object_poses(),) if self._loose else ()),
         )
         cause = None
         if not all_finite(out.tau1, out.tau2):

@@ -1,9 +1,9 @@
 """A whole run as a meshcat animation: one HTML file (play, pause, scrub) or a Jupyter cell.
 
-The arms' shapes and the wall-force bar get one keyframe per frame (position, rotation; the
-bar's length as a scale track); the trails of the whole run are drawn once, in full. The page
-is written by a :func:`~teleop.viz.scene.static_viewer`: no server, openable from disk, and a
-notebook saved with the cell's output still plays the run.
+The arms' shapes, the wall-force bar and the loose objects get one keyframe per frame
+(position, rotation; the bar's length as a scale track); the trails of the whole run are
+drawn once, in full. The page is written by a :func:`~teleop.viz.scene.static_viewer`: no
+server, openable from disk, and a notebook saved with the cell's output still plays the run.
 """
 
 from __future__ import annotations
@@ -15,6 +15,7 @@ from meshcat.animation import Animation
 
 from teleop.simulation.run_log import RunLog
 from teleop.simulation.scenario import Scenario
+from teleop.viz.object_nodes import logged_poses
 from teleop.viz.replay import frame_run, scene_for
 from teleop.viz.scene import MASTER_NODE, SLAVE_NODE, TeleopScene, static_viewer
 
@@ -36,6 +37,7 @@ def animate_run(scene: TeleopScene, log: RunLog, fps: float = ANIMATION_FPS) -> 
     view = log.view()
     q1, q2, x1, x2, f_e = (view.block(name) for name in ("q1", "q2", "x1", "x2", "f_e"))
     rows = frame_rows(view.column("t"), fps)
+    poses = {name: view.block(grp) for name, grp in logged_poses(log.layout).items()}
     scene.trails[MASTER_NODE].set_points(np.array([scene.embed(MASTER_NODE, x) for x in x1]))
     scene.trails[SLAVE_NODE].set_points(np.array([scene.embed(SLAVE_NODE, x) for x in x2]))
     animation = Animation(default_framerate=fps)
@@ -44,9 +46,13 @@ def animate_run(scene: TeleopScene, log: RunLog, fps: float = ANIMATION_FPS) -> 
             scene.arms[MASTER_NODE].draw(at, q1[k])
             scene.arms[SLAVE_NODE].draw(at, q2[k])
             scene.draw_force(at, x2[k], f_e[k])
+            if poses:  # the loose objects, where the run moved them
+                scene.objects.place(at, {name: pose[k] for name, pose in poses.items()})
     frame_run(scene, log)
     scene.show(q1[0], q2[0], trail=False)
     scene.draw_force(scene.viewer, x2[0], f_e[0])
+    if poses:
+        scene.objects.place(scene.viewer, {name: pose[0] for name, pose in poses.items()})
     scene.viewer.set_animation(animation, play=True, repetitions=1)
     return len(rows)
 

@@ -13,6 +13,7 @@ from teleop.simulation import run_folder
 from teleop.simulation.run_log import RunLog
 from teleop.simulation.scenario import Scenario
 from teleop.viz.arm_nodes import reach
+from teleop.viz.object_nodes import logged_poses
 from teleop.viz.scene import MASTER_NODE, SLAVE_NODE, TeleopScene, base_transform
 
 
@@ -31,12 +32,25 @@ def scene_for(scenario: Scenario, viewer=None) -> TeleopScene:
         bases[1][1, 3] += gap
     env = scenario.simulator.environment
     walls = [] if env is None else env.parts
-    scene = TeleopScene(scenario.master, scenario.slave, bases[0], bases[1], walls, viewer)
+    objects = scene_objects(scenario)
+    scene = TeleopScene(
+        scenario.master, scenario.slave, bases[0], bases[1], walls, viewer, objects=objects
+    )
     q0 = {MASTER_NODE: scenario.q1_0, SLAVE_NODE: scenario.q2_0}
     scene.show(q0[MASTER_NODE], q0[SLAVE_NODE], trail=False)
     hands = [scene.embed(n, r.task_position(q0[n])) for n, r in scene.robots.items()]
     scene.frame_camera(scene.arm_points(*q0.values()), np.array(hands))
     return scene
+
+
+def scene_objects(scenario: Scenario) -> list:
+    """The config's ``[[objects]]`` as ``SceneObject``s (imports MuJoCo only if there are any)."""
+    entries = scenario.config.model.objects
+    if not entries:
+        return []
+    from teleop.plants.objects import SceneObject
+
+    return [SceneObject.from_config(entry, i) for i, entry in enumerate(entries)]
 
 
 def frame_run(scene: TeleopScene, log: RunLog, samples: int = 60) -> None:
@@ -79,6 +93,9 @@ def show_row(scene: TeleopScene, log: RunLog, k: int) -> None:
     row = log.last_row() if k == log.rows - 1 else log.data[k]
     q1, q2, x1, x2, f_e = (row[log.layout.slice(p)] for p in ("q1", "q2", "x1", "x2", "f_e"))
     scene.show(q1, q2, x1, x2, f_e)
+    poses = {name: row[log.layout.slice(grp)] for name, grp in logged_poses(log.layout).items()}
+    if poses:  # the loose objects, where the run moved them
+        scene.objects.place(scene.viewer, poses)
 
 
 def load_run(run_dir: str | Path) -> tuple[Scenario, RunLog]:

@@ -15,6 +15,7 @@ from teleop.robot.robot import Robot
 from teleop.viz.arm_nodes import ArmNodes
 from teleop.viz.camera import camera_position_property, side_view
 from teleop.viz.contact_nodes import ForceBar, draw_walls, task_vector
+from teleop.viz.object_nodes import ObjectNodes
 from teleop.viz.static_window import StaticWindow
 from teleop.viz.trails import Trail
 
@@ -52,6 +53,8 @@ class TeleopScene:
         walls: The slave's walls, drawn in its base frame.
         viewer: A ``meshcat.Visualizer`` (default: start a server in this process; see
             :func:`static_viewer` for one that writes an HTML page instead).
+        objects: The config's ``[[objects]]`` (``SceneObject``), drawn in the slave's base
+            frame (``objects``, a :class:`~teleop.viz.object_nodes.ObjectNodes`).
     """
 
     def __init__(
@@ -62,6 +65,7 @@ class TeleopScene:
         slave_base=None,
         walls: Sequence[Wall] = (),
         viewer: meshcat.Visualizer | None = None,
+        objects: Sequence = (),
     ):
         self._owns_viewer = viewer is None
         self.viewer = viewer if viewer is not None else meshcat.Visualizer()
@@ -82,6 +86,7 @@ class TeleopScene:
         )
         draw_walls(self.viewer["walls"], walls, slave, self.bases[SLAVE_NODE])
         self.force = ForceBar(self.viewer["wall_force"], slave, self.bases[SLAVE_NODE])
+        self.objects = ObjectNodes(self.viewer["objects"], objects, self.bases[SLAVE_NODE])
         self.show(master.reference_q, slave.reference_q, trail=False)
         self.frame_camera()
 
