@@ -343,11 +343,93 @@ statuses""",
     ),
 ]
 
+DELAY = [
+    (
+        "md",
+        """# A delayed link: none vs TDPA vs energy tanks
+
+The paper's pair split into a master site and a slave site joined by a delayed link
+(`teleop/configs/paper_delayed.toml`, `docs/delay.md`): one-way delays of 0, 8 and 25 ms,
+each without a passivity layer (`none`), with the time-domain passivity approach (`tdpa`)
+and with energy tanks (`tank`). 16 s of the paper's operator path: the press into the wall
+is at 11-16 s.""",
+    ),
+    (
+        "code",
+        """import tempfile
+from pathlib import Path
+
+from IPython.display import Image, Markdown, display
+
+from teleop.configs import PairConfig
+from teleop.simulation import Scenario
+from teleop.viz.plots import hand_and_wall_forces, link_energy
+
+DELAYS_MS, METHODS = (0.0, 8.0, 25.0), ("none", "tdpa", "tank")
+
+
+def run(delay_ms, passivity):
+    config = PairConfig.load("paper_delayed").with_overrides({
+        "link.delay_ms": delay_ms, "link.passivity": passivity,
+        "integrator": "semi_implicit", "duration_s": 16.0, "settling_time_s": 10.0,
+    })
+    scenario = Scenario.from_config(config)
+    result = scenario.run()
+    return result.log, scenario.summary(result)
+
+
+runs = {(d, p): run(d, p) for d in DELAYS_MS for p in METHODS}""",
+    ),
+    ("md", "## The results"),
+    (
+        "code",
+        """def row(delay_ms, passivity, summary):
+    link, settled = summary["link"], summary["coordination_error_m"]["settled"]
+    return {  # settled is None when a run diverged before the settling time
+        "delay [ms]": delay_ms, "passivity": passivity,
+        "W_link min [J]": round(link["W_link_J"]["min"], 6),
+        "E_pc [J]": round(link["E_pc_J"], 6),
+        "saturated ticks": summary["events"]["saturated_ticks"],
+        "error after 10 s [mm]": settled if settled is None else round(1e3 * settled, 2),
+        "wall contact [s]": round(summary["wall_contact_s"], 2),
+        "diverged at [s]": (summary["diverged"] or {}).get("time_s"),
+    }
+
+
+table = [row(d, p, s) for (d, p), (_, s) in runs.items()]
+lines = ["| " + " | ".join(table[0]) + " |", "|" + "---|" * len(table[0])]
+lines += ["| " + " | ".join(str(v) for v in r.values()) + " |" for r in table]
+display(Markdown("\\n".join(lines)))""",
+    ),
+    (
+        "code",
+        """for method in ("tdpa", "tank"):  # the passivity layers keep the delayed link passive
+    summary = runs[(8.0, method)][1]
+    assert summary["diverged"] is None and summary["events"]["saturated_ticks"] == 0, method
+    assert summary["wall_contact_s"] > 1.0, method
+assert runs[(8.0, "tdpa")][1]["link"]["W_link_J"]["min"] >= -1e-9
+assert runs[(8.0, "tank")][1]["link"]["H_J"]["min"] >= 0.0
+none = runs[(8.0, "none")][1]
+assert none["diverged"] is not None or none["link"]["W_link_J"]["min"] < 0.0""",
+    ),
+    ("md", "## Link energy and the force at the hand, 8 ms one-way, per method"),
+    (
+        "code",
+        """for method in METHODS:
+    out = Path(tempfile.mkdtemp())
+    log = runs[(8.0, method)][0]
+    print(method)
+    for png in (link_energy(log, out), hand_and_wall_forces(log, out)):
+        display(Image(filename=str(png), width=640))""",
+    ),
+]
+
 NOTEBOOKS = {
     "01_paper_reproduction.ipynb": PAPER,
     "02_swap_robots.ipynb": SWAP,
     "03_inside_the_decomposition.ipynb": INSIDE,
     "04_real_time.ipynb": REAL_TIME,
+    "05_delay.ipynb": DELAY,
     "06_sweeps.ipynb": SWEEPS,
 }
 
