@@ -173,8 +173,9 @@ def link_energy(log: RunLog, out: Path) -> Path:
 def hand_and_wall_forces(log: RunLog, out: Path) -> Path:
     """The task force the master received, f1_k, per axis, against the wall force f_e [N].
 
-    f1_k is what the hand feels through the link (the first k entries: the position axes);
-    f_e the force the wall applies to the slave, in the same task axes.
+    f1_k is the task force the master applied from what the link delivered, i.e. what the
+    hand feels (its first k entries: the position axes); f_e the force the wall applies to
+    the slave, in the same task axes.
     """
     t, k = log.column("t"), log.layout.position_dim
     fig, ax = _subplots(1, 1, (8, 4))
@@ -183,7 +184,7 @@ def hand_and_wall_forces(log: RunLog, out: Path) -> Path:
         _lines(ax, t, log.block("f_e")[:, :k], "f_e ", style="--", labels=AXES)
     ax.set_xlabel("time [s]")
     ax.set_ylabel("force [N]")
-    ax.set_title("Force at the hand (f1_k, received over the link) and wall force (f_e)")
+    ax.set_title("Task force the master applied (f1_k) and wall force on the slave (f_e)")
     return _finish(fig, [ax], out / "hand_and_wall_forces.png")
 
 
