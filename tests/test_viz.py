@@ -349,3 +349,9 @@ def test_replay_moves_the_box_where_the_run_logged_it(box_run):
     rows = frame_rows(log.column("t"), 10.0)
     assert np.allclose([k["value"] for k in box[".position"]], pose[rows, :3])
     assert "/meshcat/objects/table" not in tracks  # fixed: drawn once
+
+
+def test_walls_are_drawn_with_the_mujoco_plant_too():
+    config = PairConfig.load("paper").with_overrides(duration_s=0.1, plant="mujoco")
+    scene = scene_for(Scenario.from_config(config), viewer=static_viewer())
+    assert any(p.startswith("/meshcat/walls/") for p in scene_paths(scene.viewer.window))
