@@ -355,3 +355,37 @@ def test_walls_are_drawn_with_the_mujoco_plant_too():
     config = PairConfig.load("paper").with_overrides(duration_s=0.1, plant="mujoco")
     scene = scene_for(Scenario.from_config(config), viewer=static_viewer())
     assert any(p.startswith("/meshcat/walls/") for p in scene_paths(scene.viewer.window))
+
+
+@pytest.fixture(scope="module")
+def delayed_run(tmp_path_factory):
+    """A 1 s run of paper_delayed (over the simulated link), written as `teleop run` writes it."""
+    out = tmp_path_factory.mktemp("delayed") / "run"
+    args = ["run", "paper_delayed", "--duration", "1", "--no-plots", "--out", str(out)]
+    proc = subprocess.run(
+        [sys.executable, "-m", "teleop", *args], capture_output=True, text=True, timeout=300
+    )
+    assert proc.returncode == 0, proc.stderr
+    return out
+
+
+def test_a_linked_run_shows_the_delayed_master_as_a_ghost_on_the_slave(delayed_run):
+    scenario, log = load_run(delayed_run)
+    scene = scene_for(scenario, viewer=static_viewer())
+    k = log.rows - 1
+    show_row(scene, log, k)
+    x2, xE = log.block("x2")[k], log.block("xE_delayed")[k]
+    ghost = scene.trails[GHOST_TRAIL].points
+    assert len(ghost) == 1
+    np.testing.assert_allclose(ghost[-1], scene.embed("slave", x2[:2] + xE[:2]), atol=1e-12)
+    animate_run(scene, log)  # the exported animation draws the whole delayed trail
+    assert len(scene.trails[GHOST_TRAIL].points) == min(
+        log.rows, scene.trails[GHOST_TRAIL].max_points
+    )
+
+
+def test_a_run_without_a_link_shows_no_ghost(short_run):
+    scenario, log = load_run(short_run)
+    scene = scene_for(scenario, viewer=static_viewer())
+    show_row(scene, log, 10)
+    assert len(scene.trails[GHOST_TRAIL].points) == 0

@@ -16,8 +16,8 @@ from meshcat.animation import Animation
 from teleop.simulation.run_log import RunLog
 from teleop.simulation.scenario import Scenario
 from teleop.viz.object_nodes import logged_poses
-from teleop.viz.replay import frame_run, scene_for
-from teleop.viz.scene import MASTER_NODE, SLAVE_NODE, TeleopScene, static_viewer
+from teleop.viz.replay import delayed_master, frame_run, scene_for
+from teleop.viz.scene import GHOST_TRAIL, MASTER_NODE, SLAVE_NODE, TeleopScene, static_viewer
 
 ANIMATION_FPS = 30.0  # frames per second of run time in an exported animation
 
@@ -40,6 +40,9 @@ def animate_run(scene: TeleopScene, log: RunLog, fps: float = ANIMATION_FPS) -> 
     poses = {name: view.block(grp) for name, grp in logged_poses(log.layout).items()}
     scene.trails[MASTER_NODE].set_points(np.array([scene.embed(MASTER_NODE, x) for x in x1]))
     scene.trails[SLAVE_NODE].set_points(np.array([scene.embed(SLAVE_NODE, x) for x in x2]))
+    ghost = delayed_master(log.layout, view.data)
+    if ghost is not None:  # a run over a link: the master as the slave site saw it
+        scene.trails[GHOST_TRAIL].set_points(np.array([scene.embed(SLAVE_NODE, x) for x in ghost]))
     animation = Animation(default_framerate=fps)
     for frame, k in enumerate(rows):
         with animation.at_frame(scene.viewer, frame) as at:

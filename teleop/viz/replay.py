@@ -95,9 +95,25 @@ def show_row(scene: TeleopScene, log: RunLog, k: int) -> None:
     row = log.last_row() if k == log.rows - 1 else log.data[k]
     q1, q2, x1, x2, f_e = (row[log.layout.slice(p)] for p in ("q1", "q2", "x1", "x2", "f_e"))
     scene.show(q1, q2, x1, x2, f_e)
+    ghost = delayed_master(log.layout, row)
+    if ghost is not None:  # the master as the slave site's controller saw it, delayed
+        scene.show_ghost(ghost, SLAVE_NODE)
     poses = {name: row[log.layout.slice(grp)] for name, grp in logged_poses(log.layout).items()}
     if poses:  # the loose objects, where the run moved them
         scene.objects.place(scene.viewer, poses)
+
+
+def delayed_master(layout, rows: np.ndarray) -> np.ndarray | None:
+    """The delayed master's mapped position x2 + xE_delayed [m] of log row(s), or None.
+
+    A run over a link logs the coordination error its controller saw, x1(t - delay) - x2(t)
+    in the slave's task coordinates (``xE_delayed``); without a link there is none.
+    """
+    if "xE_delayed" not in {g.name for g in layout.groups}:
+        return None
+    k = layout.position_dim
+    x2, xE = rows[..., layout.slice("x2")], rows[..., layout.slice("xE_delayed")]
+    return x2[..., :k] + xE[..., :k]
 
 
 def load_run(run_dir: str | Path) -> tuple[Scenario, RunLog]:

@@ -186,9 +186,15 @@ class TeleopScene:
         if x2 is not None:
             self.draw_force(self.viewer, x2, f_e)
 
-    def show_ghost(self, x1: np.ndarray) -> None:
-        """Extend the ghost trail with a master task position [m] as another site sees it."""
-        self.trails[GHOST_TRAIL].extend(self.embed(MASTER_NODE, x1))
+    def show_ghost(self, x: np.ndarray, node: str = MASTER_NODE) -> None:
+        """Extend the ghost trail with a master task position [m] as another site sees it.
+
+        Args:
+            x: The position, in the task coordinates of arm ``node``'s base frame [m].
+            node: ``"master"`` (its own coordinates) or ``"slave"`` (mapped onto the slave,
+                as the slave site's controller sees the delayed master).
+        """
+        self.trails[GHOST_TRAIL].extend(self.embed(node, x))
 
     def clear_trails(self) -> None:
         """Empty every trail (e.g. before a replay starts again)."""
