@@ -305,15 +305,23 @@ from teleop.sweep.plan import plan
 from teleop.sweep.runner import dask_client, run_sweep
 from teleop.sweep.spec import SweepSpec
 
-spec = SweepSpec.from_dict({
-    "name": "shape_small",
-    "base": {"name": "omni3_panda", "task": {"axes": "xyz"},
-             "master": {"urdf": "phantom_omni_3dof"}, "slave": {"urdf": "panda"}},
-    "duration_s": 1.0,
-    "integrator": "semi_implicit",
-    "axes": {"shape.natural_frequency_hz": [20.0, 160.0, 320.0],
-             "shape.damping_ratio": [0.05, 4.0]},
-})
+spec = SweepSpec.from_dict(
+    {
+        "name": "shape_small",
+        "base": {
+            "name": "omni3_panda",
+            "task": {"axes": "xyz"},
+            "master": {"urdf": "phantom_omni_3dof"},
+            "slave": {"urdf": "panda"},
+        },
+        "duration_s": 1.0,
+        "integrator": "semi_implicit",
+        "axes": {
+            "shape.natural_frequency_hz": [20.0, 160.0, 320.0],
+            "shape.damping_ratio": [0.05, 4.0],
+        },
+    }
+)
 points = plan(spec)  # every point built and resolved: a bad key or value stops here
 len(points)""",
     ),
@@ -323,14 +331,20 @@ len(points)""",
         """out = Path(tempfile.mkdtemp()) / "sweep"
 with dask_client(2, None) as client:  # dask_client(0, "tcp://HOST:8786"): an existing cluster
     report = run_sweep(spec, points, out, client, logs=False, progress=False)
-cols = ("shape.natural_frequency_hz", "shape.damping_ratio", "status",
-        "coordination_error_rms_m", "saturated_ticks")
+cols = (
+    "shape.natural_frequency_hz",
+    "shape.damping_ratio",
+    "status",
+    "coordination_error_rms_m",
+    "saturated_ticks",
+)
 [{k: r[k] for k in cols} for r in report.rows]""",
     ),
     (
         "code",
-        """statuses = {(r["shape.natural_frequency_hz"], r["shape.damping_ratio"]): r["status"]
-            for r in report.rows}
+        """statuses = {
+    (r["shape.natural_frequency_hz"], r["shape.damping_ratio"]): r["status"] for r in report.rows
+}
 assert report.ran == 6 and report.failed == 0
 assert statuses[(20.0, 0.05)] == "stable" and statuses[(320.0, 4.0)] == "unstable"
 statuses""",
@@ -369,10 +383,16 @@ DELAYS_MS, METHODS = (0.0, 8.0, 25.0), ("none", "tdpa", "tank")
 
 
 def run(delay_ms, passivity):
-    config = PairConfig.load("paper_delayed").with_overrides({
-        "link.delay_ms": delay_ms, "link.passivity": passivity,
-        "integrator": "semi_implicit", "duration_s": 16.0, "settling_time_s": 10.0,
-    })
+    \"\"\"The log and summary of paper_delayed at one delay [ms] and passivity layer.\"\"\"
+    config = PairConfig.load("paper_delayed").with_overrides(
+        {
+            "link.delay_ms": delay_ms,
+            "link.passivity": passivity,
+            "integrator": "semi_implicit",
+            "duration_s": 16.0,
+            "settling_time_s": 10.0,
+        }
+    )
     scenario = Scenario.from_config(config)
     result = scenario.run()
     return result.log, scenario.summary(result)
@@ -384,9 +404,11 @@ runs = {(d, p): run(d, p) for d in DELAYS_MS for p in METHODS}""",
     (
         "code",
         """def row(delay_ms, passivity, summary):
+    \"\"\"One row of the results table.\"\"\"
     link, settled = summary["link"], summary["coordination_error_m"]["settled"]
     return {  # settled is None when a run diverged before the settling time
-        "delay [ms]": delay_ms, "passivity": passivity,
+        "delay [ms]": delay_ms,
+        "passivity": passivity,
         "W_link min [J]": round(link["W_link_J"]["min"], 6),
         "E_pc [J]": round(link["E_pc_J"], 6),
         "saturated ticks": summary["events"]["saturated_ticks"],
