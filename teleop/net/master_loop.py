@@ -15,9 +15,8 @@ import numpy as np
 
 from teleop.link.packet import Packet
 from teleop.net.site_log import master_layout
-from teleop.net.site_loop import SiteLoop, finite_cause
+from teleop.net.site_loop import SiteLoop, with_field
 from teleop.net.watchdog import WatchdogParams
-from teleop.plants.plant import StepStart
 from teleop.simulation.log_layout import LogLayout
 from teleop.simulation.run_log import RunLog
 from teleop.sites.layouts import state_packet
@@ -94,17 +93,8 @@ class MasterLoop(SiteLoop):
         self.tau = act.tau1
         self.W_port -= float(act.f1 @ s1.xdot) * self.dt
         e = self.plant.energy(s1)
-        p = self.site.passivity
         tau_h_hat = self.site.state_layout.field(packet, "tau_h")
-        link = (
-            self.W_port,
-            p.E_pc,
-            p.level,
-            -1 if rx is None else rx.seq,
-            np.nan if rx is None else rx.stamp,
-            state,
-            gain,
-        )
+        link = self.link_scalars(rx, state, gain)
         scalars = np.array(
             (float(clutch), act.saturated, e.kinetic, e.potential, self.W_ctrl, self.W_human, *link)
         )
@@ -120,18 +110,10 @@ class MasterLoop(SiteLoop):
             act.f1,
             scalars,
         )
-        cause = finite_cause(act.tau1, e.kinetic, self.scenario.simulator.energy_limit_J)
-        start = StepStart(s1, load) if self.plant.model is self.robot else None
-        step = self.plant.advance(t, act.tau1, self.h, self.substeps, start)
-        self.q, self.v = step.q, step.v
-        self.W_ctrl += step.W_control
-        self.W_human += step.W_external
+        cause, work = self.advance(t, s1, load, act.tau1, e.kinetic)
+        self.W_human += work
         return cause
 
     def _faded(self, rx: Packet | None, gain: float) -> Packet | None:
         """The force packet with f1 scaled by the watchdog's gain (the same packet at 1)."""
-        if rx is None or gain == 1.0:
-            return rx
-        payload = rx.payload.copy()
-        payload[self._f1] *= gain
-        return Packet(rx.seq, rx.stamp, payload)
+        return rx if gain == 1.0 else with_field(rx, self._f1, gain)

@@ -20,9 +20,11 @@ from typing import NamedTuple
 import numpy as np
 
 from teleop.link.channel import Link
+from teleop.link.packet import Packet
 from teleop.net.pacing import RateLimiter
 from teleop.net.udp_channel import UdpChannel, UdpEndpoint
 from teleop.net.watchdog import Watchdog, WatchdogParams
+from teleop.plants.plant import StepStart
 from teleop.simulation.log_layout import LogLayout
 from teleop.simulation.run_log import RunLog
 from teleop.simulation.run_result import Divergence, RunResult
@@ -107,6 +109,25 @@ class SiteLoop(ABC):
             if rx.stamp >= 0:
                 self.one_way_min_s = min(self.one_way_min_s, now - rx.stamp)
         return rx, state, self.watchdog.gain
+
+    def link_scalars(self, rx: Packet | None, state: int, gain: float) -> tuple:
+        """The link's log scalars: W_port, E_pc, tank level, rx seq and stamp, state, gain."""
+        p = self.site.passivity
+        seq, stamp = (-1, np.nan) if rx is None else (rx.seq, rx.stamp)
+        return (self.W_port, p.E_pc, p.level, seq, stamp, state, gain)
+
+    def advance(self, t: float, state, load, tau: np.ndarray, e_kin: float):
+        """Advance the plant under tau [N m] over the control period from the tick's state.
+
+        Sets q, v and adds the control work to W_ctrl [J]; returns (the divergence cause or
+        None, the external load's work over the period [J]).
+        """
+        cause = finite_cause(tau, e_kin, self.scenario.simulator.energy_limit_J)
+        start = StepStart(state, load) if self.plant.model is self.robot else None
+        step = self.plant.advance(t, tau, self.h, self.substeps, start)
+        self.q, self.v = step.q, step.v
+        self.W_ctrl += step.W_control
+        return cause, step.W_external
 
     def run(self, duration_s: float, stop, log_folder=None, on_start=None) -> SiteRun:
         """Wait for the peer, then run the ticks of ``duration_s`` [s] in wall-clock time.
@@ -196,6 +217,15 @@ class SiteLoop(ABC):
             if self.publisher is None
             else {"topic": self.publisher.topic, "published": self.publisher.published},
         }
+
+
+def with_field(rx: Packet | None, field: slice, scale: float) -> Packet | None:
+    """A copy of packet rx with its payload's ``field`` scaled (set to 1 with scale None)."""
+    if rx is None:
+        return None
+    payload = rx.payload.copy()
+    payload[field] = 1.0 if scale is None else payload[field] * scale
+    return Packet(rx.seq, rx.stamp, payload)
 
 
 def finite_cause(tau: np.ndarray, e_kin: float, limit_J: float) -> str | None:

@@ -14,9 +14,8 @@ import numpy as np
 
 from teleop.link.packet import Packet
 from teleop.net.site_log import slave_layout
-from teleop.net.site_loop import SiteLoop, finite_cause
+from teleop.net.site_loop import SiteLoop, with_field
 from teleop.net.watchdog import LOST, WatchdogParams
-from teleop.plants.plant import StepStart
 from teleop.simulation.log_layout import LogLayout
 from teleop.simulation.run_log import RunLog
 from teleop.sites.slave_site import SlaveSite
@@ -76,18 +75,9 @@ class SlaveLoop(SiteLoop):
         o = step.out
         self.tau = o.tau2
         e = self.plant.energy(s2)
-        p = self.site.passivity
         x1 = self._x1_start if packet is None else packet.payload[self._x][: self.k]
         f_e = np.zeros(self.k) if load.f is None else load.f
-        link = (
-            self.W_port,
-            p.E_pc,
-            p.level,
-            -1 if rx is None else rx.seq,
-            np.nan if rx is None else rx.stamp,
-            state,
-            gain,
-        )
+        link = self.link_scalars(rx, state, gain)
         scalars = np.array(
             (
                 o.clutched,
@@ -113,18 +103,10 @@ class SlaveLoop(SiteLoop):
             x1,
             scalars,
         )
-        cause = finite_cause(o.tau2, e.kinetic, self.scenario.simulator.energy_limit_J)
-        start = StepStart(s2, load) if self.plant.model is self.robot else None
-        step2 = self.plant.advance(t, o.tau2, self.h, self.substeps, start)
-        self.q, self.v = step2.q, step2.v
-        self.W_ctrl += step2.W_control
-        self.W_env += step2.W_external
+        cause, work = self.advance(t, s2, load, o.tau2, e.kinetic)
+        self.W_env += work
         return cause
 
     def _held(self, rx: Packet | None) -> Packet | None:
         """The newest state packet with its clutch flag set (the slave holds)."""
-        if rx is None:
-            return None
-        payload = rx.payload.copy()
-        payload[self._clutch] = 1.0
-        return Packet(rx.seq, rx.stamp, payload)
+        return with_field(rx, self._clutch, None)

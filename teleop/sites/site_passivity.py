@@ -68,8 +68,8 @@ class TdpaMaster(MasterPassivity):
         return self.pc.step(s1.xdot, f_rx, energy, dt).value
 
 
-class TankMaster(MasterPassivity):
-    """The master's tank pays for the force it applies; energy packets to and from the slave."""
+class SiteTank:
+    """A site's energy tank and its inbox of energy packets (what both sites' tanks share)."""
 
     books_work = True
 
@@ -88,12 +88,16 @@ class TankMaster(MasterPassivity):
 
     @property
     def level(self) -> float:
-        """H_master [J]."""
+        """The tank's level, H_master or H_slave [J]."""
         return self.tank.level
 
     def outgoing(self, ready: bool) -> float:
         """The energy packet withdrawn from the tank when a packet goes out [J]."""
         return self.tank.withdraw_transfer() if ready else 0.0
+
+
+class TankMaster(SiteTank, MasterPassivity):
+    """The master's tank pays for the force it applies; energy packets to and from the slave."""
 
     def force(self, s1: RobotState, f_rx, energy: float, seq: int, work: float, dt: float):
         """Credit the packet's energy, book the last sample, scale the force [N]."""
@@ -144,32 +148,8 @@ class TdpaSlave(SlavePassivity):
         return corr.value, self.pc.drift
 
 
-class TankSlave(SlavePassivity):
+class TankSlave(SiteTank, SlavePassivity):
     """The slave site's tank pays for the slave's controller torque."""
-
-    books_work = True
-
-    def __init__(self, params: TankParams | None = None):
-        self.tank = EnergyTank(params)
-        self.inbox = TankInbox(self.tank)
-
-    @property
-    def E_pc(self) -> float:
-        """Overflow above H_max plus sent minus received [J].
-
-        Summed over both sites: the overflow and the energy lost in transit or in flight.
-        """
-        t = self.tank
-        return t.overflow_J + t.sent_J - t.received_J
-
-    @property
-    def level(self) -> float:
-        """H_slave [J]."""
-        return self.tank.level
-
-    def outgoing(self, ready: bool) -> float:
-        """The energy packet withdrawn from the tank when a packet goes out [J]."""
-        return self.tank.withdraw_transfer() if ready else 0.0
 
     def velocity(self, xdot_rx, f_held, energy: float, seq: int, dt: float):
         """Credit the packet's energy; the velocity is used as received."""
