@@ -17,7 +17,7 @@ from teleop.observer.human_torque_observer import HumanTorqueObserver
 from teleop.robot.robot import Robot
 from teleop.robot.robot_state import RobotState
 from teleop.sites.layouts import force_layout, state_layout, state_packet
-from teleop.sites.site_passivity import MasterPassivity
+from teleop.sites.passivity_base import MasterPassivity
 
 
 class MasterAction(NamedTuple):

@@ -17,7 +17,7 @@ from teleop.control.teleop_controller import ControlOutput, TeleopController
 from teleop.link.packet import Packet
 from teleop.robot.robot_state import RobotState
 from teleop.sites.layouts import force_layout, force_packet, packet_state, state_layout
-from teleop.sites.site_passivity import SlavePassivity
+from teleop.sites.passivity_base import SlavePassivity
 
 
 class SlaveStep(NamedTuple):

@@ -1,0 +1,48 @@
+"""The passivity layer's interface at each site: ``none`` (docs/delay.md, 4-5).
+
+Each site's layer gives the energy value its packets carry, and corrects what the site
+takes from the link: at the master the received task force, at the slave site the received
+task velocity and its own torque. These base classes are the ``none`` layer; the TDPA
+(:mod:`teleop.sites.tdpa_passivity`) and the tanks (:mod:`teleop.sites.tank_passivity`)
+supply only what differs.
+"""
+
+from __future__ import annotations
+
+from teleop.robot.robot_state import RobotState
+
+
+class MasterPassivity:
+    """``none``: the master applies the received force as is."""
+
+    E_pc = 0.0
+    level = float("nan")
+    books_work = False  # whether ``force`` needs the last sample's work
+
+    def outgoing(self, ready: bool) -> float:
+        """The energy value of the next state packet [J] (``ready``: it will go out)."""
+        return 0.0
+
+    def force(self, s1: RobotState, f_rx, energy: float, seq: int, work: float, dt: float):
+        """The task force to apply [N] from the received one (``work``: last sample's [J])."""
+        return f_rx
+
+
+class SlavePassivity:
+    """``none``: the slave site uses the received velocity and its own torque as they are."""
+
+    E_pc = 0.0
+    level = float("nan")
+    books_work = False  # whether ``torque_scale`` needs the last sample's work
+
+    def outgoing(self, ready: bool) -> float:
+        """The energy value of the next force packet [J]."""
+        return 0.0
+
+    def velocity(self, xdot_rx, f_held, energy: float, seq: int, dt: float):
+        """(task velocity to use [m/s], position drift [m] or None) from the received one."""
+        return xdot_rx, None
+
+    def torque_scale(self, s2: RobotState, tau2, work: float, dt: float) -> float:
+        """Scale of the slave's controller torque tau2 (``work``: last sample's [J])."""
+        return 1.0

@@ -1,0 +1,77 @@
+"""The energy-tank layer of each site (docs/delay.md, section 5).
+
+Each site's tank pays for the torque the site applies, booked from the sampled work
+tau(k-1)^T (q(k) - q(k-1)), and energy packets cross the link with the state and force
+packets (:class:`~teleop.passivity.energy_tank.TankInbox` credits each once).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from teleop.passivity.energy_tank import EnergyTank, TankInbox, TankParams
+from teleop.robot.robot_state import RobotState
+from teleop.sites.passivity_base import MasterPassivity, SlavePassivity
+
+
+def predicted_draw(state: RobotState, tau: np.ndarray, dt: float) -> float:
+    """Work [J] a torque tau held over dt would do from ``state``: tau^T (v dt + a dt^2 / 2).
+
+    a = M^-1 tau is the acceleration tau adds (the rest of the dynamics is not the
+    controller's): exact to second order in dt.
+    """
+    return float(tau @ (state.v * dt + 0.5 * dt * dt * np.linalg.solve(state.M, tau)))
+
+
+class SiteTank:
+    """A site's energy tank and its inbox of energy packets (what both sites' tanks share)."""
+
+    books_work = True
+
+    def __init__(self, params: TankParams | None = None):
+        self.tank = EnergyTank(params)
+        self.inbox = TankInbox(self.tank)
+
+    @property
+    def E_pc(self) -> float:
+        """Overflow above H_max plus sent minus received [J].
+
+        Summed over both sites: the overflow and the energy lost in transit or in flight.
+        """
+        t = self.tank
+        return t.overflow_J + t.sent_J - t.received_J
+
+    @property
+    def level(self) -> float:
+        """The tank's level, H_master or H_slave [J]."""
+        return self.tank.level
+
+    def outgoing(self, ready: bool) -> float:
+        """The energy packet withdrawn from the tank when a packet goes out [J]."""
+        return self.tank.withdraw_transfer() if ready else 0.0
+
+
+class TankMaster(SiteTank, MasterPassivity):
+    """The master's tank pays for the force it applies; energy packets to and from the slave."""
+
+    def force(self, s1: RobotState, f_rx, energy: float, seq: int, work: float, dt: float):
+        """Credit the packet's energy, book the last sample, scale the force [N]."""
+        if seq >= 0:
+            self.inbox.accept(seq, energy)
+        self.tank.add(-work)
+        return self.tank.scaling(predicted_draw(s1, s1.J.T @ f_rx, dt)) * f_rx
+
+
+class TankSlave(SiteTank, SlavePassivity):
+    """The slave site's tank pays for the slave's controller torque."""
+
+    def velocity(self, xdot_rx, f_held, energy: float, seq: int, dt: float):
+        """Credit the packet's energy; the velocity is used as received."""
+        if seq >= 0:
+            self.inbox.accept(seq, energy)
+        return xdot_rx, None
+
+    def torque_scale(self, s2: RobotState, tau2, work: float, dt: float) -> float:
+        """Book the last sample's work, then the tank's scale for tau2."""
+        self.tank.add(-work)
+        return self.tank.scaling(predicted_draw(s2, tau2, dt))
