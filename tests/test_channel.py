@@ -7,6 +7,7 @@ import pytest
 
 from teleop.errors import ConfigError
 from teleop.link import ChannelParams, Packet, SimulatedChannel, simulated_link
+from teleop.link.simulated_channel import DRAW_BLOCK
 
 N = 20000
 EMPTY = np.zeros(0)
@@ -101,14 +102,14 @@ def test_independent_loss_has_no_bursts_to_speak_of():
 
 
 def _reference_arrivals(seed, n, dt, delay, jitter):
-    """Arrival times from the documented draw order: 2 uniforms, then the jitter uniform."""
+    """Arrival times from the documented draw order: per block of DRAW_BLOCK packets, two
+    uniforms per packet, then one jitter uniform per packet."""
     rng = np.random.default_rng(seed)
-    out = np.empty(n)
-    for k in range(n):
-        rng.random(2)
-        e = math.sqrt(3) * jitter * (2 * rng.random() - 1)
-        out[k] = k * dt + max(0.0, delay + e)
-    return out
+    e = np.empty(0)
+    while len(e) < n:
+        rng.random((DRAW_BLOCK, 2))
+        e = np.concatenate((e, math.sqrt(3) * jitter * (2 * rng.random(DRAW_BLOCK) - 1)))
+    return np.array([k * dt + max(0.0, delay + e[k]) for k in range(n)])
 
 
 def test_reordered_packets_are_dropped_and_the_newest_kept():

@@ -9,7 +9,8 @@ from teleop.passivity import TankParams
 from teleop.robot.loading import load_robot
 from teleop.simulation import Scenario
 from teleop.sites import build_split
-from teleop.sites.layouts import packet_state, state_layout, state_packet
+from teleop.link import Packet
+from teleop.sites.layouts import StateMessage, state_codec
 
 OMNI_PANDA = {
     "name": "omni3_panda",
@@ -48,16 +49,19 @@ def test_state_packet_carries_the_state_bit_for_bit(urdf, axes):
     rng = np.random.default_rng(1)
     s = robot.update(robot.integrate(robot.neutral(), rng.normal(size=robot.nv), 0.3),
                      rng.normal(size=robot.nv))  # fmt: skip
-    layout = state_layout(s)
+    codec = state_codec(s)
     tau_h = rng.normal(size=robot.nv)
-    packet = layout.unpack(layout.pack(state_packet(layout, 7, 0.25, s, tau_h, True, 0.5)))
-    back, _ = packet_state(layout, packet)
+    data = codec.pack(Packet(7, 0.25, StateMessage(s, tau_h, True, 0.5)))
+    assert len(data) == codec.nbytes == codec.layout.nbytes
+    packet = codec.unpack(data)
+    assert (packet.seq, packet.stamp) == (7, 0.25)
+    back = packet.payload.state
     for name in ("q", "v", "M", "C", "g", "x", "xdot", "J", "Jdot", "R"):
         a, b = getattr(s, name), getattr(back, name)
         assert (a is None and b is None) or np.array_equal(a, b), name
     assert back.potential_energy == s.potential_energy
-    assert np.array_equal(layout.field(packet, "tau_h"), tau_h)
-    assert layout.field(packet, "clutch")[0] == 1.0 and layout.field(packet, "energy")[0] == 0.5
+    assert np.array_equal(packet.payload.tau_h, tau_h)
+    assert packet.payload.clutch is True and packet.payload.energy == 0.5
 
 
 @pytest.mark.parametrize("spec", ["paper", OMNI_PANDA], ids=["paper", "omni3_panda"])

@@ -53,6 +53,21 @@ class ControlOutput:
     decomposer: PassiveDecomposition | None = field(default=None, repr=False)
     _decomposition: Decomposition | None = field(default=None, repr=False)
 
+    def with_master_side(
+        self, tau1: np.ndarray, master: RobotState, xE: np.ndarray, saturated: bool
+    ) -> ControlOutput:
+        """This output with the master's side as another site applied it.
+
+        ``dataclasses.replace(self, tau1=..., master=..., xE=..., saturated=...)``, built
+        directly (a tenth of its cost, at every tick of a split run).
+        """
+        return ControlOutput(
+            tau1, self.tau2, self.tau_L, self.tau_E, self.tau_null, self.tau_h_used, xE,
+            master, self.slave, self.mapped_master, saturated, self.damped, self.clutched,
+            self.works_J, self.null_tank_J, self.null_scale, self.decomposer,
+            self._decomposition,
+        )  # fmt: skip
+
     def energy_row(self) -> list[float]:
         """The log's values of :meth:`TeleopController.energy_columns` for this tick."""
         works = self.works_J.tolist()

@@ -1,8 +1,10 @@
 """A simulated one-way channel: delay, jitter, independent and burst loss (docs/delay.md).
 
-Each packet that goes out draws, from the channel's own seeded generator and in a fixed
-order, two uniforms (independent loss, Gilbert-Elliott state) and one jitter sample, so the
-same seed gives the same run bit for bit whatever the parameters.
+Each packet that goes out takes, from the channel's own seeded generator, two uniforms
+(independent loss, Gilbert-Elliott state) and one standardized jitter sample of the chosen
+distribution. They are drawn in blocks of ``DRAW_BLOCK`` packets (the uniforms of the block,
+then its jitter samples), so the same seed gives the same run bit for bit, and the draws
+of a packet do not depend on the delay, loss or burst parameters.
 
 - Delay: a packet sent at t arrives at ``t + max(0, delay + e)``, with e of mean 0 and
   standard deviation ``jitter`` [s]: ``uniform`` on [-sqrt(3) j, sqrt(3) j], ``normal``
@@ -28,6 +30,7 @@ from teleop.link.packet import Packet
 
 JITTERS = ("uniform", "normal", "exponential")
 ARRIVAL_TOLERANCE_S = 1e-9  # a packet due at t arrives at the tick t despite round-off [s]
+DRAW_BLOCK = 1024  # packets whose random numbers are drawn at once
 
 
 @dataclass(frozen=True)
@@ -87,28 +90,36 @@ class SimulatedChannel(Channel):
         self._bad = False
         self._in_flight: list[tuple[float, int, Packet]] = []
         self._order = 0
+        self._draws: list[tuple[float, float, float]] = []
 
     def _transmit(self, t: float, packet: Packet) -> None:
         p = self.params
-        u_loss, u_state = self._rng.random(2)
-        e = self._jitter_sample()
+        if not self._draws:
+            self._draws = self._draw_block()
+        u_loss, u_state, e = self._draws.pop()
         self._bad = (u_state >= p.burst_leave) if self._bad else (u_state < p.burst_enter)
         if self._bad or u_loss < p.loss:
             self.lost += 1
             return
-        arrival = t + max(0.0, p.delay_s + e)
+        arrival = t + max(0.0, p.delay_s + p.jitter_s * e)
         heapq.heappush(self._in_flight, (arrival, self._order, packet))
         self._order += 1
 
-    def _jitter_sample(self) -> float:
-        """One zero-mean delay deviation of standard deviation ``jitter_s`` [s]."""
-        j = self.params.jitter_s
+    def _draw_block(self) -> list[tuple[float, float, float]]:
+        """The next DRAW_BLOCK packets' (u_loss, u_state, e), e of mean 0 and deviation 1.
+
+        Taken from the end of the list (``pop``): the block's first packet is its last entry.
+        """
+        rng = self._rng
+        u = rng.random((DRAW_BLOCK, 2))
         kind = self.params.jitter
         if kind == "uniform":
-            return math.sqrt(3.0) * j * (2.0 * self._rng.random() - 1.0)
-        if kind == "normal":
-            return j * self._rng.standard_normal()
-        return j * (self._rng.standard_exponential() - 1.0)
+            e = math.sqrt(3.0) * (2.0 * rng.random(DRAW_BLOCK) - 1.0)
+        elif kind == "normal":
+            e = rng.standard_normal(DRAW_BLOCK)
+        else:
+            e = rng.standard_exponential(DRAW_BLOCK) - 1.0
+        return list(zip(u[::-1, 0].tolist(), u[::-1, 1].tolist(), e[::-1].tolist(), strict=True))
 
     def _arrivals(self, t: float) -> list[Packet]:
         out = []

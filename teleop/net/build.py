@@ -16,7 +16,7 @@ from teleop.net.watchdog import WatchdogParams
 from teleop.simulation.run_log import RunLog
 from teleop.simulation.scenario import Scenario
 from teleop.sites.build import build_split
-from teleop.sites.layouts import force_layout, state_layout
+from teleop.sites.layouts import force_codec, state_codec
 from teleop.sites.split_controller import SplitController
 
 ROLES = ("master", "slave")
@@ -100,8 +100,8 @@ def _build(role: str, scenario: Scenario, endpoint: UdpEndpoint, net: NetParams)
     observer = _observer(scenario)
     controller.observer = None
     master = scenario.master
-    states = state_layout(master.update(scenario.q1_0, np.zeros(master.nv)))
-    forces = force_layout(master.task_dim)
+    states = state_codec(master.update(scenario.q1_0, np.zeros(master.nv)))
+    forces = force_codec(master.task_dim)
     rng_ms, rng_sm = (np.random.default_rng(s) for s in np.random.SeedSequence(net.seed).spawn(2))
     slave_rx = role == "slave"
     link = Link(

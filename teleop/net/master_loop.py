@@ -15,11 +15,11 @@ import numpy as np
 
 from teleop.link.packet import Packet
 from teleop.net.site_log import master_layout
-from teleop.net.site_loop import SiteLoop, with_field
+from teleop.net.site_loop import SiteLoop
 from teleop.net.watchdog import WatchdogParams
 from teleop.simulation.log_layout import LogLayout
 from teleop.simulation.run_log import RunLog
-from teleop.sites.layouts import state_packet
+from teleop.sites.layouts import StateMessage
 from teleop.sites.master_site import MasterSite
 
 HELLO_S = 0.01  # hello period while connecting [s]
@@ -46,7 +46,6 @@ class MasterLoop(SiteLoop):
         if self.operator is not None:
             self.operator.start(s1.R)
         self._start, self._seq, self._next_hello = s1, 0, 0.0
-        self._f1 = site.force_layout.slices()["f1"]
         self.W_ctrl = self.W_human = self.W_port = 0.0
         self.tau = np.zeros(self.robot.nv)  # the torque applied at the last tick [N m]
 
@@ -71,9 +70,7 @@ class MasterLoop(SiteLoop):
             return
         self._next_hello = time.perf_counter() + HELLO_S
         zeros = np.zeros(self.robot.nv)
-        hello = state_packet(
-            self.site.state_layout, self._seq, HELLO_STAMP, self._start, zeros, False, 0.0
-        )
+        hello = Packet(self._seq, HELLO_STAMP, StateMessage(self._start, zeros, False, 0.0))
         self.outgoing.send(0.0, hello)
         self._seq += 1
 
@@ -93,7 +90,7 @@ class MasterLoop(SiteLoop):
         self.tau = act.tau1
         self.W_port -= float(act.f1 @ s1.xdot) * self.dt
         e = self.plant.energy(s1)
-        tau_h_hat = self.site.state_layout.field(packet, "tau_h")
+        tau_h_hat = packet.payload.tau_h
         link = self.link_scalars(rx, state, gain)
         scalars = np.array(
             (float(clutch), act.saturated, e.kinetic, e.potential, self.W_ctrl, self.W_human, *link)
@@ -116,4 +113,6 @@ class MasterLoop(SiteLoop):
 
     def _faded(self, rx: Packet | None, gain: float) -> Packet | None:
         """The force packet with f1 scaled by the watchdog's gain (the same packet at 1)."""
-        return rx if gain == 1.0 else with_field(rx, self._f1, gain)
+        if rx is None or gain == 1.0:
+            return rx
+        return rx._replace(payload=rx.payload._replace(f1=gain * rx.payload.f1))

@@ -219,15 +219,6 @@ class SiteLoop(ABC):
         }
 
 
-def with_field(rx: Packet | None, field: slice, scale: float) -> Packet | None:
-    """A copy of packet rx with its payload's ``field`` scaled (set to 1 with scale None)."""
-    if rx is None:
-        return None
-    payload = rx.payload.copy()
-    payload[field] = 1.0 if scale is None else payload[field] * scale
-    return Packet(rx.seq, rx.stamp, payload)
-
-
 def finite_cause(tau: np.ndarray, e_kin: float, limit_J: float) -> str | None:
     """Why a tick diverged (a non-finite torque, runaway kinetic energy), or None."""
     if not np.all(np.isfinite(tau)):

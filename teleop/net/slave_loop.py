@@ -14,7 +14,7 @@ import numpy as np
 
 from teleop.link.packet import Packet
 from teleop.net.site_log import slave_layout
-from teleop.net.site_loop import SiteLoop, with_field
+from teleop.net.site_loop import SiteLoop
 from teleop.net.watchdog import LOST, WatchdogParams
 from teleop.simulation.log_layout import LogLayout
 from teleop.simulation.run_log import RunLog
@@ -39,8 +39,6 @@ class SlaveLoop(SiteLoop):
         site.start(scenario.q1_0, np.zeros(master.nv), self.q, self.v)
         self.k = len(master.task.position_rows)
         self._x1_start = master.update(scenario.q1_0, np.zeros(master.nv)).x[: self.k]
-        self._clutch = site.state_layout.slices()["clutch"]
-        self._x = site.state_layout.slices()["x"]
         self.W_ctrl = self.W_env = self.W_port = 0.0
         self.tau = np.zeros(self.robot.nv)  # the torque applied at the last tick [N m]
 
@@ -75,7 +73,7 @@ class SlaveLoop(SiteLoop):
         o = step.out
         self.tau = o.tau2
         e = self.plant.energy(s2)
-        x1 = self._x1_start if packet is None else packet.payload[self._x][: self.k]
+        x1 = self._x1_start if packet is None else packet.payload.state.x[: self.k]
         f_e = np.zeros(self.k) if load.f is None else load.f
         link = self.link_scalars(rx, state, gain)
         scalars = np.array(
@@ -109,4 +107,4 @@ class SlaveLoop(SiteLoop):
 
     def _held(self, rx: Packet | None) -> Packet | None:
         """The newest state packet with its clutch flag set (the slave holds)."""
-        return with_field(rx, self._clutch, None)
+        return None if rx is None else rx._replace(payload=rx.payload._replace(clutch=True))

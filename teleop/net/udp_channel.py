@@ -21,6 +21,7 @@ import numpy as np
 from teleop.errors import ConfigError
 from teleop.link.packet import HEADER, MAGIC, VERSION, Packet, PacketLayout
 from teleop.link.simulated_channel import ChannelParams, SimulatedChannel
+from teleop.sites.layouts import MessageCodec
 
 MAX_DATAGRAM = 65507  # largest UDP payload over IPv4 [bytes]
 MAX_DRAIN = 10000  # datagrams read per receive at most (a flood cannot stall the loop)
@@ -106,7 +107,9 @@ class UdpChannel(SimulatedChannel):
 
     Args:
         endpoint: The site's socket.
-        layout: The packets' layout (the receiver checks arriving bytes against it).
+        layout: The packets' layout, or a codec of messages that answers like one
+            (:class:`~teleop.sites.layouts.MessageCodec`): the receiver checks arriving
+            bytes against it.
         impairment: Delay, jitter and loss applied on the receive side (default: none).
         rng: Generator of the impairment (seeded by the caller).
     """
@@ -114,7 +117,7 @@ class UdpChannel(SimulatedChannel):
     def __init__(
         self,
         endpoint: UdpEndpoint,
-        layout: PacketLayout,
+        layout: PacketLayout | MessageCodec,
         impairment: ChannelParams | None = None,
         rng: np.random.Generator | None = None,
     ):

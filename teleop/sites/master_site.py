@@ -11,12 +11,12 @@ from typing import NamedTuple
 
 import numpy as np
 
-from teleop.jit.saturation_kernel import clip_in_place
+from teleop.jit.site_kernel import applied_torque
 from teleop.link.packet import Packet
 from teleop.observer.human_torque_observer import HumanTorqueObserver
 from teleop.robot.robot import Robot
 from teleop.robot.robot_state import RobotState
-from teleop.sites.layouts import force_layout, state_layout, state_packet
+from teleop.sites.layouts import StateMessage, force_codec, state_codec
 from teleop.sites.passivity_base import MasterPassivity
 
 
@@ -28,12 +28,14 @@ class MasterAction(NamedTuple):
         f1_rx: Task force received (m,) [N] (zero before the first packet).
         f1: Task force applied after the passivity layer (m,) [N].
         saturated: Some torque was clipped.
+        power: f1 . xdot1, the power the master's port takes from the link [W].
     """
 
     tau1: np.ndarray
     f1_rx: np.ndarray
     f1: np.ndarray
     saturated: bool
+    power: float
 
 
 class MasterSite:
@@ -55,14 +57,17 @@ class MasterSite:
     ):
         self.robot, self.observer, self.passivity = robot, observer, passivity
         self.effort_limit = None if effort_limit is None else np.array(effort_limit, float)
-        self.state_layout = None
-        self.force_layout = force_layout(robot.task_dim)
+        self._limit = np.full(robot.nv, np.inf) if effort_limit is None else self.effort_limit
+        self.state_codec = None
+        self.force_codec = force_codec(robot.task_dim)
+        self._no_force = np.zeros(robot.task_dim)
+        self._no_torque = np.zeros(robot.nv)
         self._angles: np.ndarray | None = None
         self._tau_link = np.zeros(robot.nv)
 
     def start(self, s1: RobotState) -> None:
         """Reset the observer at the initial state; the state packets are shaped like s1."""
-        self.state_layout = state_layout(s1)
+        self.state_codec = state_codec(s1)
         if self.observer is not None:
             self.observer.reset(s1.v)
         self._angles, self._tau_link = None, np.zeros(self.robot.nv)
@@ -73,29 +78,30 @@ class MasterSite:
         if self.observer is not None:
             tau_h = self.observer.update(s1, dt)
         else:
-            tau_h = np.zeros(self.robot.nv) if tau_h_true is None else tau_h_true
+            tau_h = self._no_torque if tau_h_true is None else tau_h_true
         energy = self.passivity.outgoing(ready)
-        return state_packet(self.state_layout, seq, t, s1, tau_h, clutch, energy)
+        return Packet(seq, t, StateMessage(s1, tau_h, clutch, energy))
 
     def act(self, s1: RobotState, packet: Packet | None, dt: float) -> MasterAction:
-        """The torque from the newest force packet (None before the first)."""
+        """The torque from the newest force packet (None before the first).
+
+        tau1 = J1(q1)^T f1 + g1(q1), clipped to the effort limits (s1.g is zero without
+        gravity).
+        """
         if packet is None:
-            f_rx, energy, seq = np.zeros(self.robot.task_dim), 0.0, -1
+            f_rx, energy, seq = self._no_force, 0.0, -1
         else:
-            f_rx = self.force_layout.field(packet, "f1")
-            energy, seq = float(self.force_layout.field(packet, "energy")[0]), packet.seq
-        work = self._sample_work(s1) if self.passivity.books_work else 0.0
-        f = self.passivity.force(s1, f_rx, energy, seq, work, dt)
-        tau1 = s1.J.T @ f
-        if self.robot.has_gravity:
-            tau1 += s1.g
-        limit = self.effort_limit
-        saturated = bool(clip_in_place(tau1, limit)) if limit is not None else False
-        if self.passivity.books_work:
-            self._tau_link = tau1 - s1.g if self.robot.has_gravity else tau1.copy()
+            (f_rx, energy), seq = packet.payload, packet.seq
+        layer = self.passivity
+        work = self._sample_work(s1) if layer.books_work else 0.0
+        f = layer.force(s1, f_rx, energy, seq, work, dt)
+        tau1 = np.empty(self.robot.nv)
+        saturated, power = applied_torque(s1.J, f, s1.g, self._limit, s1.xdot, tau1)
+        if layer.books_work:
+            self._tau_link = tau1 - s1.g
         if self.observer is not None:
             self.observer.commit(tau1)
-        return MasterAction(tau1, f_rx, f, saturated)
+        return MasterAction(tau1, f_rx, f, saturated, power)
 
     def _sample_work(self, s1: RobotState) -> float:
         """tau_link(k-1)^T (q(k) - q(k-1)) [J]: the last sample's work of the link's torque."""

@@ -14,9 +14,10 @@ from typing import NamedTuple
 import numpy as np
 
 from teleop.control.teleop_controller import ControlOutput, TeleopController
+from teleop.jit.site_kernel import square_solve, task_force
 from teleop.link.packet import Packet
 from teleop.robot.robot_state import RobotState
-from teleop.sites.layouts import force_layout, force_packet, packet_state, state_layout
+from teleop.sites.layouts import ForceMessage, StateMessage, force_codec, state_codec
 from teleop.sites.passivity_base import SlavePassivity
 
 
@@ -46,9 +47,9 @@ class SlaveSite:
 
     def __init__(self, controller: TeleopController, passivity: SlavePassivity):
         self.controller, self.passivity = controller, passivity
-        self.force_layout = force_layout(controller.master.task_dim)
-        self.state_layout = None
-        self._start: RobotState | None = None
+        self.force_codec = force_codec(controller.master.task_dim)
+        self.state_codec = None
+        self._start: StateMessage | None = None
         self._f1 = np.zeros(controller.master.task_dim)
         self._angles2: np.ndarray | None = None
         self._tau2_ctrl: np.ndarray | None = None
@@ -57,41 +58,36 @@ class SlaveSite:
         """Latch the controller's mapping; until the first packet the master is at rest at q1."""
         self.controller.start(q1, v1, q2, v2)
         master = self.controller.master
-        self._start = master.update(q1, np.zeros(master.nv))
-        self.state_layout = state_layout(self._start)
+        s1 = master.update(q1, np.zeros(master.nv))
+        self._start = StateMessage(s1, np.zeros(master.nv), False, 0.0)
+        self.state_codec = state_codec(s1)
         self._f1 = np.zeros(master.task_dim)
         self._angles2 = self._tau2_ctrl = None
 
     def control(self, packet: Packet | None, s2: RobotState, tau_e, dt: float) -> SlaveStep:
         """One tick on the newest state packet (None before the first: the start state)."""
-        s1, tau_h, clutch, energy, seq = self._master_state(packet)
+        (s1, tau_h, clutch, energy), seq = (
+            (self._start, -1) if packet is None else (packet.payload, packet.seq)
+        )
         xdot, drift = self.passivity.velocity(s1.xdot, self._f1, energy, seq, dt)
         if drift is not None or xdot is not s1.xdot:
             s1 = _corrected(s1, xdot, drift)
-        self.controller.set_clutch(clutch)
-        out = self.controller.control(s1, s2, tau_e, dt, tau_h)
-        g1 = s1.g if self.controller.master.has_gravity else 0.0
-        f1 = _task_force(out.master.J, out.tau1 - g1)
-        out = self._scaled(out, s2, dt)
+        controller = self.controller
+        controller.set_clutch(clutch)
+        out = controller.control(s1, s2, tau_e, dt, tau_h)
+        f1 = _task_force(out.master.J, out.tau1, s1.g)
+        if self.passivity.books_work:
+            out = self._scaled(out, s2, dt)
         held, self._f1 = self._f1, f1
         return SlaveStep(out, f1, s1.xdot, held)
 
     def packet(self, t: float, seq: int, f1: np.ndarray, ready: bool) -> Packet:
         """The force packet of this tick."""
-        return force_packet(self.force_layout, seq, t, f1, self.passivity.outgoing(ready))
-
-    def _master_state(self, packet: Packet | None):
-        if packet is None:
-            s1 = self._start
-            return s1, np.zeros(len(s1.v)), False, 0.0, -1
-        s1, p = packet_state(self.state_layout, packet)
-        return s1, p["tau_h"], bool(p["clutch"][0] > 0.5), float(p["energy"][0]), packet.seq
+        return Packet(seq, t, ForceMessage(f1, self.passivity.outgoing(ready)))
 
     def _scaled(self, out: ControlOutput, s2: RobotState, dt: float) -> ControlOutput:
         """tau2 with its controller part scaled by the layer (tanks), gravity kept."""
-        if not self.passivity.books_work:
-            return out
-        g2 = s2.g if self.controller.slave.has_gravity else 0.0
+        g2 = s2.g
         tau2_ctrl = out.tau2 - g2
         angles = self.controller.slave.angles(s2.q)
         work = 0.0
@@ -111,14 +107,14 @@ def _corrected(s1: RobotState, xdot: np.ndarray, drift: np.ndarray | None) -> Ro
     (J1 square); M1, C1, J1 are those of the received state (first order in the
     correction, which stays small).
     """
-    v = s1.v + np.linalg.solve(s1.J, xdot - s1.xdot)
+    v = s1.v + square_solve(s1.J, xdot - s1.xdot)
     x = s1.x if drift is None else s1.x + drift[: len(s1.x)]
     return dataclasses.replace(s1, v=v, x=x, xdot=np.asarray(xdot, float))
 
 
-def _task_force(J1: np.ndarray, tau1: np.ndarray) -> np.ndarray:
-    """f1 with J1^T f1 = tau1 [N] (least squares if J1 is exactly singular)."""
-    try:
-        return np.linalg.solve(J1.T, tau1)
-    except np.linalg.LinAlgError:
-        return np.linalg.lstsq(J1.T, tau1, rcond=None)[0]
+def _task_force(J1: np.ndarray, tau1: np.ndarray, g1: np.ndarray) -> np.ndarray:
+    """f1 with J1^T f1 = tau1 - g1 [N] (least squares if J1 is exactly singular)."""
+    f1 = task_force(J1, tau1, g1)
+    if np.isnan(f1[0]):
+        return np.linalg.lstsq(J1.T, tau1 - g1, rcond=None)[0]
+    return f1

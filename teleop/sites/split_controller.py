@@ -9,7 +9,6 @@ The simulator calls it like a :class:`~teleop.control.teleop_controller.TeleopCo
 
 from __future__ import annotations
 
-import dataclasses
 from typing import NamedTuple
 
 import numpy as np
@@ -56,8 +55,9 @@ class SplitController:
 
     def __init__(self, master_site: MasterSite, slave_site: SlaveSite, link: Link):
         self.master_site, self.slave_site, self.link = master_site, slave_site, link
+        self._mapping = slave_site.controller.mapping
         self.master_state: RobotState | None = None
-        self.record: LinkRecord | None = None
+        self._last: tuple | None = None
         self._clutch = False
         self._k = 0
         self._W = 0.0
@@ -80,25 +80,21 @@ class SplitController:
 
     def control(self, s1: RobotState, s2: RobotState, tau_e, dt: float, tau_h_true=None):
         """One tick of both sites through the link (arguments as the controller's)."""
-        t, k = self._k * dt, self._k
-        self._k += 1
+        k = self._k
+        t, self._k = k * dt, k + 1
         self.master_state = s1
         m2s, s2m = self.link.master_to_slave, self.link.slave_to_master
-        m2s.send(t, self.master_site.sense(t, k, s1, dt, tau_h_true, self._clutch, m2s.ready(t)))
-        step = self.slave_site.control(m2s.receive(t), s2, np.asarray(tau_e, float), dt)
-        s2m.send(t, self.slave_site.packet(t, k, step.f1, s2m.ready(t)))
-        act = self.master_site.act(s1, s2m.receive(t), dt)
-        self._W += (np.dot(step.f1_held, step.xdot1_used) - np.dot(act.f1, s1.xdot)) * dt
+        master, slave = self.master_site, self.slave_site
+        m2s.send(t, master.sense(t, k, s1, dt, tau_h_true, self._clutch, m2s.ready(t)))
+        step = slave.control(m2s.receive(t), s2, tau_e, dt)
+        s2m.send(t, slave.packet(t, k, step.f1, s2m.ready(t)))
+        act = master.act(s1, s2m.receive(t), dt)
+        self._W += (float(step.f1_held @ step.xdot1_used) - act.power) * dt
         out: ControlOutput = step.out
-        self.record = self._record(act.f1, out.xE)
-        s1m = self.slave_site.controller.mapping.apply(s1)
+        s1m = self._mapping.apply(s1)
+        self._last = (self._W, act.f1, out.xE)
         xE = task_error(s1m.x, s1m.R, s2.x, s2.R)
-        saturated = out.saturated or act.saturated
-        return dataclasses.replace(out, tau1=act.tau1, master=s1, xE=xE, saturated=saturated)
-
-    def _record(self, f1: np.ndarray, xE_delayed: np.ndarray) -> LinkRecord:
-        mp, sp = self.master_site.passivity, self.slave_site.passivity
-        return LinkRecord(self._W, mp.E_pc + sp.E_pc, mp.level, sp.level, f1, xE_delayed)
+        return out.with_master_side(act.tau1, s1, xE, out.saturated or act.saturated)
 
     def energy_columns(self) -> tuple[tuple[str, str], ...]:
         """The slave site's controller's energy columns (its works by term, as it sees them)."""
@@ -115,6 +111,15 @@ class SplitController:
             ("f1_k", m, "N" if task == "m" else "N, N m", False),
             ("xE_delayed", m, task, False),
         )
+
+    @property
+    def record(self) -> LinkRecord | None:
+        """The link's books after the last tick (None before the first)."""
+        if self._last is None:
+            return None
+        W, f1, xE_delayed = self._last
+        mp, sp = self.master_site.passivity, self.slave_site.passivity
+        return LinkRecord(W, mp.E_pc + sp.E_pc, mp.level, sp.level, f1, xE_delayed)
 
     def log_row(self) -> np.ndarray:
         """This tick's link columns (after :meth:`control`)."""

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from teleop.jit.tank_kernel import draw_terms, force_draw_terms
 from teleop.passivity.energy_tank import EnergyTank, TankInbox, TankParams
 from teleop.robot.robot_state import RobotState
 from teleop.sites.passivity_base import MasterPassivity, SlavePassivity
@@ -20,7 +21,8 @@ def predicted_draw(state: RobotState, tau: np.ndarray, dt: float) -> float:
     a = M^-1 tau is the acceleration tau adds (the rest of the dynamics is not the
     controller's): exact to second order in dt.
     """
-    return float(tau @ (state.v * dt + 0.5 * dt * dt * np.linalg.solve(state.M, tau)))
+    a, b = draw_terms(state.M, state.v, tau, dt)
+    return a + b
 
 
 class SiteTank:
@@ -59,7 +61,7 @@ class TankMaster(SiteTank, MasterPassivity):
         if seq >= 0:
             self.inbox.accept(seq, energy)
         self.tank.add(-work)
-        return self.tank.scaling(predicted_draw(s1, s1.J.T @ f_rx, dt)) * f_rx
+        return self.tank.draw_scale(*force_draw_terms(s1.M, s1.J, s1.v, f_rx, dt)) * f_rx
 
 
 class TankSlave(SiteTank, SlavePassivity):
@@ -74,4 +76,4 @@ class TankSlave(SiteTank, SlavePassivity):
     def torque_scale(self, s2: RobotState, tau2, work: float, dt: float) -> float:
         """Book the last sample's work, then the tank's scale for tau2."""
         self.tank.add(-work)
-        return self.tank.scaling(predicted_draw(s2, tau2, dt))
+        return self.tank.draw_scale(*draw_terms(s2.M, s2.v, tau2, dt))

@@ -1,0 +1,83 @@
+"""Compiled pieces of the site split: the task force f1 and the master's joint torque.
+
+The slave site's controller gives the master's joint torque tau1 (gravity g1 included); the
+master site needs the task force f1 with J1^T f1 = tau1 - g1 (J1 square, docs/delay.md,
+section 1), and applies tau1 = J1(q1)^T f1 + g1(q1) with its own current Jacobian.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from teleop.jit.compile import njit, njit_inline
+
+SINGULAR_PIVOT = 1e-300  # a pivot below this makes J1^T singular for the solve
+
+
+@njit_inline
+def _solve(A_in: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The x with A x = b by Gaussian elimination with partial pivoting (A square, small).
+
+    Returns NaNs when a pivot vanishes (A singular).
+    """
+    n = b.shape[0]
+    A = A_in.copy()
+    x = b.copy()
+    for col in range(n):
+        pivot = col
+        for row in range(col + 1, n):
+            if abs(A[row, col]) > abs(A[pivot, col]):
+                pivot = row
+        if abs(A[pivot, col]) < SINGULAR_PIVOT:
+            return np.full(n, np.nan)
+        if pivot != col:
+            for j in range(n):
+                A[col, j], A[pivot, j] = A[pivot, j], A[col, j]
+            x[col], x[pivot] = x[pivot], x[col]
+        for row in range(col + 1, n):
+            factor = A[row, col] / A[col, col]
+            for j in range(col, n):
+                A[row, j] -= factor * A[col, j]
+            x[row] -= factor * x[col]
+    for row in range(n - 1, -1, -1):
+        acc = x[row]
+        for j in range(row + 1, n):
+            acc -= A[row, j] * x[j]
+        x[row] = acc / A[row, row]
+    return x
+
+
+@njit
+def task_force(J1: np.ndarray, tau1: np.ndarray, g1: np.ndarray) -> np.ndarray:
+    """f1 [N] with J1^T f1 = tau1 - g1 [N m]; NaNs when J1 is exactly singular."""
+    return _solve(J1.T, tau1 - g1)
+
+
+@njit
+def square_solve(A: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The x with A x = b (A square, small); NaNs when A is exactly singular."""
+    return _solve(A, b)
+
+
+@njit
+def applied_torque(J1, f1, g1, limit, xdot1, tau1_out) -> tuple[bool, float]:
+    """tau1 = J1^T f1 + g1 [N m], clipped to |tau1| <= limit, into ``tau1_out``.
+
+    Returns:
+        (some entry was clipped, the port power f1 . xdot1 [W]).
+    """
+    m, n = J1.shape
+    clipped = False
+    for i in range(n):
+        acc = g1[i]
+        for r in range(m):
+            acc += J1[r, i] * f1[r]
+        if acc > limit[i]:
+            acc, clipped = limit[i], True
+        elif acc < -limit[i]:
+            acc, clipped = -limit[i], True
+        tau1_out[i] = acc
+    power = 0.0
+    for r in range(m):
+        power += f1[r] * xdot1[r]
+    return clipped, power
