@@ -59,10 +59,12 @@ class Channel(ABC):
 
     def send(self, t: float, packet: Packet) -> bool:
         """Offer a packet at the sender's time t [s]; whether it went out (see :meth:`ready`)."""
-        if not self.ready(t):
-            return False
-        if self.rate_hz is not None:
-            self._next_slot = math.floor(t * self.rate_hz + 1e-6) + 1
+        rate = self.rate_hz
+        if rate is not None:
+            slot = math.floor(t * rate + 1e-6)
+            if slot < self._next_slot:
+                return False
+            self._next_slot = slot + 1
         self.sent += 1
         self._transmit(t, packet)
         return True

@@ -122,9 +122,10 @@ class SimulatedChannel(Channel):
         return list(zip(u[::-1, 0].tolist(), u[::-1, 1].tolist(), e[::-1].tolist(), strict=True))
 
     def _arrivals(self, t: float) -> list[Packet]:
+        flight, due = self._in_flight, t + ARRIVAL_TOLERANCE_S
         out = []
-        while self._in_flight and self._in_flight[0][0] <= t + ARRIVAL_TOLERANCE_S:
-            out.append(heapq.heappop(self._in_flight)[2])
+        while flight and flight[0][0] <= due:
+            out.append(heapq.heappop(flight)[2])
         return out
 
     def next_arrival(self) -> float | None:

@@ -16,7 +16,10 @@ from teleop.sites.split_controller import SplitController
 
 
 def channel_params(cfg: LinkConfig, index: int, control_rate_hz: float) -> ChannelParams:
-    """One direction's channel (index 0: master -> slave, 1: slave -> master), in SI units."""
+    """One direction's channel (index 0: master -> slave, 1: slave -> master), in SI units.
+
+    At the control rate (no ``rate_hz``, or the control rate) a packet goes out every tick.
+    """
     burst = cfg.burst_loss
     return ChannelParams(
         delay_s=1e-3 * cfg.direction("delay_ms", index),
@@ -25,7 +28,7 @@ def channel_params(cfg: LinkConfig, index: int, control_rate_hz: float) -> Chann
         loss=cfg.direction("loss", index),
         burst_enter=0.0 if burst is None else burst.enter,
         burst_leave=1.0 if burst is None else burst.leave,
-        rate_hz=control_rate_hz if cfg.rate_hz is None else cfg.rate_hz,
+        rate_hz=None if cfg.rate_hz in (None, control_rate_hz) else cfg.rate_hz,
     )
 
 
