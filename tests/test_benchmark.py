@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+
 from teleop.benchmark.control_step_bench import bench_pair, paper_pair
 
 
@@ -46,3 +48,14 @@ def test_bench_json_is_one_object_with_both_pairs_and_the_scaling(tmp_path):
     for pair in figures["pairs"].values():
         assert {"median", "p99"} <= set(pair["step_us"]) and "median" in pair["baseline_us"]
         assert pair["ratio"] > 1 and pair["peak_memory_mb"] > 0
+
+
+def test_link_bench_prints_each_passivity_layer_against_the_step(capsys):
+    from teleop.cli.main import main as cli_main
+
+    assert cli_main(["bench", "--link", "--steps", "400", "--json"]) == 0
+    costs = json.loads(capsys.readouterr().out)
+    assert list(costs) == ["step", "none", "tdpa", "tank"]
+    assert costs["step"]["median_ratio"] == 1.0
+    for c in costs.values():
+        assert c["p99_us"] >= c["median_us"] > 0

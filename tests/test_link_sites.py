@@ -4,13 +4,12 @@ import numpy as np
 import pytest
 
 from teleop.configs import PairConfig
-from teleop.link import ChannelParams, simulated_link
+from teleop.link import ChannelParams, Link, Packet, SimulatedChannel, simulated_link
 from teleop.passivity import TankParams
 from teleop.robot.loading import load_robot
 from teleop.simulation import Scenario
 from teleop.sites import build_split
-from teleop.link import Packet
-from teleop.sites.layouts import StateMessage, state_codec
+from teleop.sites.layouts import StateMessage, force_codec, state_codec
 
 OMNI_PANDA = {
     "name": "omni3_panda",
@@ -145,3 +144,33 @@ def test_the_tanks_books_close_over_a_lossy_run():
     assert total == pytest.approx(flows - books[-1].E_pc, abs=1e-12)
     assert min(min(r.H_master, r.H_slave) for r in books) >= 0
     assert books[-1].E_pc > 1e-4  # energy packets were lost on the way
+
+
+class _WireChannel(SimulatedChannel):
+    """A simulated channel whose packets go through their bytes, as on a socket."""
+
+    def __init__(self, params, rng, codec):
+        super().__init__(params, rng)
+        self.codec = codec
+
+    def _transmit(self, t, packet):
+        super()._transmit(t, self.codec.unpack(self.codec.pack(packet)))
+
+
+@pytest.mark.parametrize("passivity", ["tdpa", "tank"])
+def test_messages_in_process_give_the_run_their_bytes_give(passivity):
+    channel = ChannelParams(delay_s=0.02, jitter_s=0.004, loss=0.05)
+    direct, split_direct, _ = _run_logged(passivity, channel, seed=5)
+    config = PairConfig.load("paper").with_overrides(duration_s=1.0)
+    scenario, split = _split_scenario(config, channel, passivity, seed=5)
+    master = scenario.master
+    codecs = (
+        state_codec(master.update(scenario.q1_0, np.zeros(master.nv))),
+        force_codec(master.task_dim),
+    )
+    rngs = (np.random.default_rng(s) for s in np.random.SeedSequence(5).spawn(2))
+    split.link = Link(*(_WireChannel(channel, r, c) for r, c in zip(rngs, codecs, strict=True)))
+    result = scenario.run()
+    assert np.array_equal(result.log.data, direct.log.data)
+    assert split.packet_stats() == split_direct.packet_stats()
+    assert split.packet_stats()["lost"] > 0

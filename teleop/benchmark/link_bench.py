@@ -1,9 +1,10 @@
 """What the split loop costs: the control step through two sites and a link, against the step.
 
-``python -m teleop.benchmark.link_bench [--steps N]`` prints, for the paper's pair at the
-states of a real run, the median and p99 of the control step without a link (the baseline)
-and with a ``[link]`` of 2 x 20 ms under each passivity layer, timed in alternating blocks
-so that both see the same load of a shared machine, and their ratios.
+``teleop bench --link`` (or ``python -m teleop.benchmark.link_bench [--steps N]``) prints,
+for the paper's pair at the states of a real run, the median and p99 of the control step
+without a link (the baseline) and with a ``[link]`` of 2 x 20 ms under each passivity
+layer, timed in alternating blocks so that both see the same load of a shared machine,
+and their ratios.
 """
 
 from __future__ import annotations
@@ -57,16 +58,23 @@ def link_costs(config: PairConfig, steps: int = 5000, delay_ms: float = 20.0) ->
     }  # fmt: skip
 
 
+def link_table(costs: dict) -> str:
+    """A plain-text table of :func:`link_costs`, with the layer's cost in % of the step."""
+    lines = [f"{'variant':8s} {'median us':>10s} {'p99 us':>10s} {'median x':>9s} {'p99 x':>7s}"
+             f" {'layer % of step':>16s}"]  # fmt: skip
+    for name, c in costs.items():
+        lines.append(f"{name:8s} {c['median_us']:10.1f} {c['p99_us']:10.1f} "
+                     f"{c['median_ratio']:9.2f} {c['p99_ratio']:7.2f}"
+                     f" {100 * (c['median_ratio'] - 1):15.0f}%")  # fmt: skip
+    return "\n".join(lines)
+
+
 def main(argv: list[str] | None = None) -> None:
     """Print the table of :func:`link_costs` for the paper's pair."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=5000, help="ticks timed per variant")
     args = parser.parse_args(argv)
-    costs = link_costs(paper_pair(), args.steps)
-    print(f"{'variant':8s} {'median us':>10s} {'p99 us':>10s} {'median x':>9s} {'p99 x':>7s}")
-    for name, c in costs.items():
-        print(f"{name:8s} {c['median_us']:10.1f} {c['p99_us']:10.1f} "
-              f"{c['median_ratio']:9.2f} {c['p99_ratio']:7.2f}")  # fmt: skip
+    print(link_table(link_costs(paper_pair(), args.steps)))
 
 
 if __name__ == "__main__":

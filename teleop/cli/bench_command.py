@@ -30,6 +30,12 @@ def add_parser(sub) -> None:
         "without contact (docs/mujoco.md)",
     )
     p.add_argument(
+        "--link",
+        action="store_true",
+        help="instead: the split loop's tick through a 2 x 20 ms link per passivity layer "
+        "against the control step (docs/delay.md)",
+    )
+    p.add_argument(
         "--memory",
         action="store_true",
         help="instead: peak memory of 'teleop run paper --no-plots' for 30 s and 300 s",
@@ -44,6 +50,13 @@ def run(args: argparse.Namespace) -> int:
 
         figures = mujoco_benchmark(paper_seconds=args.sim_seconds)
         print(json.dumps(figures, indent=2) if args.json else mujoco_table(figures))
+        return 0
+    if args.link:
+        from teleop.benchmark.control_step_bench import paper_pair
+        from teleop.benchmark.link_bench import link_costs, link_table
+
+        costs = link_costs(paper_pair(), min(args.steps, 5000))
+        print(json.dumps(costs, indent=2) if args.json else link_table(costs))
         return 0
     if args.memory:
         from teleop.benchmark.memory_bench import memory_figures, memory_table

@@ -48,9 +48,18 @@ def _solve(A_in: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 @njit
-def task_force(J1: np.ndarray, tau1: np.ndarray, g1: np.ndarray) -> np.ndarray:
-    """f1 [N] with J1^T f1 = tau1 - g1 [N m]; NaNs when J1 is exactly singular."""
-    return _solve(J1.T, tau1 - g1)
+def task_force(J1, tau1, g1, f_held, xdot1, f1_out) -> float:
+    """f1 [N] with J1^T f1 = tau1 - g1 [N m] into ``f1_out`` (NaNs when J1 is singular).
+
+    Returns:
+        The power f_held . xdot1 [W] of the force held at the slave site's port over the
+        last sample and the master velocity the controller used.
+    """
+    f1_out[:] = _solve(J1.T, tau1 - g1)
+    power = 0.0
+    for r in range(xdot1.shape[0]):
+        power += f_held[r] * xdot1[r]
+    return power
 
 
 @njit

@@ -69,7 +69,7 @@ class SlaveLoop(SiteLoop):
         step = self.site.control(packet, s2, load.tau, self.dt)
         out = self.outgoing
         out.send(t, self.site.packet(t, k, step.f1, out.ready(t)))
-        self.W_port += float(step.f1_held @ step.xdot1_used) * self.dt
+        self.W_port += step.power * self.dt
         o = step.out
         self.tau = o.tau2
         e = self.plant.energy(s2)

@@ -29,12 +29,14 @@ class SlaveStep(NamedTuple):
         f1: Task force for the master (m,) [N], in the master's own task coordinates.
         xdot1_used: The master's task velocity the controller used (m,) [m/s].
         f1_held: The force held at the port over the last sample (m,) [N].
+        power: f1_held . xdot1_used, the power the slave site's port puts into the link [W].
     """
 
     out: ControlOutput
     f1: np.ndarray
     xdot1_used: np.ndarray
     f1_held: np.ndarray
+    power: float
 
 
 class SlaveSite:
@@ -75,11 +77,15 @@ class SlaveSite:
         controller = self.controller
         controller.set_clutch(clutch)
         out = controller.control(s1, s2, tau_e, dt, tau_h)
-        f1 = _task_force(out.master.J, out.tau1, s1.g)
+        held = self._f1
+        f1 = np.empty(len(held))
+        power = task_force(s1.J, out.tau1, s1.g, held, s1.xdot, f1)
+        if f1[0] != f1[0]:  # J1 exactly singular: least squares
+            f1 = np.linalg.lstsq(s1.J.T, out.tau1 - s1.g, rcond=None)[0]
         if self.passivity.books_work:
             out = self._scaled(out, s2, dt)
-        held, self._f1 = self._f1, f1
-        return SlaveStep(out, f1, s1.xdot, held)
+        self._f1 = f1
+        return SlaveStep(out, f1, s1.xdot, held, power)
 
     def packet(self, t: float, seq: int, f1: np.ndarray, ready: bool) -> Packet:
         """The force packet of this tick."""
@@ -110,11 +116,3 @@ def _corrected(s1: RobotState, xdot: np.ndarray, drift: np.ndarray | None) -> Ro
     v = s1.v + square_solve(s1.J, xdot - s1.xdot)
     x = s1.x if drift is None else s1.x + drift[: len(s1.x)]
     return dataclasses.replace(s1, v=v, x=x, xdot=np.asarray(xdot, float))
-
-
-def _task_force(J1: np.ndarray, tau1: np.ndarray, g1: np.ndarray) -> np.ndarray:
-    """f1 with J1^T f1 = tau1 - g1 [N] (least squares if J1 is exactly singular)."""
-    f1 = task_force(J1, tau1, g1)
-    if np.isnan(f1[0]):
-        return np.linalg.lstsq(J1.T, tau1 - g1, rcond=None)[0]
-    return f1

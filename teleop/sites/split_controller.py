@@ -89,7 +89,7 @@ class SplitController:
         step = slave.control(m2s.receive(t), s2, tau_e, dt)
         s2m.send(t, slave.packet(t, k, step.f1, s2m.ready(t)))
         act = master.act(s1, s2m.receive(t), dt)
-        self._W += (float(step.f1_held @ step.xdot1_used) - act.power) * dt
+        self._W += (step.power - act.power) * dt
         out: ControlOutput = step.out
         s1m = self._mapping.apply(s1)
         self._last = (self._W, act.f1, out.xE)
