@@ -55,7 +55,7 @@ def test_link_bench_prints_each_passivity_layer_against_the_step(capsys):
 
     assert cli_main(["bench", "--link", "--steps", "400", "--json"]) == 0
     costs = json.loads(capsys.readouterr().out)
-    assert list(costs) == ["step", "none", "tdpa", "tank"]
+    assert list(costs) == ["step", "ideal", "none", "tdpa", "tank"]
     assert costs["step"]["median_ratio"] == 1.0
     for c in costs.values():
         assert c["p99_us"] >= c["median_us"] > 0

@@ -2,8 +2,8 @@
 
 ``teleop bench --link`` (or ``python -m teleop.benchmark.link_bench [--steps N]``) prints,
 for the paper's pair at the states of a real run, the median and p99 of the control step
-without a link (the baseline) and with a ``[link]`` of 2 x 20 ms under each passivity
-layer, timed in alternating blocks so that both see the same load of a shared machine,
+without a link (the baseline) and through the two sites over an ideal link (``ideal``: the split alone) and
+a ``[link]`` of 2 x 20 ms under each passivity layer, timed in alternating blocks so that both see the same load of a shared machine,
 and their ratios.
 """
 
@@ -42,6 +42,8 @@ def link_costs(config: PairConfig, steps: int = 5000, delay_ms: float = 20.0) ->
     base = Scenario.from_config(config)
     states = visited_states(base, min(steps * base.simulator.control_dt, 5.0))
     timers = {"step": step_timer(base, states)}
+    ideal = config.with_overrides({"link.delay_ms": 0.0, "link.passivity": "none"})
+    timers["ideal"] = split_timer(Scenario.from_config(ideal), states)
     for passivity in ("none", "tdpa", "tank"):
         linked = config.with_overrides({"link.delay_ms": delay_ms, "link.passivity": passivity})
         timers[passivity] = split_timer(Scenario.from_config(linked), states)

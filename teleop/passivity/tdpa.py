@@ -33,6 +33,15 @@ from typing import NamedTuple
 import numpy as np
 
 from teleop.errors import ConfigError
+from teleop.jit.tdpa_kernel import (
+    E_IN,
+    E_IN_REMOTE,
+    E_OUT,
+    E_PC,
+    admittance_sample,
+    impedance_sample,
+    observe_sample,
+)
 
 
 @dataclass(frozen=True)
@@ -87,17 +96,29 @@ class PortCorrection(NamedTuple):
 
 
 class PassivityObserver:
-    """Cumulative input and output energy of one port of the channel [J]."""
+    """Cumulative input and output energy of one port of the channel [J].
 
-    def __init__(self):
-        self.E_in = self.E_out = 0.0
+    Args:
+        books: The port's books ``[E_in, E_out, E_pc, E_in_remote]`` [J] it shares with its
+            controller (fresh zeros when None).
+    """
+
+    def __init__(self, books: np.ndarray | None = None):
+        self.books = np.zeros(4) if books is None else books
+
+    @property
+    def E_in(self) -> float:
+        """Energy that has entered the channel at this port [J] (monotone)."""
+        return float(self.books[E_IN])
+
+    @property
+    def E_out(self) -> float:
+        """Energy that has left the channel at this port [J] (monotone)."""
+        return float(self.books[E_OUT])
 
     def observe(self, power_in_W: float, dt: float) -> None:
         """Book one sample of the power entering the channel [W] over dt [s]."""
-        if power_in_W >= 0:
-            self.E_in += power_in_W * dt
-        else:
-            self.E_out -= power_in_W * dt
+        observe_sample(self.books, power_in_W, -math.inf, dt)
 
 
 class _PortController:
@@ -106,22 +127,23 @@ class _PortController:
     def __init__(self, params: TdpaParams | None = None):
         self.params = params or TdpaParams()
         self.observer = PassivityObserver()
-        self.E_pc = 0.0
-        self.E_in_remote = 0.0
+        self._books = self.observer.books
+
+    @property
+    def E_pc(self) -> float:
+        """Energy the controller has dissipated [J]."""
+        return float(self._books[E_PC])
+
+    @property
+    def E_in_remote(self) -> float:
+        """The newest (largest) E_in the other side sent [J]."""
+        return float(self._books[E_IN_REMOTE])
 
     @property
     def W(self) -> float:
         """E_in,remote - E_out + E_pc [J]: >= 0 while the channel is passive at this port."""
-        return self.E_in_remote - self.observer.E_out + self.E_pc
-
-    def _observe(self, power_in: float, E_in_remote: float, dt: float) -> float:
-        self.E_in_remote = max(self.E_in_remote, E_in_remote)
-        self.observer.observe(power_in, dt)
-        return self.W
-
-    def _book(self, W_observed: float, value: np.ndarray, dissipated: float) -> PortCorrection:
-        self.E_pc += dissipated
-        return PortCorrection(value, W_observed, dissipated, self.W)
+        b = self._books
+        return float(b[E_IN_REMOTE] - b[E_OUT] + b[E_PC])
 
 
 class ImpedancePassivityController(_PortController):
@@ -145,13 +167,13 @@ class ImpedancePassivityController(_PortController):
             E_in_remote: Newest E_in the other side sent [J].
             dt: Sample period [s].
         """
-        W = self._observe(-float(np.dot(f_rx, v)), E_in_remote, dt)
-        v2 = float(np.dot(v, v))
-        if W >= 0 or v2 <= self.params.velocity_min**2:
-            return self._book(W, f_rx, 0.0)
         p = self.params
-        beta = min(-W / (dt * v2), p.damping_max, p.damping_force_max / math.sqrt(v2))
-        return self._book(W, f_rx - beta * v, beta * v2 * dt)
+        f = np.empty(len(f_rx))
+        W, dissipated = impedance_sample(
+            self._books, v, f_rx, E_in_remote, dt, p.damping_max, p.damping_force_max,
+            p.velocity_min, f,
+        )  # fmt: skip
+        return PortCorrection(f, W, dissipated, W + dissipated)
 
 
 class AdmittancePassivityController(_PortController):
@@ -185,17 +207,14 @@ class AdmittancePassivityController(_PortController):
         """
         if self.drift is None:
             self.drift = np.zeros(len(v_rx))
-        T = self.params.drift_time_s
-        v = v_rx - self.drift / T if T is not None else np.array(v_rx, dtype=float)
-        W = self._observe(float(np.dot(f, v)), E_in_remote, dt)
-        f2 = float(np.dot(f, f))
-        dissipated = 0.0
-        if W < 0 and f2 > self.params.force_min**2:
-            alpha = min(-W / (dt * f2), self.params.correction_max / math.sqrt(f2))
-            v = v + alpha * f
-            dissipated = alpha * f2 * dt
-        self.drift = self.drift + (v - v_rx) * dt
-        return self._book(W, v, dissipated)
+        p = self.params
+        rate = 0.0 if p.drift_time_s is None else 1.0 / p.drift_time_s
+        v = np.empty(len(v_rx))
+        W, dissipated = admittance_sample(
+            self._books, self.drift, v_rx, f, E_in_remote, dt, rate, p.force_min,
+            p.correction_max, v,
+        )  # fmt: skip
+        return PortCorrection(v, W, dissipated, W + dissipated)
 
     def position(self, x_rx: np.ndarray) -> np.ndarray:
         """The position consistent with the corrected velocity, x_rx + drift [m]."""

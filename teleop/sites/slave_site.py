@@ -115,4 +115,4 @@ def _corrected(s1: RobotState, xdot: np.ndarray, drift: np.ndarray | None) -> Ro
     """
     v = s1.v + square_solve(s1.J, xdot - s1.xdot)
     x = s1.x if drift is None else s1.x + drift[: len(s1.x)]
-    return dataclasses.replace(s1, v=v, x=x, xdot=np.asarray(xdot, float))
+    return RobotState(s1.q, v, s1.M, s1.C, s1.g, x, xdot, s1.J, s1.Jdot, s1.R, s1.potential_energy)

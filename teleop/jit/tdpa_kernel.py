@@ -1,0 +1,87 @@
+"""Compiled samples of the two-port TDPA's observers and passivity controllers.
+
+The books of one port are a float64 array ``[E_in, E_out, E_pc, E_in_remote]`` [J], updated
+in place; the formulas are those of :mod:`teleop.passivity.tdpa` (docs/delay.md, section 4).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from teleop.jit.compile import njit, njit_inline
+
+E_IN, E_OUT, E_PC, E_IN_REMOTE = 0, 1, 2, 3
+
+
+@njit_inline
+def _observe(books: np.ndarray, power_in: float, E_in_remote: float, dt: float) -> float:
+    """Book one sample of the power entering the channel [W]; W after it [J]."""
+    books[E_IN_REMOTE] = max(books[E_IN_REMOTE], E_in_remote)
+    if power_in >= 0:
+        books[E_IN] += power_in * dt
+    else:
+        books[E_OUT] -= power_in * dt
+    return books[E_IN_REMOTE] - books[E_OUT] + books[E_PC]
+
+
+@njit
+def observe_sample(books: np.ndarray, power_in: float, E_in_remote: float, dt: float) -> float:
+    """:func:`_observe` for Python callers: W after the sample [J]."""
+    return _observe(books, power_in, E_in_remote, dt)
+
+
+@njit
+def impedance_sample(books, v, f_rx, E_in_remote, dt, damping_max, damping_force_max,
+                     velocity_min, f_out) -> tuple[float, float]:  # fmt: skip
+    """The force f = f_rx - beta v into ``f_out`` [N].
+
+    Returns (W observed, energy dissipated) [J].
+
+    beta = min(-W / (dt |v|^2), damping_max, damping_force_max / |v|) on a deficit W < 0,
+    none below ``velocity_min``; the power entering the channel is -f_rx . v.
+    """
+    m = v.shape[0]
+    p, v2 = 0.0, 0.0
+    for i in range(m):
+        p -= f_rx[i] * v[i]
+        v2 += v[i] * v[i]
+    W = _observe(books, p, E_in_remote, dt)
+    beta = 0.0
+    if W < 0 and v2 > velocity_min * velocity_min:
+        beta = min(-W / (dt * v2), damping_max, damping_force_max / math.sqrt(v2))
+    for i in range(m):
+        f_out[i] = f_rx[i] - beta * v[i]
+    dissipated = beta * v2 * dt
+    books[E_PC] += dissipated
+    return W, dissipated
+
+
+@njit
+def admittance_sample(books, drift, v_rx, f, E_in_remote, dt, drift_rate, force_min,
+                      correction_max, v_out) -> tuple[float, float]:  # fmt: skip
+    """The velocity v = v_rx - drift_rate d + alpha f into ``v_out`` [m/s].
+
+    Returns (W observed, energy dissipated) [J].
+
+    alpha = min(-W / (dt |f|^2), correction_max / |f|) on a deficit, none below
+    ``force_min``; the power entering the channel is f . v; the drift d integrates
+    v - v_rx (in place).
+    """
+    m = v_rx.shape[0]
+    p, f2 = 0.0, 0.0
+    for i in range(m):
+        v_out[i] = v_rx[i] - drift_rate * drift[i]
+        p += f[i] * v_out[i]
+        f2 += f[i] * f[i]
+    W = _observe(books, p, E_in_remote, dt)
+    alpha = 0.0
+    if W < 0 and f2 > force_min * force_min:
+        alpha = min(-W / (dt * f2), correction_max / math.sqrt(f2))
+    for i in range(m):
+        v_out[i] += alpha * f[i]
+        drift[i] += (v_out[i] - v_rx[i]) * dt
+    dissipated = alpha * f2 * dt
+    books[E_PC] += dissipated
+    return W, dissipated
