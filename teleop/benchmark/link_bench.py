@@ -2,9 +2,9 @@
 
 ``teleop bench --link`` (or ``python -m teleop.benchmark.link_bench [--steps N]``) prints,
 for the paper's pair at the states of a real run, the median and p99 of the control step
-without a link (the baseline) and through the two sites over an ideal link (``ideal``: the split alone) and
-a ``[link]`` of 2 x 20 ms under each passivity layer, timed in alternating blocks so that both see the same load of a shared machine,
-and their ratios.
+without a link (the baseline), through the two sites over an ideal link (``ideal``: the
+split alone) and over a ``[link]`` of 2 x 20 ms under each passivity layer, timed in
+alternating blocks so that all see the same load of a shared machine, and their ratios.
 """
 
 from __future__ import annotations
