@@ -25,7 +25,7 @@ def test_scaling_is_zero_at_the_low_level_one_above_the_band_and_continuous():
 
 
 def test_predicted_draw_limits_the_scale_to_the_room_above_the_low_level():
-    tank = EnergyTank(TankParams(initial_J=0.5, low_J=0.01, band_J=0.02))
+    tank = EnergyTank(TankParams(initial_J=0.5, low_J=0.01, band_J=0.02, max_J=1.0))
     assert tank.scaling(predicted_draw_J=0.1) == 1.0
     assert tank.scaling(predicted_draw_J=0.98) == pytest.approx(0.5)
 
@@ -76,7 +76,7 @@ def test_the_books_close_after_every_operation():
 
 
 def test_update_books_the_work_of_the_held_torque():
-    tank = EnergyTank(TankParams(initial_J=0.5))
+    tank = EnergyTank(TankParams(initial_J=0.5, max_J=1.0))
     work = tank.update(np.array([2.0, -1.0]), np.array([0.01, 0.03]))
     assert work == pytest.approx(-0.01)
     assert tank.level == pytest.approx(0.51) and tank.stored_J == pytest.approx(0.01)

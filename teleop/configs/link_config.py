@@ -45,12 +45,17 @@ class BurstLossConfig(Section):
 class TankConfig(Section):
     """Energy tank levels [J] and transfer rate (docs/delay.md, section 5)."""
 
-    initial_J: NonNegative = 0.1
-    low_J: NonNegative = 0.01
-    band_J: NonNegative = 0.02
-    max_J: Positive = 1.0
-    desired_J: NonNegative = 0.1
-    transfer_fraction: Annotated[float, Field(ge=0.0, le=1.0, allow_inf_nan=False)] = 0.05
+    initial_J: NonNegative = Field(0.005, description="level at the start [J]")
+    low_J: NonNegative = Field(0.0005, description="H_low: the budget is 0 here [J]")
+    band_J: NonNegative = Field(0.001, description="width of the budget's rise above H_low [J]")
+    max_J: Positive = Field(0.05, description="H_max: energy above it is dissipated [J]")
+    desired_J: NonNegative = Field(0.005, description="a tank sends energy above this level [J]")
+    transfer_fraction: Annotated[float, Field(ge=0.0, le=1.0, allow_inf_nan=False)] = Field(
+        0.05, description="share of (H - desired) sent with each packet"
+    )
+    drain_time_s: Positive = Field(
+        0.2, description="a tank gives at most (H - H_low) / drain_time_s [W]"
+    )
 
 
 class TdpaConfig(Section):

@@ -10,10 +10,18 @@ sample,
 which is exact for a zero-order-hold torque whatever the motion within the sample (so
 sampling is covered, not only delay). H_in is energy received (from the other site's tank, or
 what a damping dissipated), H_out energy sent away. Above H_max the excess is dissipated.
-The controller's torque is scaled by a factor s in [0, 1] that is 1 well above H_low and
-falls smoothly (a C1 cubic) to 0 at H_low; a predicted draw can further limit s so that the
-sample's draw stays within H - H_low. The same class serves the link's tanks and the
-null-space tank (energy stored by a damping, drawn by a gradient torque).
+The controller's torque is scaled by a factor s in [0, 1], in one of two ways:
+
+- :meth:`EnergyTank.scaling` (the null-space tank): s is 1 well above H_low and falls
+  smoothly (a C1 cubic) to 0 at H_low whatever the torque does; a predicted draw can further
+  limit s so that the sample's draw stays within H - H_low.
+- :meth:`EnergyTank.draw_scale` (the link's tanks, the two-layer idea): the transparency
+  layer's torque is applied whole unless the sample's draw bound s a + s^2 b exceeds a
+  budget B that vanishes at H_low; only then is s lowered, to the root. A braking or holding
+  torque needs no energy and is not scaled.
+
+The same class serves the link's tanks and the null-space tank (energy stored by a damping,
+drawn by a gradient torque).
 """
 
 from __future__ import annotations
@@ -30,7 +38,9 @@ from teleop.errors import ConfigError
 class TankParams:
     """Levels and transfer rate of a tank [J].
 
-    Defaults are sized for small haptic arms (controller works of 1e-3 .. 1e-1 J).
+    Defaults are sized for the link's tanks on small arms (docs/delay.md, section 5): the
+    paper's pair draws about 1-3 mJ per tank over its experiment, phantom_omni_3dof ->
+    panda about 1 mJ.
 
     Attributes:
         initial_J: Level at the start [J].
@@ -40,14 +50,17 @@ class TankParams:
         max_J: H_max: energy above it is dissipated [J].
         desired_J: Level above which a tank sends energy to the other site [J].
         transfer_fraction: Share of (H - desired) a tank sends with each packet.
+        drain_time_s: T_drain: a tank gives at most (H - H_low) / T_drain [W], so it
+            empties no faster than exponentially with this time constant [s].
     """
 
-    initial_J: float = 0.1
-    low_J: float = 0.01
-    band_J: float = 0.02
-    max_J: float = 1.0
-    desired_J: float = 0.1
+    initial_J: float = 0.005
+    low_J: float = 0.0005
+    band_J: float = 0.001
+    max_J: float = 0.05
+    desired_J: float = 0.005
     transfer_fraction: float = 0.05
+    drain_time_s: float = 0.2
 
     def __post_init__(self):
         for key in ("initial_J", "low_J", "band_J", "max_J", "desired_J"):
@@ -56,6 +69,10 @@ class TankParams:
                 raise ConfigError(f"tank {key} = {value!r} must be a finite number >= 0 [J]")
         if not self.low_J + self.band_J <= self.max_J:
             raise ConfigError(f"tank low_J + band_J must not exceed max_J = {self.max_J!r}")
+        if not (math.isfinite(self.drain_time_s) and self.drain_time_s > 0):
+            raise ConfigError(
+                f"tank drain_time_s = {self.drain_time_s!r} must be a finite number > 0 [s]"
+            )
         if not 0 <= self.transfer_fraction <= 1:
             raise ConfigError(
                 f"tank transfer_fraction = {self.transfer_fraction!r} must be in [0, 1]"
@@ -101,6 +118,47 @@ class EnergyTank:
         if predicted_draw_J > 0 and s > 0:
             s = min(s, max(room, 0.0) / predicted_draw_J)
         return s
+
+    def budget_J(self, period_s: float) -> float:
+        """B = sigma(u) (H - H_low) min(1, dt / T_drain) [J]: what the coming sample may draw.
+
+        u = (H - H_low) / band and sigma as in :meth:`scaling`: 0 at and below H_low, rising
+        with a continuous slope. The factor dt / T_drain caps the power a tank gives at
+        (H - H_low) / T_drain [W], so that a draw that keeps coming (a delayed loop
+        oscillating) empties it no faster than exponentially, with time constant T_drain.
+        """
+        p = self.params
+        room = self._level - p.low_J
+        if room <= 0:
+            return 0.0
+        u = min(room / p.band_J, 1.0) if p.band_J > 0 else 1.0
+        return u * u * (3.0 - 2.0 * u) * room * min(1.0, period_s / p.drain_time_s)
+
+    def draw_scale(self, linear_J: float, quadratic_J: float, period_s: float) -> float:
+        """The largest s in [0, 1] whose draw bound s a + s^2 b stays within the budget.
+
+        a = tau^T v dt and b = tau^T M^-1 tau dt^2 (:mod:`teleop.jit.tank_kernel`; twice
+        the free arm's second-order term). Only the energy-injecting part is gated: a
+        torque whose bound is within B (braking, holding still, or a full tank) is applied
+        whole; otherwise s solves b s^2 + a s = B. At an empty budget a braking torque
+        (a < 0) is applied up to s = -a / b, the torque that just stops the free arm within
+        the sample (no reversal, which could draw).
+
+        Args:
+            linear_J: a [J].
+            quadratic_J: b >= 0 [J].
+            period_s: The sample dt [s] (for the budget's power cap).
+        """
+        a, b = linear_J, quadratic_J
+        if not (math.isfinite(a) and math.isfinite(b)):
+            return 0.0
+        budget = self.budget_J(period_s)
+        if a + b <= budget:
+            return 1.0
+        root = math.sqrt(a * a + 4.0 * b * budget)
+        if a > 0:  # the root of b s^2 + a s - B without cancellation
+            return 2.0 * budget / (a + root)
+        return (root - a) / (2.0 * b)  # < 1 here, since a + b > B
 
     def add(self, energy_J: float) -> None:
         """Store energy (> 0) or draw it (< 0) [J]; the excess over H_max is dissipated."""

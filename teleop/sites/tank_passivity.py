@@ -2,7 +2,11 @@
 
 Each site's tank pays for the torque the site applies, booked from the sampled work
 tau(k-1)^T (q(k) - q(k-1)), and energy packets cross the link with the state and force
-packets (:class:`~teleop.passivity.energy_tank.TankInbox` credits each once).
+packets (:class:`~teleop.passivity.energy_tank.TankInbox` credits each once). The torque
+the transparency layer (the decomposed controller) asks for is applied whole unless its
+draw bound over the coming sample exceeds the tank's budget
+(:meth:`~teleop.passivity.energy_tank.EnergyTank.draw_scale`): braking, holding a press
+and every torque a filled tank can pay pass unchanged.
 """
 
 from __future__ import annotations
@@ -16,10 +20,10 @@ from teleop.sites.passivity_base import MasterPassivity, SlavePassivity
 
 
 def predicted_draw(state: RobotState, tau: np.ndarray, dt: float) -> float:
-    """Work [J] a torque tau held over dt would do from ``state``: tau^T (v dt + a dt^2 / 2).
+    """The draw bound [J] of a torque tau held over dt from ``state``: a + b.
 
-    a = M^-1 tau is the acceleration tau adds (the rest of the dynamics is not the
-    controller's): exact to second order in dt.
+    a = tau^T v dt, b = tau^T M^-1 tau dt^2 (twice the free arm's second-order term
+    tau^T M^-1 tau dt^2 / 2; see :mod:`teleop.jit.tank_kernel`).
     """
     a, b = draw_terms(state.M, state.v, tau, dt)
     return a + b
@@ -57,11 +61,16 @@ class TankMaster(SiteTank, MasterPassivity):
     """The master's tank pays for the force it applies; energy packets to and from the slave."""
 
     def force(self, s1: RobotState, f_rx, energy: float, seq: int, work: float, dt: float):
-        """Credit the packet's energy, book the last sample, scale the force [N]."""
+        """Credit the packet's energy, book the last sample, gate the force [N].
+
+        The force is f_rx scaled by s = draw_scale(a, b) for tau1 = J1^T f_rx.
+        """
         if seq >= 0:
             self.inbox.accept(seq, energy)
         self.tank.add(-work)
-        return self.tank.draw_scale(*force_draw_terms(s1.M, s1.J, s1.v, f_rx, dt)) * f_rx
+        a, b = force_draw_terms(s1.M, s1.J, s1.v, f_rx, dt)
+        s = self.tank.draw_scale(a, b, dt)
+        return f_rx if s == 1.0 else s * f_rx
 
 
 class TankSlave(SiteTank, SlavePassivity):
@@ -74,6 +83,7 @@ class TankSlave(SiteTank, SlavePassivity):
         return xdot_rx, None
 
     def torque_scale(self, s2: RobotState, tau2, work: float, dt: float) -> float:
-        """Book the last sample's work, then the tank's scale for tau2."""
+        """Book the last sample's work, then the tank's gate s for tau2."""
         self.tank.add(-work)
-        return self.tank.draw_scale(*draw_terms(s2.M, s2.v, tau2, dt))
+        a, b = draw_terms(s2.M, s2.v, tau2, dt)
+        return self.tank.draw_scale(a, b, dt)
