@@ -67,7 +67,7 @@ def test_the_log_and_summary_carry_the_link_books():
         ({"link.delay_ms": [1.0]}, "link.delay_ms"),
         ({"link.jitter": "pareto"}, "link.jitter"),
         ({"link.passivity": "wave"}, "link.passivity"),
-        ({"link.controller_site": "master"}, "link.controller_site"),
+        ({"link.controller_site": "both"}, "link.controller_site"),
         ({"link.burst_loss": {"enter": 0.1}}, "link.burst_loss"),
     ],
 )

@@ -224,7 +224,13 @@ def run(args: argparse.Namespace) -> int:
     # teleop run's defaults for its flags; the link flags are this command's (the real link's)
     link_flags = dict.fromkeys(("delay_ms", "jitter_ms", "loss", "passivity"))
     config = config_from_args(argparse.Namespace(**(_run_defaults() | vars(args) | link_flags)))
-    net = net_params(args, getattr(config.model, "link", None))
+    table = getattr(config.model, "link", None)
+    if table is not None and table.controller_site == "master":
+        raise ConfigError(
+            'link.controller_site = "master" is only for simulated runs (teleop run): teleop '
+            'site runs the controller at the slave site; set link.controller_site = "slave"'
+        )
+    net = net_params(args, table)
     config_file = Path(args.config) if Path(args.config).is_file() else None
     name = f"{config['name']}-{args.role}"
     folder = OutputFolder.check(args.out, name, config_file, args.force)

@@ -79,7 +79,9 @@ class LinkConfig(Section):
     burst_loss: BurstLossConfig | None = None
     rate_hz: Rate | None = Field(None, description="packet rate [Hz] (None: control rate)")
     seed: Annotated[int, Field(ge=0)] = 0
-    controller_site: Literal["slave"] = "slave"
+    controller_site: Literal["slave", "master"] = Field(
+        "slave", description="where the decomposition runs (master: simulated runs only)"
+    )
     passivity: Literal["none", "tdpa", "tank"] = "none"
     tank: TankConfig = TankConfig()
     tdpa: TdpaConfig = TdpaConfig()

@@ -1,0 +1,105 @@
+"""`MasterControlledSplit`: the split loop, the controller at the master site (docs/delay.md, 7).
+
+The mirror of :class:`~teleop.sites.split_controller.SplitController`. One control tick at
+time t = k dt: the slave site senses and sends its state packet (its state, the environment
+torque); the master site runs the observer and the controller on its own current state and
+the newest slave state packet, applies tau1 at once and sends the slave's task force f2; the
+slave site applies J2^T f2 + tau_null + g2 from the newest command packet, with its own
+current state. With an ideal link at the control rate every packet arrives at the tick it is
+sent, so the torques are those of the run without a link. The simulator calls it like a
+:class:`~teleop.control.teleop_controller.TeleopController`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import NamedTuple
+
+import numpy as np
+
+from teleop.robot.robot_state import RobotState
+from teleop.robot.task_space import task_error
+from teleop.sites.commanded_slave_site import CommandedSlaveSite
+from teleop.sites.controller_master_site import ControllerMasterSite
+from teleop.sites.split_loop import SplitLoop
+
+
+class CommandRecord(NamedTuple):
+    """The link's books after a tick (the log's link columns) with the controller at the master.
+
+    Attributes:
+        W_link: Net energy the two sites have put into the link and its passivity
+            controllers so far [J] (controller port f2_held . xdot2_used, slave port
+            -f2 . xdot2).
+        E_pc: Energy the passivity layer dissipated [J] (TDPA: both controllers; tanks:
+            overflow and the energy of packets lost or not yet credited).
+        H_master: Master (controller site) tank level [J] (nan without tanks).
+        H_slave: Slave tank level [J] (nan without tanks).
+        f1_k: Task force of the master torque applied (m,) [N], J1^T f1_k = tau1 - g1, in the
+            master's own task coordinates: the force the hand felt (no link between them).
+        f2_k: Task force the slave site applied after its passivity layer (m,) [N], in the
+            slave's task coordinates.
+        xE_delayed: The coordination error the controller saw, x1(t) - x2(t - delay) (m,)
+            [m] (mapped; the output's xE is the true x1(t) - x2(t)).
+    """
+
+    W_link: float
+    E_pc: float
+    H_master: float
+    H_slave: float
+    f1_k: np.ndarray
+    f2_k: np.ndarray
+    xE_delayed: np.ndarray
+
+
+class MasterControlledSplit(SplitLoop):
+    """The two sites joined by a link, the controller at the master, tick by tick.
+
+    Args:
+        master_site: The master's site (observer, controller, passivity layer).
+        slave_site: The slave's site (null-space law, passivity layer).
+        link: The two one-way channels.
+    """
+
+    Record = CommandRecord
+    master_site: ControllerMasterSite
+    slave_site: CommandedSlaveSite
+
+    @property
+    def controller(self):
+        """The decomposed controller (at the master site)."""
+        return self.master_site.controller
+
+    @property
+    def null_space(self):
+        """The controller's null-space controller (or None), applied at the slave site."""
+        return self.controller.null_space
+
+    def start(self, q1, v1, q2, v2) -> None:
+        """Reset both sites and the link's books at the initial state."""
+        self.master_state = self.master_site.start(q1, v1, q2, v2)
+        self.slave_site.start()
+        self._restart()
+
+    def control(self, s1: RobotState, s2: RobotState, tau_e, dt: float, tau_h_true=None):
+        """One tick of both sites through the link (arguments as the controller's)."""
+        t, k = self._next_tick(dt)
+        self.master_state = s1
+        s2m, m2s = self.link.slave_to_master, self.link.master_to_slave
+        master, slave = self.master_site, self.slave_site
+        s2m.send(t, slave.sense(t, k, s2, tau_e, s2m.ready(t)))
+        step = master.control(s2m.receive(t), s1, dt, tau_h_true, self._clutch)
+        m2s.send(t, master.packet(t, k, step.f2, m2s.ready(t)))
+        act = slave.act(s2, m2s.receive(t), dt)
+        out = step.out
+        self._book(float(step.f2_held @ step.xdot2_used), act.power, dt, step.f1, act.f2, out.xE)
+        s1m = out.mapped_master
+        xE = task_error(s1m.x, s1m.R, s2.x, s2.R)
+        return dataclasses.replace(
+            out, tau2=act.tau2, tau_null=act.tau_null, slave=s2, xE=xE,
+            saturated=step.master_saturated or act.saturated,
+        )  # fmt: skip
+
+    def energy_columns(self) -> tuple[tuple[str, str], ...]:
+        """The controller's energy columns (its works by term, as the master site sees them)."""
+        return self.controller.energy_columns()

@@ -1,0 +1,200 @@
+"""The split with the controller at the master site (docs/delay.md, section 7).
+
+The master site runs the controller on its own state and the newest slave state packet and
+applies tau1 at once; the slave site receives the task force f2 and applies
+J2(q2)^T f2 + tau_null(q2, v2) + g2(q2) with its own state. The controller's slave torque is
+the slave rows of S^T [tau_L; tau_E] plus the null-space torque (37), so
+
+    tau2 - g2 - tau_null = J2^T f2,   f2 = Phi^T tau_L - tau_E,
+
+and a zero-delay link carrying f2 gives the run without a link.
+"""
+
+import numpy as np
+import pytest
+
+from teleop.cli.main import main
+from teleop.configs import PairConfig
+from teleop.errors import ConfigError
+from teleop.jit.slave_site_kernel import transpose_solve
+from teleop.simulation import Scenario
+from teleop.sites import CommandedSlaveSite, MasterControlledSplit
+
+OMNI_PANDA = {
+    "name": "omni3_panda",
+    "task": {"axes": "xyz"},
+    "master": {"urdf": "phantom_omni_3dof"},
+    "slave": {"urdf": "panda"},
+    "duration_s": 2.0,
+}
+PAIRS = {"paper": "paper", "omni3_panda": OMNI_PANDA}
+MASTER = {"link.controller_site": "master"}
+
+
+def _config(pair: str, **overrides) -> PairConfig:
+    spec = PAIRS[pair]
+    config = PairConfig.load(spec) if isinstance(spec, str) else PairConfig.from_dict(spec)
+    return config.with_overrides(overrides) if overrides else config
+
+
+def _figures(summary: dict, prefix=""):
+    for key, value in summary.items():
+        if isinstance(value, dict):
+            yield from _figures(value, prefix + key + ".")
+        elif isinstance(value, float) and "wall_clock" not in key and "real_time" not in key:
+            yield prefix + key, value
+
+
+@pytest.mark.parametrize("pair", sorted(PAIRS))
+def test_an_ideal_link_with_the_controller_at_the_master_gives_todays_run(pair):
+    config = _config(pair)
+    config = config.with_overrides(duration_s=min(3.0, config.model.duration_s))
+    reference = Scenario.from_config(config)
+    expected = dict(_figures(reference.summary(reference.run())))
+    rate = config.model.control_rate_hz
+    scenario = Scenario.from_config(config.with_overrides({**MASTER, "link.rate_hz": rate}))
+    split = scenario.simulator.controller
+    assert isinstance(split, MasterControlledSplit)
+    assert split.slave_site.null_space is not None  # the slave site's own null torque is used
+    result = scenario.run()
+    summary = scenario.summary(result)
+    got = dict(_figures(summary))
+    for key, value in expected.items():
+        # energy figures (residuals, gaps: differences of works) against the total work
+        work = expected["energy.total_abs_work_J"] if key.startswith("energy.") else 0.0
+        tol = 1e-12 * max(abs(value), work, 1e-300)
+        assert abs(got[key] - value) <= tol, (key, got[key], value)
+    assert summary["link"]["controller_site"] == "master"
+    stats = split.packet_stats()
+    assert stats["lost"] == stats["late_dropped"] == 0 and stats["sent"] > 0
+    # no delay: the controller saw the true error
+    np.testing.assert_array_equal(split.record.xE_delayed, result.log.block("xE")[-1])
+
+
+def _pinv_null_torque(s2, tau_n, damping, mode):
+    """N (tau_n - D v_N) from textbook inverses (numpy), eq. (37)."""
+    J, M, n = s2.J, s2.M, len(s2.v)
+    if mode == "paper":
+        Jg = np.linalg.pinv(J)
+        N = np.eye(n) - Jg @ J
+    else:
+        Minv = np.linalg.inv(M)
+        Jg = Minv @ J.T @ np.linalg.inv(J @ Minv @ J.T)
+        N = np.eye(n) - J.T @ Jg.T
+    v_null = s2.v - Jg @ (J @ s2.v)
+    return N @ (tau_n - damping * v_null)
+
+
+@pytest.mark.parametrize("mode", ["paper", "consistent"])
+@pytest.mark.parametrize("pair", sorted(PAIRS))
+def test_the_slave_torque_is_the_sent_force_through_j2_plus_the_slave_sites_null_torque(pair, mode):
+    scenario = Scenario.from_config(_config(pair, mode=mode))
+    ctrl, m, s = scenario.controller, scenario.master, scenario.slave
+    site = CommandedSlaveSite(s, ctrl.null_space, ctrl.decomposition, None)
+    rng = np.random.default_rng(7)
+    checked = 0
+    for _ in range(20):
+        q1 = m.integrate(scenario.q1_0, 0.2 * rng.standard_normal(m.nv), 1.0)
+        q2 = s.integrate(scenario.q2_0, 0.2 * rng.standard_normal(s.nv), 1.0)
+        v1, v2 = 0.3 * rng.standard_normal(m.nv), 0.3 * rng.standard_normal(s.nv)
+        out = ctrl.step(q1, v1, q2, v2, 0.1 * rng.standard_normal(s.nv), 1e-3, v1.copy())
+        if out.saturated or out.damped:
+            continue
+        s2 = out.slave
+        f2 = transpose_solve(s2.J, out.tau2 - s2.g - out.tau_null)
+        d = out.decomposition
+        np.testing.assert_allclose(f2, d.Phi.T @ out.tau_L - out.tau_E, rtol=1e-9, atol=1e-12)
+        tau_null = site.null_torque(s2)
+        null = ctrl.null_space
+        reference = _pinv_null_torque(s2, null.gradient_torque(s2), null.gains.damping, mode)
+        scale = max(np.abs(out.tau2).max(), 1e-9)
+        np.testing.assert_allclose(tau_null, reference, rtol=0, atol=1e-10 * scale)
+        np.testing.assert_allclose(tau_null, out.tau_null, rtol=0, atol=1e-12 * scale)
+        assert np.abs(f2).max() > 1e-6 and np.abs(tau_null).max() > 1e-9  # both real
+        checked += 1
+    assert checked >= 10
+
+
+def _run(pair: str, passivity: str, duration: float, **link):
+    overrides = {f"link.{key}": value for key, value in link.items()}
+    config = _config(pair, duration_s=duration, **{**MASTER, **overrides})
+    config = config.with_overrides({"link.passivity": passivity})
+    scenario = Scenario.from_config(config)
+    split = scenario.simulator.controller
+    books = []
+    result = scenario.run(on_tick=lambda t, log: books.append(split.record))
+    return result, split, books
+
+
+def test_without_passivity_a_long_delay_destabilises_the_paper_pair():
+    result, split, books = _run("paper", "none", 4.0, delay_ms=100.0)
+    assert result.diverged is not None and min(r.W_link for r in books) < -1.0
+
+
+CASES = {
+    "paper_2x100ms": ("paper", 4.0, {"delay_ms": 100.0}),
+    "omni3_panda_2x50ms_jitter_loss": (
+        "omni3_panda", 4.0, {"delay_ms": 50.0, "jitter_ms": 10.0, "loss": 0.05}
+    ),
+}  # fmt: skip
+
+
+@pytest.mark.parametrize("passivity", ["tdpa", "tank"])
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_tdpa_and_tanks_keep_the_delayed_pair_stable(case, passivity):
+    pair, duration, link = CASES[case]
+    result, split, books = _run(pair, passivity, duration, **link)
+    assert result.diverged is None
+    W = np.array([r.W_link for r in books])
+    H = np.array([(r.H_master, r.H_slave) for r in books])
+    if passivity == "tdpa":
+        assert W.min() >= -1e-9 and books[-1].E_pc > 0
+        assert np.all(np.isnan(H))
+    else:
+        assert H.min() >= 0.0
+    xE = np.array([r.xE_delayed for r in books])
+    assert np.abs(xE).max() < 0.2  # bounded: the paper's start error is 0.107 m
+
+
+def test_the_tanks_books_close_over_a_lossy_run():
+    tank = {"initial_J": 0.1, "desired_J": 0.02, "transfer_fraction": 0.05}
+    _, split, books = _run("paper", "tank", 2.0, delay_ms=30.0, loss=0.1, seed=2, tank=tank)
+    tanks = [split.master_site.passivity.tank, split.slave_site.passivity.tank]
+    for t in tanks:
+        assert t.balance_J() == pytest.approx(t.level, abs=1e-12)
+    total = sum(t.level for t in tanks)
+    flows = sum(t.params.initial_J + t.stored_J - t.drawn_J for t in tanks)
+    assert total == pytest.approx(flows - books[-1].E_pc, abs=1e-12)
+    assert books[-1].E_pc > 1e-5  # energy packets were lost on the way
+
+
+def test_the_log_names_the_force_each_arm_applied():
+    result, split, books = _run("paper", "none", 0.2, delay_ms=8.0)
+    names = [g.name for g in result.log.layout.groups]
+    assert {"W_link", "E_pc", "H_master", "H_slave", "f1_k", "f2_k", "xE_delayed"} <= set(names)
+    s1 = split.master_state
+    J1, tau1 = s1.J, result.log.block("tau1")[-1]
+    np.testing.assert_allclose(J1.T @ books[-1].f1_k, tau1 - s1.g, atol=1e-12)
+
+
+@pytest.mark.parametrize(
+    "overrides, key",
+    [
+        ({"link.controller_site": "both"}, "link.controller_site"),
+        ({**MASTER, "null_space.passivity": "tank"}, "null_space.passivity"),
+    ],
+)
+def test_bad_controller_site_settings_are_one_line_errors(overrides, key):
+    with pytest.raises(ConfigError, match=key.replace(".", r"\.")) as info:
+        Scenario.from_config(_config("paper", **overrides))
+    assert "\n" not in str(info.value)
+
+
+def test_the_two_process_sites_refuse_the_master_controller_site(tmp_path, capsys):
+    out = tmp_path / "run"
+    argv = ["site", "slave", "paper_delayed", "--listen", "0", "--out", str(out),
+            "--set", 'link.controller_site="master"']  # fmt: skip
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and "link.controller_site" in err and "simulated" in err
+    assert not out.exists()
