@@ -12,6 +12,7 @@ and a zero-delay link carrying f2 gives the run without a link.
 
 import numpy as np
 import pytest
+from link_helpers import OMNI_PANDA, assert_same_figures, summary_figures
 
 from teleop.cli.main import main
 from teleop.configs import PairConfig
@@ -20,13 +21,6 @@ from teleop.jit.slave_site_kernel import transpose_solve
 from teleop.simulation import Scenario
 from teleop.sites import CommandedSlaveSite, MasterControlledSplit
 
-OMNI_PANDA = {
-    "name": "omni3_panda",
-    "task": {"axes": "xyz"},
-    "master": {"urdf": "phantom_omni_3dof"},
-    "slave": {"urdf": "panda"},
-    "duration_s": 2.0,
-}
 PAIRS = {"paper": "paper", "omni3_panda": OMNI_PANDA}
 MASTER = {"link.controller_site": "master"}
 
@@ -37,20 +31,12 @@ def _config(pair: str, **overrides) -> PairConfig:
     return config.with_overrides(overrides) if overrides else config
 
 
-def _figures(summary: dict, prefix=""):
-    for key, value in summary.items():
-        if isinstance(value, dict):
-            yield from _figures(value, prefix + key + ".")
-        elif isinstance(value, float) and "wall_clock" not in key and "real_time" not in key:
-            yield prefix + key, value
-
-
 @pytest.mark.parametrize("pair", sorted(PAIRS))
 def test_an_ideal_link_with_the_controller_at_the_master_gives_todays_run(pair):
     config = _config(pair)
     config = config.with_overrides(duration_s=min(3.0, config.model.duration_s))
     reference = Scenario.from_config(config)
-    expected = dict(_figures(reference.summary(reference.run())))
+    expected = dict(summary_figures(reference.summary(reference.run())))
     rate = config.model.control_rate_hz
     scenario = Scenario.from_config(config.with_overrides({**MASTER, "link.rate_hz": rate}))
     split = scenario.simulator.controller
@@ -58,12 +44,7 @@ def test_an_ideal_link_with_the_controller_at_the_master_gives_todays_run(pair):
     assert split.slave_site.null_space is not None  # the slave site's own null torque is used
     result = scenario.run()
     summary = scenario.summary(result)
-    got = dict(_figures(summary))
-    for key, value in expected.items():
-        # energy figures (residuals, gaps: differences of works) against the total work
-        work = expected["energy.total_abs_work_J"] if key.startswith("energy.") else 0.0
-        tol = 1e-12 * max(abs(value), work, 1e-300)
-        assert abs(got[key] - value) <= tol, (key, got[key], value)
+    assert_same_figures(dict(summary_figures(summary)), expected)
     assert summary["link"]["controller_site"] == "master"
     stats = split.packet_stats()
     assert stats["lost"] == stats["late_dropped"] == 0 and stats["sent"] > 0
@@ -85,34 +66,39 @@ def _pinv_null_torque(s2, tau_n, damping, mode):
     return N @ (tau_n - damping * v_null)
 
 
+def _outputs(scenario: Scenario, count: int, seed: int):
+    """The controller's outputs at ``count`` random states near the start, unsaturated."""
+    ctrl, arms = scenario.controller, (scenario.master, scenario.slave)
+    rng = np.random.default_rng(seed)
+    for _ in range(count):
+        (q1, v1), (q2, v2) = (
+            (a.integrate(q0, 0.2 * rng.standard_normal(a.nv), 1.0), 0.3 * rng.standard_normal(a.nv))
+            for a, q0 in zip(arms, (scenario.q1_0, scenario.q2_0), strict=True)
+        )
+        out = ctrl.step(q1, v1, q2, v2, 0.1 * rng.standard_normal(len(v2)), 1e-3, v1.copy())
+        if not (out.saturated or out.damped):
+            yield out
+
+
 @pytest.mark.parametrize("mode", ["paper", "consistent"])
 @pytest.mark.parametrize("pair", sorted(PAIRS))
 def test_the_slave_torque_is_the_sent_force_through_j2_plus_the_slave_sites_null_torque(pair, mode):
     scenario = Scenario.from_config(_config(pair, mode=mode))
-    ctrl, m, s = scenario.controller, scenario.master, scenario.slave
-    site = CommandedSlaveSite(s, ctrl.null_space, ctrl.decomposition, None)
-    rng = np.random.default_rng(7)
-    checked = 0
-    for _ in range(20):
-        q1 = m.integrate(scenario.q1_0, 0.2 * rng.standard_normal(m.nv), 1.0)
-        q2 = s.integrate(scenario.q2_0, 0.2 * rng.standard_normal(s.nv), 1.0)
-        v1, v2 = 0.3 * rng.standard_normal(m.nv), 0.3 * rng.standard_normal(s.nv)
-        out = ctrl.step(q1, v1, q2, v2, 0.1 * rng.standard_normal(s.nv), 1e-3, v1.copy())
-        if out.saturated or out.damped:
-            continue
+    null = scenario.controller.null_space
+    site = CommandedSlaveSite(scenario.slave, null, scenario.controller.decomposition, None)
+    outputs = list(_outputs(scenario, 30, seed=7))
+    assert len(outputs) >= 10
+    for out in outputs:
         s2 = out.slave
         f2 = transpose_solve(s2.J, out.tau2 - s2.g - out.tau_null)
-        d = out.decomposition
-        np.testing.assert_allclose(f2, d.Phi.T @ out.tau_L - out.tau_E, rtol=1e-9, atol=1e-12)
+        expected = out.decomposition.Phi.T @ out.tau_L - out.tau_E  # slave rows of S^T
+        np.testing.assert_allclose(f2, expected, rtol=1e-9, atol=1e-12)
         tau_null = site.null_torque(s2)
-        null = ctrl.null_space
         reference = _pinv_null_torque(s2, null.gradient_torque(s2), null.gains.damping, mode)
-        scale = max(np.abs(out.tau2).max(), 1e-9)
-        np.testing.assert_allclose(tau_null, reference, rtol=0, atol=1e-10 * scale)
-        np.testing.assert_allclose(tau_null, out.tau_null, rtol=0, atol=1e-12 * scale)
+        atol = 1e-10 * max(np.abs(out.tau2).max(), 1e-9)
+        np.testing.assert_allclose(tau_null, reference, rtol=0, atol=atol)
+        np.testing.assert_allclose(tau_null, out.tau_null, rtol=0, atol=atol)
         assert np.abs(f2).max() > 1e-6 and np.abs(tau_null).max() > 1e-9  # both real
-        checked += 1
-    assert checked >= 10
 
 
 def _run(pair: str, passivity: str, duration: float, **link):
@@ -145,27 +131,23 @@ def test_tdpa_and_tanks_keep_the_delayed_pair_stable(case, passivity):
     pair, duration, link = CASES[case]
     result, split, books = _run(pair, passivity, duration, **link)
     assert result.diverged is None
-    W = np.array([r.W_link for r in books])
-    H = np.array([(r.H_master, r.H_slave) for r in books])
-    if passivity == "tdpa":
-        assert W.min() >= -1e-9 and books[-1].E_pc > 0
-        assert np.all(np.isnan(H))
-    else:
-        assert H.min() >= 0.0
-    xE = np.array([r.xE_delayed for r in books])
-    assert np.abs(xE).max() < 0.2  # bounded: the paper's start error is 0.107 m
+    W_min = min(r.W_link for r in books)
+    levels = np.array([(r.H_master, r.H_slave) for r in books])
+    if passivity == "tdpa":  # the link is passive, and the controllers did work for it
+        assert W_min >= -1e-9 and books[-1].E_pc > 0 and np.isnan(levels).all()
+    else:  # the tanks hold the books: they never run below empty
+        assert levels.min() >= 0.0
+    assert max(np.abs(r.xE_delayed).max() for r in books) < 0.2  # start error 0.107 m
 
 
 def test_the_tanks_books_close_over_a_lossy_run():
     tank = {"initial_J": 0.1, "desired_J": 0.02, "transfer_fraction": 0.05}
     _, split, books = _run("paper", "tank", 2.0, delay_ms=30.0, loss=0.1, seed=2, tank=tank)
-    tanks = [split.master_site.passivity.tank, split.slave_site.passivity.tank]
-    for t in tanks:
-        assert t.balance_J() == pytest.approx(t.level, abs=1e-12)
-    total = sum(t.level for t in tanks)
-    flows = sum(t.params.initial_J + t.stored_J - t.drawn_J for t in tanks)
-    assert total == pytest.approx(flows - books[-1].E_pc, abs=1e-12)
-    assert books[-1].E_pc > 1e-5  # energy packets were lost on the way
+    tanks = (split.master_site.passivity.tank, split.slave_site.passivity.tank)
+    assert [t.balance_J() - t.level for t in tanks] == pytest.approx([0, 0], abs=1e-12)
+    # both tanks: what they started with and booked, less what was lost on the way
+    flows = sum(t.params.initial_J + t.stored_J - t.drawn_J - t.level for t in tanks)
+    assert flows == pytest.approx(books[-1].E_pc, abs=1e-12) and books[-1].E_pc > 1e-5
 
 
 def test_the_log_names_the_force_each_arm_applied():

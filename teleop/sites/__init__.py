@@ -1,6 +1,6 @@
 """The master site and the slave site of a split loop, joined by a link (docs/delay.md)."""
 
-from teleop.sites.build import build_master_controlled, build_split
+from teleop.sites.build import build_split
 from teleop.sites.commanded_slave_site import CommandedSlaveSite, SlaveAction
 from teleop.sites.controller_master_site import ControllerMasterSite, ControllerStep
 from teleop.sites.master_controlled import CommandRecord, MasterControlledSplit
@@ -25,7 +25,6 @@ __all__ = [
     "SlaveStep",
     "SplitController",
     "SplitLoop",
-    "build_master_controlled",
     "build_split",
     "passivity_layers",
 ]

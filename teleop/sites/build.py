@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from teleop.control.teleop_controller import TeleopController
-from teleop.errors import ConfigError
+from teleop.errors import ConfigError, listing
 from teleop.link.channel import Link
 from teleop.observer.human_torque_observer import HumanTorqueObserver
 from teleop.passivity.energy_tank import TankParams
@@ -14,9 +14,12 @@ from teleop.sites.commanded_slave_site import CommandedSlaveSite
 from teleop.sites.controller_master_site import ControllerMasterSite
 from teleop.sites.master_controlled import MasterControlledSplit
 from teleop.sites.master_site import MasterSite
+from teleop.sites.passivity_base import MasterPassivity, SlavePassivity
 from teleop.sites.site_passivity import passivity_layers
 from teleop.sites.slave_site import SlaveSite
 from teleop.sites.split_controller import SplitController
+
+CONTROLLER_SITES = ("slave", "master")
 
 
 def build_split(
@@ -27,7 +30,8 @@ def build_split(
     tdpa: TdpaParams | None = None,
     tank: TankParams | None = None,
     saturate: bool = True,
-) -> SplitController:
+    controller_site: str = "slave",
+) -> SplitController | MasterControlledSplit:
     """The master site (``controller.master``, ``observer``) and the slave site (``controller``).
 
     Args:
@@ -37,32 +41,37 @@ def build_split(
         passivity: ``"none"``, ``"tdpa"`` or ``"tank"``.
         tdpa: TDPA clamps (defaults when None).
         tank: Tank levels (defaults when None).
-        saturate: Clip the master's torque to its effort limits at the master site.
+        saturate: Clip the torque a site applies to its arm's effort limits at that site.
+        controller_site: Where the controller runs: ``"slave"`` (a
+            :class:`SplitController`) or ``"master"`` (a :class:`MasterControlledSplit`).
     """
+    if controller_site not in CONTROLLER_SITES:
+        raise ConfigError(
+            f"link controller_site = {controller_site!r} is not known; use "
+            f"{listing(CONTROLLER_SITES)}"
+        )
+    layers = passivity_layers(passivity, tdpa, tank)
+    if controller_site == "master":
+        return _master_controlled(controller, observer, link, layers, saturate)
     master = controller.master
     limit = np.asarray(master.limits.effort, float) if saturate else None
-    layer_m, layer_s = passivity_layers(passivity, tdpa, tank)
     return SplitController(
-        MasterSite(master, observer, layer_m, limit),
-        SlaveSite(controller, layer_s),
-        link,
+        MasterSite(master, observer, layers[0], limit), SlaveSite(controller, layers[1]), link
     )
 
 
-def build_master_controlled(
+def _master_controlled(
     controller: TeleopController,
     observer: HumanTorqueObserver | None,
     link: Link,
-    passivity: str = "none",
-    tdpa: TdpaParams | None = None,
-    tank: TankParams | None = None,
-    saturate: bool = True,
+    layers: tuple[MasterPassivity, SlavePassivity],
+    saturate: bool,
 ) -> MasterControlledSplit:
     """The controller at the master site (with ``observer``), a commanded slave site.
 
     The passivity layers change sides with the port: the slave site is the impedance side
-    (``passivity_layers``' master layer), the controller site the admittance side.
-    Arguments as :func:`build_split`; ``saturate``: the slave site clips its torque too.
+    (``layers[0]``, the master layer of a slave-site controller), the controller site the
+    admittance side.
 
     Raises:
         ConfigError: The controller's null-space controller has a tank (its books live at
@@ -75,15 +84,12 @@ def build_master_controlled(
             '(null_space.passivity = "tank"): the slave site computes the null-space torque; '
             'use link.controller_site = "slave" or null_space.passivity = "none"'
         )
-    master, slave = controller.master, controller.slave
-    limits = None
-    if saturate:
-        limits = tuple(np.asarray(arm.limits.effort, float) for arm in (master, slave))
-    impedance, admittance = passivity_layers(passivity, tdpa, tank)
+    arms = (controller.master, controller.slave)
+    limits = tuple(np.asarray(a.limits.effort, float) for a in arms) if saturate else None
+    impedance, admittance = layers
+    slave_limit = None if limits is None else limits[1]
     return MasterControlledSplit(
         ControllerMasterSite(controller, observer, admittance, limits),
-        CommandedSlaveSite(
-            slave, null, controller.decomposition, impedance, None if limits is None else limits[1]
-        ),
+        CommandedSlaveSite(arms[1], null, controller.decomposition, impedance, slave_limit),
         link,
     )

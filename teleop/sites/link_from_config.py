@@ -11,7 +11,7 @@ from teleop.link.simulated_channel import ChannelParams, simulated_link
 from teleop.observer.human_torque_observer import HumanTorqueObserver
 from teleop.passivity.energy_tank import TankParams
 from teleop.passivity.tdpa import TdpaParams
-from teleop.sites.build import build_master_controlled, build_split
+from teleop.sites.build import build_split
 from teleop.sites.master_controlled import MasterControlledSplit
 from teleop.sites.split_controller import SplitController
 
@@ -61,11 +61,10 @@ def split_from_config(
 ) -> SplitController | MasterControlledSplit:
     """The two sites of the table around ``controller`` (built without an observer).
 
-    The controller runs at the table's ``controller_site``: the slave site
-    (:func:`build_split`) or the master site (:func:`build_master_controlled`).
+    The controller runs at the table's ``controller_site`` (:func:`build_split`).
     """
     link = link_from_config(cfg, control_rate_hz)
-    build = build_master_controlled if cfg.controller_site == "master" else build_split
-    return build(
-        controller, observer, link, cfg.passivity, tdpa_params(cfg), tank_params(cfg), saturate
+    tdpa, tank = tdpa_params(cfg), tank_params(cfg)
+    return build_split(
+        controller, observer, link, cfg.passivity, tdpa, tank, saturate, cfg.controller_site
     )

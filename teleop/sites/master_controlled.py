@@ -25,16 +25,13 @@ from teleop.sites.split_loop import SplitLoop
 
 
 class CommandRecord(NamedTuple):
-    """The link's books after a tick (the log's link columns) with the controller at the master.
+    """The link's books after a tick with the controller at the master (the log's link columns).
+
+    The scalars as in :class:`~teleop.sites.split_controller.LinkRecord`; W_link books the
+    controller site's port as f2_held . xdot2_used and the slave's as -f2 . xdot2 [J], and
+    H_master is the controller site's tank.
 
     Attributes:
-        W_link: Net energy the two sites have put into the link and its passivity
-            controllers so far [J] (controller port f2_held . xdot2_used, slave port
-            -f2 . xdot2).
-        E_pc: Energy the passivity layer dissipated [J] (TDPA: both controllers; tanks:
-            overflow and the energy of packets lost or not yet credited).
-        H_master: Master (controller site) tank level [J] (nan without tanks).
-        H_slave: Slave tank level [J] (nan without tanks).
         f1_k: Task force of the master torque applied (m,) [N], J1^T f1_k = tau1 - g1, in the
             master's own task coordinates: the force the hand felt (no link between them).
         f2_k: Task force the slave site applied after its passivity layer (m,) [N], in the
