@@ -18,13 +18,12 @@ here; a tank pays for the master torque it applies.
 
 from __future__ import annotations
 
-import dataclasses
 from typing import NamedTuple
 
 import numpy as np
 
 from teleop.control.teleop_controller import ControlOutput, TeleopController
-from teleop.jit.slave_site_kernel import transpose_solve
+from teleop.jit.slave_site_kernel import minimum_norm_step, transpose_solve
 from teleop.link.packet import Packet
 from teleop.observer.human_torque_observer import HumanTorqueObserver
 from teleop.robot.robot_state import RobotState
@@ -158,10 +157,10 @@ def _corrected(s2: RobotState, xdot: np.ndarray, drift: np.ndarray | None) -> Ro
     (xdot - xdot_rx), the smallest joint velocity change that gives it; M2, C2, J2 are those
     of the received state (first order in the correction, which stays small).
     """
-    J = s2.J
-    v = s2.v + J.T @ np.linalg.solve(J @ J.T, xdot - s2.xdot)
+    xdot = np.asarray(xdot, float)
+    v = s2.v + minimum_norm_step(s2.J, xdot - s2.xdot)
     x = s2.x if drift is None else s2.x + drift[: len(s2.x)]
-    return dataclasses.replace(s2, v=v, x=x, xdot=np.asarray(xdot, float))
+    return RobotState(s2.q, v, s2.M, s2.C, s2.g, x, xdot, s2.J, s2.Jdot, s2.R, s2.potential_energy)
 
 
 def _task_force(J: np.ndarray, tau: np.ndarray, g: np.ndarray) -> np.ndarray:
