@@ -1,7 +1,10 @@
+import dataclasses
+
 import numpy as np
 import pytest
 
 from teleop.errors import ConfigError
+from teleop.jit.tank_kernel import torque_gate
 from teleop.link import ChannelParams, PacketLayout, simulated_link
 from teleop.passivity import EnergyTank, TankInbox, TankParams
 
@@ -30,6 +33,23 @@ def test_predicted_draw_limits_the_scale_to_the_room_above_the_low_level():
     assert tank.scaling(predicted_draw_J=0.98) == pytest.approx(0.5)
 
 
+def test_the_budget_vanishes_at_the_low_level_rises_smoothly_and_caps_the_power():
+    p = TankParams(initial_J=0.0, low_J=0.01, band_J=0.02, max_J=1.0, drain_time_s=0.2)
+    levels = np.linspace(0.0, 0.05, 50001)
+    tanks = [EnergyTank(dataclasses.replace(p, initial_J=h)) for h in levels]
+    budget = np.array([tank.budget_J(DT) for tank in tanks])
+    room = levels - p.low_J
+    assert np.all(budget[levels <= p.low_J] == 0) and np.all(np.diff(budget) >= 0)
+    above = levels >= p.low_J + p.band_J  # a full budget: the room over dt / T_drain samples
+    np.testing.assert_allclose(budget[above], room[above] * DT / p.drain_time_s, rtol=1e-12)
+    assert np.all(budget <= np.maximum(room, 0) * DT / p.drain_time_s * (1 + 1e-12))
+    slope = np.diff(budget) / (levels[1] - levels[0])
+    assert np.max(np.abs(np.diff(slope))) < 1e-2 * np.max(slope)  # continuous with its slope
+    # a sample longer than T_drain may spend the whole room
+    full = EnergyTank(dataclasses.replace(p, initial_J=0.04))
+    assert full.budget_J(1.0) == pytest.approx(0.03)
+
+
 def _driven_arm(tank, seconds=5.0, seed=0):
     """A 2-joint 'arm' of unit inertias pushed by an aggressive PD to random targets."""
     rng = np.random.default_rng(seed)
@@ -55,6 +75,29 @@ def test_the_tank_never_goes_below_zero_and_starves_the_torque_when_empty():
     assert levels.min() >= 0.01 - 1e-12  # the exact prediction keeps it above H_low
     assert levels.min() < 0.03  # it did run low: the PD wants far more than 0.2 J
     assert tank.drawn_J > 0.2 and tank.stored_J > 0
+
+
+def test_the_gate_keeps_a_driven_arm_above_the_low_level_and_lets_its_brakes_through():
+    tank = EnergyTank(TankParams(initial_J=0.2, low_J=0.01, band_J=0.02, max_J=1.0))
+    rng = np.random.default_rng(0)
+    q, v, target, M = np.zeros(2), np.zeros(2), np.zeros(2), np.eye(2)  # unit inertias
+    levels, whole_brakes = [], 0
+    for k in range(5000):
+        if k % 300 == 0:
+            target = rng.uniform(-1, 1, size=2)
+        tau = 400.0 * (target - q) - 2.0 * v
+        s = torque_gate(M, v, tau, DT, tank.budget_J(DT))
+        whole_brakes += s == 1.0 and tau @ v < 0 and tank.level < 0.015
+        tau = s * tau
+        q_new = q + DT * (v + DT * tau)  # semi-implicit Euler, torque held over the sample
+        v = v + DT * tau
+        tank.update(tau, q_new - q)
+        q = q_new
+        levels.append(tank.level)
+    assert min(levels) >= 0.01 - 1e-12  # the bound keeps it above H_low
+    assert min(levels) < 0.015  # it did run down: the PD wants far more than 0.2 J
+    assert whole_brakes > 0  # at an empty tank, braking still went through whole
+    assert tank.stored_J > 0.005  # the brakes harvested, and that paid for more pushing
 
 
 def test_the_books_close_after_every_operation():
@@ -141,6 +184,7 @@ def test_energy_crossing_a_lossy_link_is_conserved_except_what_is_lost():
         ({"initial_J": float("inf")}, "initial_J"),
         ({"low_J": 0.9, "band_J": 0.2, "max_J": 1.0}, "max_J"),
         ({"transfer_fraction": 1.5}, "transfer_fraction"),
+        ({"drain_time_s": 0.0}, "drain_time_s"),
     ],
 )
 def test_bad_tank_parameters_name_the_key(kw, key):

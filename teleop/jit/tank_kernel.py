@@ -1,4 +1,4 @@
-"""The draw bound of a held torque over one sample, compiled (docs/delay.md, section 5).
+"""The link tanks' gate of a held torque over one sample, compiled (docs/delay.md, section 5).
 
 A torque s tau held over dt on a free arm at joint velocity v does the work
 
@@ -11,9 +11,16 @@ torque reverses the motion within the sample, and any other force that slows the
 hand's damping, a wall) makes that reversal draw: the exact free-arm term allows twice that
 torque and was seen to let a tank fall below zero at 100 Hz. b = |L^-1 tau|^2 dt^2 with
 M = L L^T (Cholesky and one forward substitution in one loop, no solve).
+
+The gate is the largest s in [0, 1] with s a + s^2 b <= B, B >= 0 the tank's budget
+(:meth:`~teleop.passivity.energy_tank.EnergyTank.budget_J`): a torque whose bound is within B
+(braking, holding still, any torque a filled tank can pay) is applied whole; otherwise s
+solves b s^2 + a s = B. Only the energy-injecting part of the torque is gated.
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 
@@ -34,6 +41,33 @@ def draw_terms(M: np.ndarray, v: np.ndarray, tau: np.ndarray, dt: float) -> tupl
         a = tau^T v dt and b = tau^T M^-1 tau dt^2 [J] (NaN if M is not positive definite).
     """
     return _terms(M, v, tau, dt)
+
+
+@njit
+def largest_scale(a: float, b: float, budget: float) -> float:
+    """The largest s in [0, 1] with s a + s^2 b <= budget (a, b, budget [J]; 0 if not finite)."""
+    return _largest_scale(a, b, budget)
+
+
+@njit
+def torque_gate(M: np.ndarray, v: np.ndarray, tau: np.ndarray, dt: float, budget: float) -> float:
+    """The gate s of a joint torque tau [N m] (arguments as :func:`draw_terms`, budget [J])."""
+    a, b = _terms(M, v, tau, dt)
+    return _largest_scale(a, b, budget)
+
+
+@njit
+def force_gate(
+    M: np.ndarray, J: np.ndarray, v: np.ndarray, f: np.ndarray, dt: float, budget: float
+) -> float:
+    """The gate s of a task force f [N], applied as tau = J^T f (J: task Jacobian (m, n))."""
+    m, n = J.shape
+    tau = np.zeros(n)
+    for i in range(m):
+        for j in range(n):
+            tau[j] += J[i, j] * f[i]
+    a, b = _terms(M, v, tau, dt)
+    return _largest_scale(a, b, budget)
 
 
 @njit_inline
@@ -64,22 +98,16 @@ def _terms(M: np.ndarray, v: np.ndarray, tau: np.ndarray, dt: float) -> tuple[fl
     return a * dt, b * dt * dt
 
 
-@njit
-def force_draw_terms(
-    M: np.ndarray, J: np.ndarray, v: np.ndarray, f: np.ndarray, dt: float
-) -> tuple[float, float]:
-    """(a, b) [J] as :func:`draw_terms` for the joint torque tau = J^T f of a task force f [N].
-
-    Args:
-        M: Joint inertia (n, n) [kg m^2].
-        J: Task Jacobian (m, n).
-        v: Joint velocity (n,) [rad/s].
-        f: Task force (m,) [N].
-        dt: Sample period [s].
-    """
-    m, n = J.shape
-    tau = np.zeros(n)
-    for i in range(m):
-        for j in range(n):
-            tau[j] += J[i, j] * f[i]
-    return _terms(M, v, tau, dt)
+@njit_inline
+def _largest_scale(a: float, b: float, budget: float) -> float:
+    """:func:`largest_scale`: 1 if a + b <= B, else the root of b s^2 + a s = B in [0, 1]."""
+    if not (math.isfinite(a) and math.isfinite(b) and math.isfinite(budget)):
+        return 0.0
+    budget = max(budget, 0.0)
+    if a + b <= budget:
+        return 1.0
+    root = math.sqrt(a * a + 4.0 * b * budget)
+    if a > 0.0:  # the root without cancellation
+        return 2.0 * budget / (a + root)
+    # here b > B - a >= 0, and the root lies in [0, 1): b s^2 + a s - B is <= 0 at 0, > 0 at 1
+    return (root - a) / (2.0 * b)

@@ -15,10 +15,10 @@ The controller's torque is scaled by a factor s in [0, 1], in one of two ways:
 - :meth:`EnergyTank.scaling` (the null-space tank): s is 1 well above H_low and falls
   smoothly (a C1 cubic) to 0 at H_low whatever the torque does; a predicted draw can further
   limit s so that the sample's draw stays within H - H_low.
-- :meth:`EnergyTank.draw_scale` (the link's tanks, the two-layer idea): the transparency
-  layer's torque is applied whole unless the sample's draw bound s a + s^2 b exceeds a
-  budget B that vanishes at H_low; only then is s lowered, to the root. A braking or holding
-  torque needs no energy and is not scaled.
+- the link's tanks (the two-layer idea, :mod:`teleop.jit.tank_kernel`): the transparency
+  layer's torque is applied whole unless the sample's draw bound s a + s^2 b exceeds the
+  budget :meth:`EnergyTank.budget_J`, which vanishes at H_low; only then is s lowered, to the
+  root. A braking or holding torque needs no energy and is not scaled.
 
 The same class serves the link's tanks and the null-space tank (energy stored by a damping,
 drawn by a gradient torque).
@@ -133,32 +133,6 @@ class EnergyTank:
             return 0.0
         u = min(room / p.band_J, 1.0) if p.band_J > 0 else 1.0
         return u * u * (3.0 - 2.0 * u) * room * min(1.0, period_s / p.drain_time_s)
-
-    def draw_scale(self, linear_J: float, quadratic_J: float, period_s: float) -> float:
-        """The largest s in [0, 1] whose draw bound s a + s^2 b stays within the budget.
-
-        a = tau^T v dt and b = tau^T M^-1 tau dt^2 (:mod:`teleop.jit.tank_kernel`; twice
-        the free arm's second-order term). Only the energy-injecting part is gated: a
-        torque whose bound is within B (braking, holding still, or a full tank) is applied
-        whole; otherwise s solves b s^2 + a s = B. At an empty budget a braking torque
-        (a < 0) is applied up to s = -a / b, the torque that just stops the free arm within
-        the sample (no reversal, which could draw).
-
-        Args:
-            linear_J: a [J].
-            quadratic_J: b >= 0 [J].
-            period_s: The sample dt [s] (for the budget's power cap).
-        """
-        a, b = linear_J, quadratic_J
-        if not (math.isfinite(a) and math.isfinite(b)):
-            return 0.0
-        budget = self.budget_J(period_s)
-        if a + b <= budget:
-            return 1.0
-        root = math.sqrt(a * a + 4.0 * b * budget)
-        if a > 0:  # the root of b s^2 + a s - B without cancellation
-            return 2.0 * budget / (a + root)
-        return (root - a) / (2.0 * b)  # < 1 here, since a + b > B
 
     def add(self, energy_J: float) -> None:
         """Store energy (> 0) or draw it (< 0) [J]; the excess over H_max is dissipated."""

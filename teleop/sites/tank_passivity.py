@@ -4,16 +4,15 @@ Each site's tank pays for the torque the site applies, booked from the sampled w
 tau(k-1)^T (q(k) - q(k-1)), and energy packets cross the link with the state and force
 packets (:class:`~teleop.passivity.energy_tank.TankInbox` credits each once). The torque
 the transparency layer (the decomposed controller) asks for is applied whole unless its
-draw bound over the coming sample exceeds the tank's budget
-(:meth:`~teleop.passivity.energy_tank.EnergyTank.draw_scale`): braking, holding a press
-and every torque a filled tank can pay pass unchanged.
+draw bound over the coming sample exceeds the tank's budget (:mod:`teleop.jit.tank_kernel`):
+braking, holding a press and every torque a filled tank can pay pass unchanged.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from teleop.jit.tank_kernel import draw_terms, force_draw_terms
+from teleop.jit.tank_kernel import draw_terms, force_gate, torque_gate
 from teleop.passivity.energy_tank import EnergyTank, TankInbox, TankParams
 from teleop.robot.robot_state import RobotState
 from teleop.sites.passivity_base import MasterPassivity, SlavePassivity
@@ -63,13 +62,12 @@ class TankMaster(SiteTank, MasterPassivity):
     def force(self, s1: RobotState, f_rx, energy: float, seq: int, work: float, dt: float):
         """Credit the packet's energy, book the last sample, gate the force [N].
 
-        The force is f_rx scaled by s = draw_scale(a, b) for tau1 = J1^T f_rx.
+        The force is s f_rx, s the gate of tau1 = J1^T f_rx within the tank's budget.
         """
         if seq >= 0:
             self.inbox.accept(seq, energy)
         self.tank.add(-work)
-        a, b = force_draw_terms(s1.M, s1.J, s1.v, f_rx, dt)
-        s = self.tank.draw_scale(a, b, dt)
+        s = force_gate(s1.M, s1.J, s1.v, f_rx, dt, self.tank.budget_J(dt))
         return f_rx if s == 1.0 else s * f_rx
 
 
@@ -85,5 +83,4 @@ class TankSlave(SiteTank, SlavePassivity):
     def torque_scale(self, s2: RobotState, tau2, work: float, dt: float) -> float:
         """Book the last sample's work, then the tank's gate s for tau2."""
         self.tank.add(-work)
-        a, b = draw_terms(s2.M, s2.v, tau2, dt)
-        return self.tank.draw_scale(a, b, dt)
+        return torque_gate(s2.M, s2.v, tau2, dt, self.tank.budget_J(dt))

@@ -1,0 +1,139 @@
+"""The link's energy-tank layer: the compiled gate and a delayed run with it (docs/delay.md)."""
+
+import numpy as np
+import pytest
+
+from teleop.configs import PairConfig
+from teleop.jit.tank_kernel import draw_terms, force_gate, largest_scale, torque_gate
+from teleop.robot.loading import load_robot
+from teleop.simulation import Scenario
+from teleop.sites.tank_passivity import TankMaster, TankSlave
+
+DT = 1e-3
+
+
+def _spd(rng, n: int) -> np.ndarray:
+    a = rng.standard_normal((n, n))
+    return a @ a.T + 0.1 * np.eye(n)
+
+
+def test_draw_terms_are_the_held_torques_power_and_twice_its_own_acceleration_term():
+    rng = np.random.default_rng(0)
+    for n in (1, 2, 3, 6, 7):
+        M, v, tau = _spd(rng, n), rng.standard_normal(n), rng.standard_normal(n)
+        a, b = draw_terms(M, v, tau, DT)
+        assert a == pytest.approx(tau @ v * DT, rel=1e-12)
+        assert b == pytest.approx(tau @ np.linalg.solve(M, tau) * DT**2, rel=1e-9)
+
+
+def test_a_force_is_gated_as_its_joint_torque():
+    rng = np.random.default_rng(1)
+    for m, n in ((2, 2), (3, 3), (3, 7)):
+        M, J, v = _spd(rng, n), rng.standard_normal((m, n)), rng.standard_normal(n)
+        f = rng.standard_normal(m)
+        for budget in (0.0, 1e-4, 1.0):
+            expected = torque_gate(M, v, J.T @ f, DT, budget)
+            assert force_gate(M, J, v, f, DT, budget) == pytest.approx(expected, rel=1e-12)
+
+
+def test_the_gate_is_the_largest_scale_whose_draw_bound_fits_the_budget():
+    rng = np.random.default_rng(2)
+    s = np.linspace(0.0, 1.0, 200001)
+    for _ in range(300):
+        a, b = rng.normal() * 1e-3, abs(rng.normal()) * 1e-3
+        budget = abs(rng.normal()) * 1e-3 * rng.integers(2)  # half of them at an empty tank
+        gate = largest_scale(a, b, budget)
+        fits = s * a + s * s * b <= budget
+        # the fitting scales are one interval [0, gate] (the bound is convex, 0 at s = 0)
+        assert 0.0 <= gate <= 1.0
+        assert fits[s <= gate - 1e-9].all() and not fits[s > gate + 1e-5].any()
+        assert gate * a + gate * gate * b <= budget + 1e-15
+    assert largest_scale(float("nan"), 1.0, 1.0) == 0.0
+
+
+def test_braking_or_a_torque_within_the_budget_is_applied_whole():
+    M, v = np.diag([2.0, 0.5]), np.array([0.3, -0.2])
+    braking = -np.array([1.0, -1.0]) * 1e-3  # tau . v < 0 and small: it slows the arm down
+    assert torque_gate(M, v, braking, DT, 0.0) == 1.0  # even from an empty tank
+    pushing = -braking
+    a, b = draw_terms(M, v, pushing, DT)
+    assert torque_gate(M, v, pushing, DT, a + b) == 1.0
+    assert torque_gate(M, v, pushing, DT, 0.5 * (a + b)) < 1.0
+    assert torque_gate(M, v, pushing, DT, 0.0) == 0.0
+
+
+def test_at_an_empty_tank_a_strong_brake_just_stops_the_free_arm_within_the_sample():
+    m, v, tau = 0.05, 0.2, -30.0  # [kg], [m/s], [N]: would reverse the mass within 1 ms
+    s = torque_gate(np.array([[m]]), np.array([v]), np.array([tau]), DT, 0.0)
+    assert 0 < s < 1
+    assert v + s * tau / m * DT == pytest.approx(0.0, abs=1e-12)  # stopped, not reversed
+
+
+def test_the_layers_pass_a_payable_force_book_the_work_and_gate_at_an_empty_tank():
+    robot = load_robot("phantom_omni_2dof", None, "xy", gravity=False)
+    q = np.array([0.26, -0.37])
+    f = np.array([0.05, -0.02])
+    tau = robot.update(q, np.zeros(2)).J.T @ f
+    along = 0.5 * tau / np.linalg.norm(tau)  # [rad/s]
+    pushed = robot.update(q, along)  # moving along the force's torque: it draws
+    braked = robot.update(q, -along)  # moving against it, too fast to be reversed: it harvests
+    master, slave = TankMaster(), TankSlave()
+    assert master.force(pushed, f, 0.0, -1, 0.0, DT) is f  # a filled tank: untouched
+    level = master.level
+    master.force(pushed, f, 1e-4, 0, 2e-4, DT)  # credit 0.1 mJ, book a draw of 0.2 mJ
+    assert master.level == pytest.approx(level - 1e-4)
+    assert slave.torque_scale(pushed, tau, 0.0, DT) == 1.0
+    for layer in (master, slave):
+        layer.tank.add(-(layer.level - layer.tank.params.low_J))  # down to H_low
+    assert np.all(master.force(pushed, f, 0.0, 1, 0.0, DT) == 0.0)
+    assert slave.torque_scale(pushed, tau, 0.0, DT) == 0.0
+    assert master.force(braked, f, 0.0, 2, 0.0, DT) is f
+    assert slave.torque_scale(braked, tau, 0.0, DT) == 1.0
+
+
+def _press(passivity: str, **changes):
+    """paper_delayed (2 x 8 ms) through the press (contact from about 11.5 s), semi-implicit."""
+    overrides = {"duration_s": 16.0, "integrator": "semi_implicit", "link.passivity": passivity}
+    config = PairConfig.load("paper_delayed").with_overrides({**overrides, **changes})
+    scenario = Scenario.from_config(config)
+    result = scenario.run()
+    return result, scenario.summary(result)
+
+
+def _felt_force(result) -> float:
+    """Median |f1| the hand feels while the slave touches the wall [N]."""
+    log = result.log
+    contact = np.linalg.norm(log.block("f_e"), axis=1) > 0
+    return float(np.median(np.linalg.norm(log.block("f1_k"), axis=1)[contact]))
+
+
+@pytest.fixture(scope="module")
+def press_runs():
+    return {p: _press(p) for p in ("tdpa", "tank")}
+
+
+def test_the_hand_feels_the_wall_through_the_tanks_as_through_tdpa(press_runs):
+    tank, tdpa = _felt_force(press_runs["tank"][0]), _felt_force(press_runs["tdpa"][0])
+    assert tdpa > 0.1  # the wall pushes back with about 0.17 N
+    assert tank >= 0.8 * tdpa
+
+
+def test_the_tanks_keep_the_press_passive_and_its_error_small(press_runs):
+    result, summary = press_runs["tank"]
+    link = summary["link"]
+    assert result.diverged is None and summary["events"]["saturated_ticks"] == 0
+    assert link["H_J"]["min"] >= 0 and summary["wall_contact_s"] > 3.0
+    assert summary["energy"]["balance_residual_rel"] < 1e-4
+    assert summary["coordination_error_m"]["settled"] < 1e-3  # 0.07 mm measured (tdpa 0.19)
+
+
+def test_at_100_hz_the_gate_keeps_both_tanks_above_empty():
+    # the free arm's exact second-order term lets the master's tank fall below zero here
+    config = PairConfig.load("paper").with_overrides(
+        {"duration_s": 3.0, "control_rate_hz": 100.0, "link.passivity": "tank"}
+    )
+    scenario = Scenario.from_config(config)
+    result = scenario.run()
+    summary = scenario.summary(result)
+    assert result.diverged is None and summary["events"]["saturated_ticks"] == 0
+    assert summary["link"]["H_J"]["min"] >= 0
