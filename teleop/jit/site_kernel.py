@@ -63,12 +63,6 @@ def task_force(J1, tau1, g1, f_held, xdot1, f1_out) -> float:
 
 
 @njit
-def square_solve(A: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """The x with A x = b (A square, small); NaNs when A is exactly singular."""
-    return _solve(A, b)
-
-
-@njit
 def applied_torque(J1, f1, g1, limit, xdot1, tau1_out) -> tuple[bool, float]:
     """tau1 = J1^T f1 + g1 [N m], clipped to |tau1| <= limit, into ``tau1_out``.
 
@@ -90,3 +84,17 @@ def applied_torque(J1, f1, g1, limit, xdot1, tau1_out) -> tuple[bool, float]:
     for r in range(m):
         power += f1[r] * xdot1[r]
     return clipped, power
+
+
+@njit
+def corrected_motion(J1, v1, x1, xdot, xdot_rx, drift, v_out, x_out) -> None:
+    """The received master motion moved by a passivity correction, into v_out and x_out.
+
+    v_out = v1 + J1^-1 (xdot - xdot_rx) [rad/s] (J1 square) and x_out = x1 + drift[:len(x1)]
+    [m] (the position rows of the task drift).
+    """
+    dv = _solve(J1, xdot - xdot_rx)
+    for i in range(v1.shape[0]):
+        v_out[i] = v1[i] + dv[i]
+    for i in range(x1.shape[0]):
+        x_out[i] = x1[i] + drift[i]

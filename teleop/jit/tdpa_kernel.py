@@ -1,7 +1,9 @@
 """Compiled samples of the two-port TDPA's observers and passivity controllers.
 
-The books of one port are a float64 array ``[E_in, E_out, E_pc, E_in_remote]`` [J], updated
-in place; the formulas are those of :mod:`teleop.passivity.tdpa` (docs/delay.md, section 4).
+The books of one port are a float64 array ``[E_in, E_out, E_pc, E_in_remote, W_observed,
+dissipated]`` [J], updated in place (the last two: the last sample's W before its correction
+and the energy the correction dissipated); the formulas are those of
+:mod:`teleop.passivity.tdpa` (docs/delay.md, section 4).
 """
 
 from __future__ import annotations
@@ -12,7 +14,8 @@ import numpy as np
 
 from teleop.jit.compile import njit, njit_inline
 
-E_IN, E_OUT, E_PC, E_IN_REMOTE = 0, 1, 2, 3
+E_IN, E_OUT, E_PC, E_IN_REMOTE, W_OBSERVED, DISSIPATED = 0, 1, 2, 3, 4, 5
+BOOKS = 6  # entries of a port's books
 
 
 @njit_inline
@@ -26,6 +29,12 @@ def _observe(books: np.ndarray, power_in: float, E_in_remote: float, dt: float) 
     return books[E_IN_REMOTE] - books[E_OUT] + books[E_PC]
 
 
+@njit_inline
+def _book(books: np.ndarray, W_observed: float, dissipated: float) -> None:
+    books[W_OBSERVED], books[DISSIPATED] = W_observed, dissipated
+    books[E_PC] += dissipated
+
+
 @njit
 def observe_sample(books: np.ndarray, power_in: float, E_in_remote: float, dt: float) -> float:
     """:func:`_observe` for Python callers: W after the sample [J]."""
@@ -34,10 +43,10 @@ def observe_sample(books: np.ndarray, power_in: float, E_in_remote: float, dt: f
 
 @njit
 def impedance_sample(books, v, f_rx, E_in_remote, dt, damping_max, damping_force_max,
-                     velocity_min, f_out) -> tuple[float, float]:  # fmt: skip
+                     velocity_min, f_out) -> None:  # fmt: skip
     """The force f = f_rx - beta v into ``f_out`` [N].
 
-    Returns (W observed, energy dissipated) [J].
+    Books the sample's W observed and the energy dissipated [J].
 
     beta = min(-W / (dt |v|^2), damping_max, damping_force_max / |v|) on a deficit W < 0,
     none below ``velocity_min``; the power entering the channel is -f_rx . v.
@@ -53,17 +62,15 @@ def impedance_sample(books, v, f_rx, E_in_remote, dt, damping_max, damping_force
         beta = min(-W / (dt * v2), damping_max, damping_force_max / math.sqrt(v2))
     for i in range(m):
         f_out[i] = f_rx[i] - beta * v[i]
-    dissipated = beta * v2 * dt
-    books[E_PC] += dissipated
-    return W, dissipated
+    _book(books, W, beta * v2 * dt)
 
 
 @njit
 def admittance_sample(books, drift, v_rx, f, E_in_remote, dt, drift_rate, force_min,
-                      correction_max, v_out) -> tuple[float, float]:  # fmt: skip
+                      correction_max, v_out) -> None:  # fmt: skip
     """The velocity v = v_rx - drift_rate d + alpha f into ``v_out`` [m/s].
 
-    Returns (W observed, energy dissipated) [J].
+    Books the sample's W observed and the energy dissipated [J].
 
     alpha = min(-W / (dt |f|^2), correction_max / |f|) on a deficit, none below
     ``force_min``; the power entering the channel is f . v; the drift d integrates
@@ -82,6 +89,4 @@ def admittance_sample(books, drift, v_rx, f, E_in_remote, dt, drift_rate, force_
     for i in range(m):
         v_out[i] += alpha * f[i]
         drift[i] += (v_out[i] - v_rx[i]) * dt
-    dissipated = alpha * f2 * dt
-    books[E_PC] += dissipated
-    return W, dissipated
+    _book(books, W, alpha * f2 * dt)

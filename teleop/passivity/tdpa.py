@@ -34,10 +34,13 @@ import numpy as np
 
 from teleop.errors import ConfigError
 from teleop.jit.tdpa_kernel import (
+    BOOKS,
+    DISSIPATED,
     E_IN,
     E_IN_REMOTE,
     E_OUT,
     E_PC,
+    W_OBSERVED,
     admittance_sample,
     impedance_sample,
     observe_sample,
@@ -99,12 +102,12 @@ class PassivityObserver:
     """Cumulative input and output energy of one port of the channel [J].
 
     Args:
-        books: The port's books ``[E_in, E_out, E_pc, E_in_remote]`` [J] it shares with its
+        books: The port's books (:mod:`teleop.jit.tdpa_kernel`) [J] it shares with its
             controller (fresh zeros when None).
     """
 
     def __init__(self, books: np.ndarray | None = None):
-        self.books = np.zeros(4) if books is None else books
+        self.books = np.zeros(BOOKS) if books is None else books
 
     @property
     def E_in(self) -> float:
@@ -128,6 +131,12 @@ class _PortController:
         self.params = params or TdpaParams()
         self.observer = PassivityObserver()
         self._books = self.observer.books
+
+    def _correction(self, value: np.ndarray) -> PortCorrection:
+        """The last sample's books with its corrected value."""
+        b = self._books
+        W_observed, dissipated = float(b[W_OBSERVED]), float(b[DISSIPATED])
+        return PortCorrection(value, W_observed, dissipated, W_observed + dissipated)
 
     @property
     def E_pc(self) -> float:
@@ -158,8 +167,8 @@ class ImpedancePassivityController(_PortController):
     which dissipates beta |v|^2 dt; none below ``velocity_min``.
     """
 
-    def step(self, v: np.ndarray, f_rx: np.ndarray, E_in_remote: float, dt: float):
-        """One sample: the force to apply [N] and the books (:class:`PortCorrection`).
+    def force(self, v: np.ndarray, f_rx: np.ndarray, E_in_remote: float, dt: float):
+        """One sample: the force to apply [N] (the books as :meth:`step`'s, without them).
 
         Args:
             v: Port velocity (m,) [m/s].
@@ -169,11 +178,15 @@ class ImpedancePassivityController(_PortController):
         """
         p = self.params
         f = np.empty(len(f_rx))
-        W, dissipated = impedance_sample(
+        impedance_sample(
             self._books, v, f_rx, E_in_remote, dt, p.damping_max, p.damping_force_max,
             p.velocity_min, f,
         )  # fmt: skip
-        return PortCorrection(f, W, dissipated, W + dissipated)
+        return f
+
+    def step(self, v: np.ndarray, f_rx: np.ndarray, E_in_remote: float, dt: float):
+        """One sample: the force to apply [N] and the books (:class:`PortCorrection`)."""
+        return self._correction(self.force(v, f_rx, E_in_remote, dt))
 
 
 class AdmittancePassivityController(_PortController):
@@ -195,9 +208,11 @@ class AdmittancePassivityController(_PortController):
     def __init__(self, params: TdpaParams | None = None):
         super().__init__(params)
         self.drift: np.ndarray | None = None
+        T = self.params.drift_time_s
+        self._drift_rate = 0.0 if T is None else 1.0 / T  # [1/s]
 
-    def step(self, v_rx: np.ndarray, f: np.ndarray, E_in_remote: float, dt: float):
-        """One sample: the velocity to use [m/s] and the books (:class:`PortCorrection`).
+    def velocity(self, v_rx: np.ndarray, f: np.ndarray, E_in_remote: float, dt: float):
+        """One sample: the velocity to use [m/s] (the books as :meth:`step`'s, without them).
 
         Args:
             v_rx: Received velocity (m,) [m/s].
@@ -208,13 +223,16 @@ class AdmittancePassivityController(_PortController):
         if self.drift is None:
             self.drift = np.zeros(len(v_rx))
         p = self.params
-        rate = 0.0 if p.drift_time_s is None else 1.0 / p.drift_time_s
         v = np.empty(len(v_rx))
-        W, dissipated = admittance_sample(
-            self._books, self.drift, v_rx, f, E_in_remote, dt, rate, p.force_min,
+        admittance_sample(
+            self._books, self.drift, v_rx, f, E_in_remote, dt, self._drift_rate, p.force_min,
             p.correction_max, v,
         )  # fmt: skip
-        return PortCorrection(v, W, dissipated, W + dissipated)
+        return v
+
+    def step(self, v_rx: np.ndarray, f: np.ndarray, E_in_remote: float, dt: float):
+        """One sample: the velocity to use [m/s] and the books (:class:`PortCorrection`)."""
+        return self._correction(self.velocity(v_rx, f, E_in_remote, dt))
 
     def position(self, x_rx: np.ndarray) -> np.ndarray:
         """The position consistent with the corrected velocity, x_rx + drift [m]."""

@@ -14,11 +14,13 @@ from typing import NamedTuple
 import numpy as np
 
 from teleop.control.teleop_controller import ControlOutput, TeleopController
-from teleop.jit.site_kernel import square_solve, task_force
+from teleop.jit.site_kernel import corrected_motion, task_force
 from teleop.link.packet import Packet
 from teleop.robot.robot_state import RobotState
 from teleop.sites.layouts import ForceMessage, StateMessage, force_codec, state_codec
 from teleop.sites.passivity_base import SlavePassivity
+
+_NO_DRIFT = np.zeros(6)  # no position drift (a task has at most 6 rows) [m]
 
 
 class SlaveStep(NamedTuple):
@@ -113,6 +115,6 @@ def _corrected(s1: RobotState, xdot: np.ndarray, drift: np.ndarray | None) -> Ro
     (J1 square); M1, C1, J1 are those of the received state (first order in the
     correction, which stays small).
     """
-    v = s1.v + square_solve(s1.J, xdot - s1.xdot)
-    x = s1.x if drift is None else s1.x + drift[: len(s1.x)]
+    v, x = np.empty(len(s1.v)), np.empty(len(s1.x))
+    corrected_motion(s1.J, s1.v, s1.x, xdot, s1.xdot, _NO_DRIFT if drift is None else drift, v, x)
     return RobotState(s1.q, v, s1.M, s1.C, s1.g, x, xdot, s1.J, s1.Jdot, s1.R, s1.potential_energy)

@@ -32,7 +32,7 @@ class TdpaMaster(MasterPassivity):
 
     def force(self, s1: RobotState, f_rx, energy: float, seq: int, work: float, dt: float):
         """The received force with the adaptive damping of a deficit [N]."""
-        return self.pc.step(s1.xdot, f_rx, energy, dt).value
+        return self.pc.force(s1.xdot, f_rx, energy, dt)
 
 
 class TdpaSlave(SlavePassivity):
@@ -52,5 +52,4 @@ class TdpaSlave(SlavePassivity):
 
     def velocity(self, xdot_rx, f_held, energy: float, seq: int, dt: float):
         """The admittance correction of the received velocity, and the drift."""
-        corr = self.pc.step(xdot_rx, f_held, energy, dt)
-        return corr.value, self.pc.drift
+        return self.pc.velocity(xdot_rx, f_held, energy, dt), self.pc.drift
