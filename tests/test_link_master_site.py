@@ -18,8 +18,10 @@ from teleop.cli.main import main
 from teleop.configs import PairConfig
 from teleop.errors import ConfigError
 from teleop.jit.slave_site_kernel import transpose_solve
+from teleop.link import Packet
 from teleop.simulation import Scenario
 from teleop.sites import CommandedSlaveSite, MasterControlledSplit
+from teleop.sites.command_messages import SlaveStateMessage
 
 PAIRS = {"paper": "paper", "omni3_panda": OMNI_PANDA}
 MASTER = {"link.controller_site": "master"}
@@ -180,3 +182,26 @@ def test_the_two_process_sites_refuse_the_master_controller_site(tmp_path, capsy
     err = capsys.readouterr().err.strip()
     assert "\n" not in err and "link.controller_site" in err and "simulated" in err
     assert not out.exists()
+
+
+def test_a_slave_torque_the_controller_clipped_is_sent_as_the_laws_task_force():
+    scenario = Scenario.from_config(_config("paper", **MASTER))
+    site = scenario.simulator.controller.master_site
+    m, s = scenario.master, scenario.slave
+    site.start(scenario.q1_0, np.zeros(m.nv), scenario.q2_0, np.zeros(s.nv))
+    limit2 = np.asarray(s.limits.effort, float)
+    rng = np.random.default_rng(3)
+    clipped = 0
+    for _ in range(40):  # fast states: the slave torque hits its effort limit
+        s1 = m.update(scenario.q1_0, 20.0 * rng.standard_normal(m.nv))
+        s2 = s.update(scenario.q2_0, 20.0 * rng.standard_normal(s.nv))
+        packet = Packet(0, 0.0, SlaveStateMessage(s2, np.zeros(s.nv), 0.0))
+        step = site.control(packet, s1, 1e-3, np.zeros(m.nv), False)
+        out = step.out
+        if not np.any(np.abs(out.tau2) >= limit2) or out.damped:
+            continue
+        _, tau2_law = out.decomposition.joint_torques(out.tau_L, out.tau_E)  # S^T, unclipped
+        np.testing.assert_allclose(s2.J.T @ step.f2, tau2_law, rtol=1e-9, atol=1e-12)
+        assert not np.allclose(s2.J.T @ step.f2, out.tau2 - s2.g - out.tau_null)
+        clipped += 1
+    assert clipped >= 3

@@ -73,8 +73,8 @@ class CommandedSlaveSite:
     ):
         self.robot, self.null_space, self.passivity = robot, null_space, passivity
         self.decomposer = decomposer
-        self._limit = np.full(robot.nv, np.inf) if effort_limit is None else effort_limit
-        self._limit = np.array(self._limit, float)
+        limit = np.inf if effort_limit is None else effort_limit
+        self._limit = np.array(np.broadcast_to(limit, robot.nv), float)
         self._no_force = np.zeros(robot.task_dim)
         self._zeros = np.zeros(robot.nv)
         self._work = SampledWork(robot.angles)
