@@ -44,14 +44,16 @@ class TankParams:
 
     Attributes:
         initial_J: Level at the start [J].
-        low_J: H_low: the torque is scaled to 0 here [J] (> 0 keeps a margin for the
+        low_J: H_low: the scale (:meth:`EnergyTank.scaling`) and the budget
+            (:meth:`EnergyTank.budget_J`) are 0 here [J] (> 0 keeps a margin for the
             prediction error of one sample).
-        band_J: Width above H_low over which the scale rises from 0 to 1 [J].
+        band_J: Width above H_low over which sigma rises from 0 to 1 [J].
         max_J: H_max: energy above it is dissipated [J].
         desired_J: Level above which a tank sends energy to the other site [J].
         transfer_fraction: Share of (H - desired) a tank sends with each packet.
-        drain_time_s: T_drain: a tank gives at most (H - H_low) / T_drain [W], so it
-            empties no faster than exponentially with this time constant [s].
+        drain_time_s: T_drain: the link's gate lets a tank give at most
+            (H - H_low) / T_drain [W] (predicted), so it empties no faster than
+            exponentially with this time constant [s]; unused by :meth:`scaling`.
     """
 
     initial_J: float = 0.005
