@@ -29,7 +29,6 @@ from teleop.robot.robot import Robot
 from teleop.simulation.log_layout import log_layout
 from teleop.simulation.run_log import RunLog
 from teleop.simulation.run_result import Divergence, RunResult
-from teleop.sites.split_controller import SplitController
 from teleop.sites.split_loop import SplitLoop
 
 #: A stop request checked at every tick: a ``threading.Event`` or a callable returning True.
@@ -107,7 +106,7 @@ class Simulator:
             )
         self.master, self.slave = master, slave
         self.controller = controller
-        self._split = isinstance(controller, SplitController | SplitLoop)  # two sites, a link
+        self._split = isinstance(controller, SplitLoop)  # two sites, a link
         self.environment, self.operator = environment, operator
         self.control_dt = 1.0 / control_rate_hz
         self.substeps = int(round(ratio))

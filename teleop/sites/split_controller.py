@@ -19,6 +19,7 @@ from teleop.robot.robot_state import RobotState
 from teleop.robot.task_space import task_error
 from teleop.sites.master_site import MasterSite
 from teleop.sites.slave_site import SlaveSite
+from teleop.sites.split_loop import SplitLoop
 
 
 class LinkRecord(NamedTuple):
@@ -44,7 +45,7 @@ class LinkRecord(NamedTuple):
     xE_delayed: np.ndarray
 
 
-class SplitController:
+class SplitController(SplitLoop):
     """The two sites joined by a link, run tick by tick in one process.
 
     Args:
@@ -53,14 +54,11 @@ class SplitController:
         link: The two one-way channels.
     """
 
+    Record = LinkRecord
+
     def __init__(self, master_site: MasterSite, slave_site: SlaveSite, link: Link):
-        self.master_site, self.slave_site, self.link = master_site, slave_site, link
+        super().__init__(master_site, slave_site, link)
         self._mapping = slave_site.controller.mapping
-        self.master_state: RobotState | None = None
-        self._last: tuple | None = None
-        self._clutch = False
-        self._k = 0
-        self._W = 0.0
 
     @property
     def null_space(self):
@@ -72,16 +70,14 @@ class SplitController:
         self.master_state = self.master_site.robot.update(q1, v1)
         self.master_site.start(self.master_state)
         self.slave_site.start(q1, v1, q2, v2)
-        self._clutch, self._k, self._W = False, 0, 0.0
-
-    def set_clutch(self, pressed: bool) -> None:
-        """Press or release the clutch; the flag travels in the master's state packet."""
-        self._clutch = bool(pressed)
+        self._restart()
 
     def control(self, s1: RobotState, s2: RobotState, tau_e, dt: float, tau_h_true=None):
-        """One tick of both sites through the link (arguments as the controller's)."""
-        k = self._k
-        t, self._k = k * dt, k + 1
+        """One tick of both sites through the link (arguments as the controller's).
+
+        The clutch flag travels in the master's state packet.
+        """
+        t, k = self._next_tick(dt)
         self.master_state = s1
         m2s, s2m = self.link.master_to_slave, self.link.slave_to_master
         master, slave = self.master_site, self.slave_site
@@ -89,45 +85,12 @@ class SplitController:
         step = slave.control(m2s.receive(t), s2, tau_e, dt)
         s2m.send(t, slave.packet(t, k, step.f1, s2m.ready(t)))
         act = master.act(s1, s2m.receive(t), dt)
-        self._W += (step.power - act.power) * dt
         out: ControlOutput = step.out
+        self._book(step.power, act.power, dt, act.f1, out.xE)
         s1m = self._mapping.apply(s1)
-        self._last = (self._W, act.f1, out.xE)
         xE = task_error(s1m.x, s1m.R, s2.x, s2.R)
         return out.with_master_side(act.tau1, s1, xE, out.saturated or act.saturated)
 
     def energy_columns(self) -> tuple[tuple[str, str], ...]:
         """The slave site's controller's energy columns (its works by term, as it sees them)."""
         return self.slave_site.controller.energy_columns()
-
-    def log_groups(self) -> tuple[tuple[str, int, str, bool], ...]:
-        """The log columns a split run adds: (name, size, unit, scalar) in :meth:`log_row` order."""
-        robot = self.master_site.robot
-        m = robot.task_dim
-        task = "m, rad" if m > len(robot.task.position_rows) else "m"
-        scalars = [(name, 1, "J", True) for name in ("W_link", "E_pc", "H_master", "H_slave")]
-        return (
-            *scalars,
-            ("f1_k", m, "N" if task == "m" else "N, N m", False),
-            ("xE_delayed", m, task, False),
-        )
-
-    @property
-    def record(self) -> LinkRecord | None:
-        """The link's books after the last tick (None before the first)."""
-        if self._last is None:
-            return None
-        W, f1, xE_delayed = self._last
-        mp, sp = self.master_site.passivity, self.slave_site.passivity
-        return LinkRecord(W, mp.E_pc + sp.E_pc, mp.level, sp.level, f1, xE_delayed)
-
-    def log_row(self) -> np.ndarray:
-        """This tick's link columns (after :meth:`control`)."""
-        r = self.record
-        return np.concatenate(((r.W_link, r.E_pc, r.H_master, r.H_slave), r.f1_k, r.xE_delayed))
-
-    def packet_stats(self) -> dict:
-        """Packets sent, lost and late-dropped over both channels."""
-        a, b = self.link.master_to_slave.stats(), self.link.slave_to_master.stats()
-        return {"sent": a.sent + b.sent, "lost": a.lost + b.lost,
-                "late_dropped": a.late_dropped + b.late_dropped}  # fmt: skip
