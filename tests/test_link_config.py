@@ -4,6 +4,7 @@ import argparse
 
 import numpy as np
 import pytest
+from link_helpers import assert_same_figures, summary_figures
 
 from teleop.cli.headline import headline
 from teleop.cli.run_command import add_parser, config_from_args
@@ -16,14 +17,6 @@ def _paper(**overrides) -> PairConfig:
     return PairConfig.load("paper").with_overrides(overrides)
 
 
-def _figures(summary: dict, prefix=""):
-    for key, value in summary.items():
-        if isinstance(value, dict):
-            yield from _figures(value, prefix + key + ".")
-        elif isinstance(value, float) and "wall_clock" not in key and "real_time" not in key:
-            yield prefix + key, value
-
-
 def test_a_zero_delay_lossless_link_table_gives_the_run_without_it():
     base = _paper(duration_s=2.0)
     reference = Scenario.from_config(base)
@@ -31,12 +24,7 @@ def test_a_zero_delay_lossless_link_table_gives_the_run_without_it():
     linked = Scenario.from_config(base.with_overrides({"link.delay_ms": 0.0}))
     result = linked.run()
     got = linked.summary(result)
-    expected, got_figures = dict(_figures(expected)), dict(_figures(got))
-    for key, value in expected.items():
-        # energy figures (residuals, gaps: differences of works) against the total work
-        work = expected["energy.total_abs_work_J"] if key.startswith("energy.") else 0.0
-        scale = max(abs(value), work)
-        assert abs(got_figures[key] - value) <= 1e-12 * max(scale, 1e-300), key
+    assert_same_figures(dict(summary_figures(got)), dict(summary_figures(expected)))
     assert got["link"]["packets"]["lost"] == 0 and got["link"]["packets"]["sent"] == 2 * 2001
     np.testing.assert_allclose(result.log.block("xE_delayed"), result.log.block("xE"), atol=0)
 

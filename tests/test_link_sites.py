@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+from link_helpers import OMNI_PANDA, assert_same_figures, summary_figures
 
 from teleop.configs import PairConfig
 from teleop.link import ChannelParams, Link, Packet, SimulatedChannel, simulated_link
@@ -10,14 +11,6 @@ from teleop.robot.loading import load_robot
 from teleop.simulation import Scenario
 from teleop.sites import build_split
 from teleop.sites.layouts import StateMessage, force_codec, state_codec
-
-OMNI_PANDA = {
-    "name": "omni3_panda",
-    "task": {"axes": "xyz"},
-    "master": {"urdf": "phantom_omni_3dof"},
-    "slave": {"urdf": "panda"},
-    "duration_s": 2.0,
-}
 
 
 def _split_scenario(
@@ -32,14 +25,6 @@ def _split_scenario(
     split = build_split(controller, observer, link, passivity, tank=tank, saturate=saturate)
     scenario.simulator.controller = split
     return scenario, split
-
-
-def _figures(summary: dict, prefix=""):
-    for key, value in summary.items():
-        if isinstance(value, dict):
-            yield from _figures(value, prefix + key + ".")
-        elif isinstance(value, float) and "wall_clock" not in key and "real_time" not in key:
-            yield prefix + key, value
 
 
 @pytest.mark.parametrize("urdf, axes", [("phantom_omni_2dof", "xy"), ("ur5", "pose")])
@@ -68,16 +53,11 @@ def test_an_ideal_link_at_the_control_rate_gives_todays_run(spec):
     config = PairConfig.load(spec) if isinstance(spec, str) else PairConfig.from_dict(spec)
     config = config.with_overrides(duration_s=min(3.0, config.model.duration_s))
     reference = Scenario.from_config(config)
-    expected = dict(_figures(reference.summary(reference.run())))
+    expected = dict(summary_figures(reference.summary(reference.run())))
     scenario, split = _split_scenario(config, ChannelParams(rate_hz=config.model.control_rate_hz))
-    got = dict(_figures(scenario.summary(scenario.run())))
+    got = dict(summary_figures(scenario.summary(scenario.run())))
     assert got.keys() == expected.keys()
-    for key, value in expected.items():
-        # energy figures (residuals, gaps: differences of works) against the total work
-        work = expected["energy.total_abs_work_J"] if key.startswith("energy.") else 0.0
-        scale = max(abs(value), work)
-        tol = 1e-12 * max(scale, 1e-300)
-        assert abs(got[key] - value) <= tol, (key, got[key], value)
+    assert_same_figures(got, expected)
     stats = split.packet_stats()
     assert stats["lost"] == stats["late_dropped"] == 0 and stats["sent"] > 0
 
