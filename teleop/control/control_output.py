@@ -68,6 +68,22 @@ class ControlOutput:
             self._decomposition,
         )  # fmt: skip
 
+    def with_slave_side(
+        self, tau2: np.ndarray, tau_null: np.ndarray, slave: RobotState, xE: np.ndarray,
+        saturated: bool,
+    ) -> ControlOutput:  # fmt: skip
+        """This output with the slave's side as another site (or layer) applied it.
+
+        ``dataclasses.replace(self, tau2=..., tau_null=..., slave=..., xE=...,
+        saturated=...)``, built directly; the full decomposition, if asked for, is formed at
+        the output's states.
+        """
+        return ControlOutput(
+            self.tau1, tau2, self.tau_L, self.tau_E, tau_null, self.tau_h_used, xE,
+            self.master, slave, self.mapped_master, saturated, self.damped, self.clutched,
+            self.works_J, self.null_tank_J, self.null_scale, self.decomposer,
+        )  # fmt: skip
+
     def energy_row(self) -> list[float]:
         """The log's values of :meth:`TeleopController.energy_columns` for this tick."""
         works = self.works_J.tolist()

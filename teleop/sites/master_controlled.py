@@ -16,10 +16,9 @@ from typing import NamedTuple
 
 import numpy as np
 
-from teleop.control.control_output import ControlOutput
 from teleop.robot.robot_state import RobotState
 from teleop.robot.task_space import task_error
-from teleop.sites.commanded_slave_site import CommandedSlaveSite, SlaveAction
+from teleop.sites.commanded_slave_site import CommandedSlaveSite
 from teleop.sites.controller_master_site import ControllerMasterSite
 from teleop.sites.split_loop import SplitLoop
 
@@ -92,25 +91,9 @@ class MasterControlledSplit(SplitLoop):
         self._book(float(step.f2_held @ step.xdot2_used), act.power, dt, step.f1, act.f2, out.xE)
         s1m = out.mapped_master
         xE = task_error(s1m.x, s1m.R, s2.x, s2.R)
-        return _with_slave_side(out, act, s2, xE, step.master_saturated or act.saturated)
+        saturated = step.master_saturated or act.saturated
+        return out.with_slave_side(act.tau2, act.tau_null, s2, xE, saturated)
 
     def energy_columns(self) -> tuple[tuple[str, str], ...]:
         """The controller's energy columns (its works by term, as the master site sees them)."""
         return self.controller.energy_columns()
-
-
-def _with_slave_side(out: ControlOutput, act: SlaveAction, s2: RobotState, xE: np.ndarray,
-                     saturated: bool) -> ControlOutput:  # fmt: skip
-    """The controller's output with the slave's side as the slave site applied it.
-
-    ``dataclasses.replace(out, tau2=..., tau_null=..., slave=s2, xE=..., saturated=...)``
-    built directly (a tenth of its cost); the full decomposition, if asked for, is formed at
-    the output's states.
-    """
-    return ControlOutput(
-        tau1=out.tau1, tau2=act.tau2, tau_L=out.tau_L, tau_E=out.tau_E, tau_null=act.tau_null,
-        tau_h_used=out.tau_h_used, xE=xE, master=out.master, slave=s2,
-        mapped_master=out.mapped_master, saturated=saturated, damped=out.damped,
-        clutched=out.clutched, works_J=out.works_J, null_tank_J=out.null_tank_J,
-        null_scale=out.null_scale, decomposer=out.decomposer,
-    )  # fmt: skip

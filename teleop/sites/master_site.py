@@ -18,6 +18,7 @@ from teleop.robot.robot import Robot
 from teleop.robot.robot_state import RobotState
 from teleop.sites.layouts import StateMessage, force_codec, state_codec
 from teleop.sites.passivity_base import MasterPassivity
+from teleop.sites.sampled_work import SampledWork
 
 
 class MasterAction(NamedTuple):
@@ -62,15 +63,14 @@ class MasterSite:
         self.force_codec = force_codec(robot.task_dim)
         self._no_force = np.zeros(robot.task_dim)
         self._no_torque = np.zeros(robot.nv)
-        self._angles: np.ndarray | None = None
-        self._tau_link = np.zeros(robot.nv)
+        self._work = SampledWork(robot.angles)  # of the link's torque J1^T f1
 
     def start(self, s1: RobotState) -> None:
         """Reset the observer at the initial state; the state packets are shaped like s1."""
         self.state_codec = state_codec(s1)
         if self.observer is not None:
             self.observer.reset(s1.v)
-        self._angles, self._tau_link = None, np.zeros(self.robot.nv)
+        self._work.reset()
 
     def sense(self, t: float, seq: int, s1: RobotState, dt: float, tau_h_true, clutch: bool,
               ready: bool) -> Packet:  # fmt: skip
@@ -93,19 +93,12 @@ class MasterSite:
         else:
             (f_rx, energy), seq = packet.payload, packet.seq
         layer = self.passivity
-        work = self._sample_work(s1) if layer.books_work else 0.0
+        work = self._work.advance(s1.q) if layer.books_work else 0.0
         f = layer.force(s1, f_rx, energy, seq, work, dt)
         tau1 = np.empty(self.robot.nv)
         saturated, power = applied_torque(s1.J, f, s1.g, self._limit, s1.xdot, tau1)
         if layer.books_work:
-            self._tau_link = tau1 - s1.g
+            self._work.hold(tau1 - s1.g)
         if self.observer is not None:
             self.observer.commit(tau1)
         return MasterAction(tau1, f_rx, f, saturated, power)
-
-    def _sample_work(self, s1: RobotState) -> float:
-        """tau_link(k-1)^T (q(k) - q(k-1)) [J]: the last sample's work of the link's torque."""
-        angles = self.robot.angles(s1.q)
-        work = 0.0 if self._angles is None else float(self._tau_link @ (angles - self._angles))
-        self._angles = angles
-        return work

@@ -8,7 +8,6 @@ J1^T f1 = tau1 - g1 (J1 square).
 
 from __future__ import annotations
 
-import dataclasses
 from typing import NamedTuple
 
 import numpy as np
@@ -19,6 +18,7 @@ from teleop.link.packet import Packet
 from teleop.robot.robot_state import RobotState
 from teleop.sites.layouts import ForceMessage, StateMessage, force_codec, state_codec
 from teleop.sites.passivity_base import SlavePassivity
+from teleop.sites.sampled_work import SampledWork
 
 _NO_DRIFT = np.zeros(6)  # no position drift (a task has at most 6 rows) [m]
 
@@ -55,8 +55,7 @@ class SlaveSite:
         self.state_codec = None
         self._start: StateMessage | None = None
         self._f1 = np.zeros(controller.master.task_dim)
-        self._angles2: np.ndarray | None = None
-        self._tau2_ctrl: np.ndarray | None = None
+        self._work = SampledWork(controller.slave.angles)  # of the tank-scaled torque
 
     def start(self, q1, v1, q2, v2) -> None:
         """Latch the controller's mapping; until the first packet the master is at rest at q1."""
@@ -66,7 +65,7 @@ class SlaveSite:
         self._start = StateMessage(s1, np.zeros(master.nv), False, 0.0)
         self.state_codec = state_codec(s1)
         self._f1 = np.zeros(master.task_dim)
-        self._angles2 = self._tau2_ctrl = None
+        self._work.reset()
 
     def control(self, packet: Packet | None, s2: RobotState, tau_e, dt: float) -> SlaveStep:
         """One tick on the newest state packet (None before the first: the start state)."""
@@ -97,15 +96,13 @@ class SlaveSite:
         """tau2 with its controller part scaled by the layer (tanks), gravity kept."""
         g2 = s2.g
         tau2_ctrl = out.tau2 - g2
-        angles = self.controller.slave.angles(s2.q)
-        work = 0.0
-        if self._angles2 is not None:
-            work = float(self._tau2_ctrl @ (angles - self._angles2))
+        work = self._work.advance(s2.q)
         scale = self.passivity.torque_scale(s2, tau2_ctrl, work, dt)
-        self._angles2, self._tau2_ctrl = angles, scale * tau2_ctrl
         if scale == 1.0:
+            self._work.hold(tau2_ctrl)
             return out
-        return dataclasses.replace(out, tau2=scale * tau2_ctrl + g2)
+        self._work.hold(scale * tau2_ctrl)
+        return out.with_slave_side(scale * tau2_ctrl + g2, out.tau_null, s2, out.xE, out.saturated)
 
 
 def _corrected(s1: RobotState, xdot: np.ndarray, drift: np.ndarray | None) -> RobotState:
