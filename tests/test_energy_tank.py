@@ -102,8 +102,9 @@ def test_the_gate_keeps_a_driven_arm_above_the_low_level_and_lets_its_brakes_thr
 
 def test_the_books_close_after_every_operation():
     tank = EnergyTank(TankParams(initial_J=0.3, max_J=0.5))
+    inbox = TankInbox(tank)
     rng = np.random.default_rng(2)
-    for _ in range(2000):
+    for seq in range(2000):
         op = rng.integers(4)
         if op == 0:
             tank.update(rng.normal(size=3), rng.normal(size=3) * 1e-2)
@@ -112,7 +113,7 @@ def test_the_books_close_after_every_operation():
         elif op == 2:
             tank.withdraw_transfer()
         else:
-            tank.deposit_transfer(abs(rng.normal()) * 0.05)
+            inbox.accept(seq, abs(rng.normal()) * 0.05)
         assert tank.balance_J() == pytest.approx(tank.level, abs=1e-12)
         assert tank.level <= 0.5
     assert tank.overflow_J > 0

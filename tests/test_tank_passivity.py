@@ -137,3 +137,32 @@ def test_at_100_hz_the_gate_keeps_both_tanks_above_empty():
     summary = scenario.summary(result)
     assert result.diverged is None and summary["events"]["saturated_ticks"] == 0
     assert summary["link"]["H_J"]["min"] >= 0
+
+
+def test_the_fused_tick_is_the_inbox_the_books_and_the_gate_one_after_the_other():
+    from teleop.jit.tank_kernel import gated_force, gated_torque
+    from teleop.passivity.energy_tank import EnergyTank, TankInbox, TankParams
+
+    rng = np.random.default_rng(11)
+    params = TankParams(initial_J=0.003, low_J=0.0005, band_J=0.001)
+    fused, steps = EnergyTank(params), EnergyTank(params)
+    inbox = TankInbox(steps)
+    for k in range(300):
+        n, m = 3, 2
+        A = rng.normal(size=(n, n))
+        M, J, v = A @ A.T + 0.1 * np.eye(n), rng.normal(size=(m, n)), rng.normal(size=n)
+        f, work, energy = rng.normal(size=m), rng.normal() * 1e-4, abs(rng.normal()) * 1e-4
+        seq = k if k % 3 else k - 2  # some packets held or late
+        s = gated_force(fused.books, fused.parameters, seq, energy, work, M, J, v, f, DT)
+        if seq >= 0:  # the site's rule: no packet yet, nothing to credit
+            inbox.accept(seq, energy)
+        steps.add(-work)
+        assert s == force_gate(M, J, v, f, DT, steps.budget_J(DT))
+        tau = rng.normal(size=n)
+        s = gated_torque(fused.books, fused.parameters, seq + 1, energy, work, M, v, tau, DT)
+        if seq + 1 >= 0:
+            inbox.accept(seq + 1, energy)
+        steps.add(-work)
+        assert s == torque_gate(M, v, tau, DT, steps.budget_J(DT))
+        np.testing.assert_array_equal(fused.books, steps.books)
+    assert 0 < inbox.rejected < 300

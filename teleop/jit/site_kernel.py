@@ -98,3 +98,12 @@ def corrected_motion(J1, v1, x1, xdot, xdot_rx, drift, v_out, x_out) -> None:
         v_out[i] = v1[i] + dv[i]
     for i in range(x1.shape[0]):
         x_out[i] = x1[i] + drift[i]
+
+
+@njit
+def held_work(tau: np.ndarray, q: np.ndarray, q_prev: np.ndarray) -> float:
+    """tau^T (q - q_prev) [J]: the work of the torque tau [N m] held from q_prev to q [rad]."""
+    work = 0.0
+    for i in range(tau.shape[0]):
+        work += tau[i] * (q[i] - q_prev[i])
+    return work

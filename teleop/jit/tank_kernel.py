@@ -16,6 +16,13 @@ The gate is the largest s in [0, 1] with s a + s^2 b <= B, B >= 0 the tank's bud
 (:meth:`~teleop.passivity.energy_tank.EnergyTank.budget_J`): a torque whose bound is within B
 (braking, holding still, any torque a filled tank can pay) is applied whole; otherwise s
 solves b s^2 + a s = B. Only the energy-injecting part of the torque is gated.
+
+A tank's books are a float64 array ``[H, stored, drawn, sent, received, overflow, last_seq,
+rejected]`` ([J], then its inbox's last credited packet and its count of rejected ones), its
+parameters ``[initial, low, band, max, desired, transfer_fraction, drain_time]`` ([J], [s]):
+the formulas of :class:`~teleop.passivity.energy_tank.EnergyTank` and
+:class:`~teleop.passivity.energy_tank.TankInbox` are written here once, and a link tank's
+tick (credit the packet, book the sample, gate the torque) is one call.
 """
 
 from __future__ import annotations
@@ -25,6 +32,10 @@ import math
 import numpy as np
 
 from teleop.jit.compile import njit, njit_inline
+
+LEVEL, STORED, DRAWN, SENT, RECEIVED, OVERFLOW, LAST_SEQ, REJECTED = range(8)
+BOOKS = 8
+INITIAL, LOW, BAND, MAX, DESIRED, FRACTION, DRAIN = range(7)
 
 
 @njit
@@ -61,13 +72,19 @@ def force_gate(
     M: np.ndarray, J: np.ndarray, v: np.ndarray, f: np.ndarray, dt: float, budget: float
 ) -> float:
     """The gate s of a task force f [N], applied as tau = J^T f (J: task Jacobian (m, n))."""
+    a, b = _force_terms(M, J, v, f, dt)
+    return _largest_scale(a, b, budget)
+
+
+@njit_inline
+def _force_terms(M, J, v, f, dt) -> tuple[float, float]:
+    """(a, b) of :func:`draw_terms` for tau = J^T f."""
     m, n = J.shape
     tau = np.zeros(n)
     for i in range(m):
         for j in range(n):
             tau[j] += J[i, j] * f[i]
-    a, b = _terms(M, v, tau, dt)
-    return _largest_scale(a, b, budget)
+    return _terms(M, v, tau, dt)
 
 
 @njit_inline
@@ -111,3 +128,91 @@ def _largest_scale(a: float, b: float, budget: float) -> float:
         return 2.0 * budget / (a + root)
     # here b > B - a >= 0, and the root lies in [0, 1): b s^2 + a s - B is <= 0 at 0, > 0 at 1
     return (root - a) / (2.0 * b)
+
+
+@njit_inline
+def _spill(books: np.ndarray, prm: np.ndarray) -> None:
+    if books[LEVEL] > prm[MAX]:
+        books[OVERFLOW] += books[LEVEL] - prm[MAX]
+        books[LEVEL] = prm[MAX]
+
+
+@njit_inline
+def _add(books: np.ndarray, prm: np.ndarray, energy: float) -> None:
+    if energy >= 0:
+        books[STORED] += energy
+    else:
+        books[DRAWN] -= energy
+    books[LEVEL] += energy
+    _spill(books, prm)
+
+
+@njit_inline
+def _accept(books: np.ndarray, prm: np.ndarray, seq: float, energy: float) -> bool:
+    if seq <= books[LAST_SEQ] or not (math.isfinite(energy) and energy >= 0):
+        books[REJECTED] += 1
+        return False
+    books[LAST_SEQ] = seq
+    books[LEVEL] += energy
+    books[RECEIVED] += energy
+    _spill(books, prm)
+    return True
+
+
+@njit_inline
+def _budget(books: np.ndarray, prm: np.ndarray, dt: float) -> float:
+    room = books[LEVEL] - prm[LOW]
+    if room <= 0:
+        return 0.0
+    u = min(room / prm[BAND], 1.0) if prm[BAND] > 0 else 1.0
+    return u * u * (3.0 - 2.0 * u) * room * min(1.0, dt / prm[DRAIN])
+
+
+@njit
+def add_energy(books: np.ndarray, prm: np.ndarray, energy: float) -> None:
+    """Store energy (> 0) or draw it (< 0) [J]; the excess over H_max is dissipated."""
+    _add(books, prm, energy)
+
+
+@njit
+def accept_packet(books: np.ndarray, prm: np.ndarray, seq: float, energy: float) -> bool:
+    """Credit a newer packet's finite energy >= 0 [J] once; else count it rejected."""
+    return _accept(books, prm, seq, energy)
+
+
+@njit
+def withdraw_transfer(books: np.ndarray, prm: np.ndarray) -> float:
+    """Take fraction * max(0, H - desired) [J] for one outgoing packet."""
+    energy = prm[FRACTION] * max(0.0, books[LEVEL] - prm[DESIRED])
+    books[LEVEL] -= energy
+    books[SENT] += energy
+    return energy
+
+
+@njit
+def budget(books: np.ndarray, prm: np.ndarray, dt: float) -> float:
+    """B = sigma(u) (H - H_low) min(1, dt / T_drain) [J]."""
+    return _budget(books, prm, dt)
+
+
+@njit
+def gated_force(books, prm, seq, energy, work, M, J, v, f, dt) -> float:
+    """The master tank's tick: credit the packet (seq >= 0), book -work [J], gate J^T f.
+
+    Returns the gate s in [0, 1] of the task force f [N] (see :mod:`teleop.jit.tank_kernel`).
+    """
+    if seq >= 0:
+        _accept(books, prm, seq, energy)
+    _add(books, prm, -work)
+    a, b = _force_terms(M, J, v, f, dt)
+    return _largest_scale(a, b, _budget(books, prm, dt))
+
+
+@njit
+def gated_torque(books, prm, seq, energy, work, M, v, tau, dt) -> float:
+    """The slave tank's tick: credit the packet (seq >= 0), book -work [J], gate tau [N m]."""
+    if seq >= 0:
+        _accept(books, prm, seq, energy)
+    _add(books, prm, -work)
+    a, b = _terms(M, v, tau, dt)
+    return _largest_scale(a, b, _budget(books, prm, dt))

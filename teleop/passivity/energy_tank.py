@@ -32,6 +32,21 @@ from dataclasses import dataclass
 import numpy as np
 
 from teleop.errors import ConfigError
+from teleop.jit.tank_kernel import (
+    BOOKS,
+    DRAWN,
+    LAST_SEQ,
+    LEVEL,
+    OVERFLOW,
+    RECEIVED,
+    REJECTED,
+    SENT,
+    STORED,
+    accept_packet,
+    add_energy,
+    budget,
+    withdraw_transfer,
+)
 
 
 @dataclass(frozen=True)
@@ -82,29 +97,57 @@ class TankParams:
 
 
 class EnergyTank:
-    """One tank and its books.
+    """One tank and its books (a float64 array the compiled tick updates in place).
 
     Args:
         params: Levels and transfer rate.
 
     Attributes:
-        stored_J: Energy put in so far (dissipated by the arm or a damping) [J].
-        drawn_J: Energy taken out so far by the torques it allowed [J].
-        sent_J: Energy sent away so far [J].
-        received_J: Energy received so far [J].
-        overflow_J: Energy dissipated above H_max so far [J].
+        books: ``[H, stored, drawn, sent, received, overflow, last_seq, rejected]``
+            (:mod:`teleop.jit.tank_kernel`).
+        parameters: ``params`` as the compiled calls read them.
     """
 
     def __init__(self, params: TankParams | None = None):
-        self.params = params or TankParams()
-        self._level = min(self.params.initial_J, self.params.max_J)
-        self.overflow_J = self.params.initial_J - self._level
-        self.stored_J = self.drawn_J = self.sent_J = self.received_J = 0.0
+        p = self.params = params or TankParams()
+        self.parameters = np.array(
+            (p.initial_J, p.low_J, p.band_J, p.max_J, p.desired_J, p.transfer_fraction,
+             p.drain_time_s)
+        )  # fmt: skip
+        self.books = np.zeros(BOOKS)
+        self.books[LEVEL] = min(p.initial_J, p.max_J)
+        self.books[OVERFLOW] = p.initial_J - self.books[LEVEL]
+        self.books[LAST_SEQ] = -1.0
 
     @property
     def level(self) -> float:
         """H [J]."""
-        return self._level
+        return float(self.books[LEVEL])
+
+    @property
+    def stored_J(self) -> float:
+        """Energy put in so far (dissipated by the arm or a damping) [J]."""
+        return float(self.books[STORED])
+
+    @property
+    def drawn_J(self) -> float:
+        """Energy taken out so far by the torques it allowed [J]."""
+        return float(self.books[DRAWN])
+
+    @property
+    def sent_J(self) -> float:
+        """Energy sent away so far [J]."""
+        return float(self.books[SENT])
+
+    @property
+    def received_J(self) -> float:
+        """Energy received so far [J]."""
+        return float(self.books[RECEIVED])
+
+    @property
+    def overflow_J(self) -> float:
+        """Energy dissipated above H_max so far [J]."""
+        return float(self.books[OVERFLOW])
 
     def scaling(self, predicted_draw_J: float = 0.0) -> float:
         """Factor s in [0, 1] for the torque of the coming sample.
@@ -114,7 +157,7 @@ class EnergyTank:
         predicted to draw ``predicted_draw_J`` > 0 (e.g. tau^T qdot dt).
         """
         p = self.params
-        room = self._level - p.low_J
+        room = self.level - p.low_J
         u = min(max(room / p.band_J, 0.0), 1.0) if p.band_J > 0 else float(room > 0)
         s = u * u * (3.0 - 2.0 * u)
         if predicted_draw_J > 0 and s > 0:
@@ -129,21 +172,11 @@ class EnergyTank:
         (H - H_low) / T_drain [W], so that a draw that keeps coming (a delayed loop
         oscillating) empties it no faster than exponentially, with time constant T_drain.
         """
-        p = self.params
-        room = self._level - p.low_J
-        if room <= 0:
-            return 0.0
-        u = min(room / p.band_J, 1.0) if p.band_J > 0 else 1.0
-        return u * u * (3.0 - 2.0 * u) * room * min(1.0, period_s / p.drain_time_s)
+        return budget(self.books, self.parameters, period_s)
 
     def add(self, energy_J: float) -> None:
         """Store energy (> 0) or draw it (< 0) [J]; the excess over H_max is dissipated."""
-        if energy_J >= 0:
-            self.stored_J += energy_J
-        else:
-            self.drawn_J -= energy_J
-        self._level += energy_J
-        self._spill()
+        add_energy(self.books, self.parameters, energy_J)
 
     def update(self, tau_prev: np.ndarray, dq: np.ndarray) -> float:
         """Book one sample: the held torque tau(k-1) over the motion q(k) - q(k-1).
@@ -161,17 +194,7 @@ class EnergyTank:
 
     def withdraw_transfer(self) -> float:
         """Take the energy for one outgoing packet: fraction * max(0, H - desired) [J]."""
-        p = self.params
-        energy = p.transfer_fraction * max(0.0, self._level - p.desired_J)
-        self._level -= energy
-        self.sent_J += energy
-        return energy
-
-    def deposit_transfer(self, energy_J: float) -> None:
-        """Credit energy received from the other tank [J] (see :class:`TankInbox`)."""
-        self._level += energy_J
-        self.received_J += energy_J
-        self._spill()
+        return withdraw_transfer(self.books, self.parameters)
 
     def balance_J(self) -> float:
         """Initial level plus all inflows minus all outflows [J]; equals ``level`` always."""
@@ -180,18 +203,14 @@ class EnergyTank:
             + self.received_J - self.sent_J - self.overflow_J
         )  # fmt: skip
 
-    def _spill(self) -> None:
-        if self._level > self.params.max_J:
-            self.overflow_J += self._level - self.params.max_J
-            self._level = self.params.max_J
-
 
 class TankInbox:
     """Credits energy packets to a tank once each, by sequence number.
 
     The link's receiver holds its newest packet over several ticks, and an old packet can
     arrive late: only a packet newer than the last credited one is credited, so a duplicate
-    is rejected and a lost or late packet only destroys the energy it carried.
+    is rejected and a lost or late packet only destroys the energy it carried. Its state
+    lives in the tank's books (so that a link tank's tick is one compiled call).
 
     Args:
         tank: The tank to credit.
@@ -199,8 +218,16 @@ class TankInbox:
 
     def __init__(self, tank: EnergyTank):
         self.tank = tank
-        self.last_seq = -1
-        self.rejected = 0
+
+    @property
+    def last_seq(self) -> int:
+        """Sequence number of the last credited packet (-1 before the first)."""
+        return int(self.tank.books[LAST_SEQ])
+
+    @property
+    def rejected(self) -> int:
+        """Packets rejected so far."""
+        return int(self.tank.books[REJECTED])
 
     def accept(self, seq: int, energy_J: float) -> bool:
         """Credit ``energy_J`` [J] carried by packet ``seq``.
@@ -208,9 +235,5 @@ class TankInbox:
         Rejected (counted, nothing credited) when the packet is not newer than the last
         credited one, or its energy is not a finite number >= 0.
         """
-        if seq <= self.last_seq or not (math.isfinite(energy_J) and energy_J >= 0):
-            self.rejected += 1
-            return False
-        self.last_seq = seq
-        self.tank.deposit_transfer(energy_J)
-        return True
+        tank = self.tank
+        return bool(accept_packet(tank.books, tank.parameters, float(seq), float(energy_J)))

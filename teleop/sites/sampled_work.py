@@ -14,6 +14,8 @@ from collections.abc import Callable
 
 import numpy as np
 
+from teleop.jit.site_kernel import held_work
+
 
 class SampledWork:
     """The sampled work of the torque a site holds (see the module).
@@ -34,11 +36,10 @@ class SampledWork:
     def advance(self, q: np.ndarray) -> float:
         """The held torque's work from the last call's q to this q [J] (0 at the first)."""
         angles = self._angles_of(q)
-        work = 0.0
-        if self._angles is not None and self._tau is not None:
-            work = float(self._tau @ (angles - self._angles))
-        self._angles = angles
-        return work
+        previous, self._angles = self._angles, angles
+        if previous is None or self._tau is None:
+            return 0.0
+        return held_work(self._tau, angles, previous)
 
     def hold(self, tau: np.ndarray) -> None:
         """The torque held over the coming sample [N m]."""

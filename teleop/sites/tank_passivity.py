@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from teleop.jit.tank_kernel import draw_terms, force_gate, torque_gate
+from teleop.jit.tank_kernel import draw_terms, gated_force, gated_torque
 from teleop.passivity.energy_tank import EnergyTank, TankInbox, TankParams
 from teleop.robot.robot_state import RobotState
 from teleop.sites.passivity_base import MasterPassivity, SlavePassivity
@@ -64,23 +64,28 @@ class TankMaster(SiteTank, MasterPassivity):
 
         The force is s f_rx, s the gate of tau1 = J1^T f_rx within the tank's budget.
         """
-        if seq >= 0:
-            self.inbox.accept(seq, energy)
-        self.tank.add(-work)
-        s = force_gate(s1.M, s1.J, s1.v, f_rx, dt, self.tank.budget_J(dt))
+        t = self.tank
+        s = gated_force(t.books, t.parameters, seq, energy, work, s1.M, s1.J, s1.v, f_rx, dt)
         return f_rx if s == 1.0 else s * f_rx
 
 
 class TankSlave(SiteTank, SlavePassivity):
     """The slave site's tank pays for the slave's controller torque."""
 
+    def __init__(self, params: TankParams | None = None):
+        super().__init__(params)
+        self._packet = (-1, 0.0)  # (seq, energy [J]) of the newest packet, credited at the gate
+
     def velocity(self, xdot_rx, f_held, energy: float, seq: int, dt: float):
-        """Credit the packet's energy; the velocity is used as received."""
-        if seq >= 0:
-            self.inbox.accept(seq, energy)
+        """The velocity is used as received; the packet's energy is credited by the gate."""
+        self._packet = (seq, energy)
         return xdot_rx, None
 
     def torque_scale(self, s2: RobotState, tau2, work: float, dt: float) -> float:
-        """Book the last sample's work, then the tank's gate s for tau2."""
-        self.tank.add(-work)
-        return torque_gate(s2.M, s2.v, tau2, dt, self.tank.budget_J(dt))
+        """Credit the packet's energy, book the last sample's work, then the gate s for tau2.
+
+        (One compiled call; nothing touches the tank between :meth:`velocity` and this.)
+        """
+        t = self.tank
+        seq, energy = self._packet
+        return gated_torque(t.books, t.parameters, seq, energy, work, s2.M, s2.v, tau2, dt)
