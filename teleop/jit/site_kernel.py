@@ -87,20 +87,6 @@ def applied_torque(J1, f1, g1, limit, xdot1, tau1_out) -> tuple[bool, float]:
 
 
 @njit
-def corrected_motion(J1, v1, x1, xdot, xdot_rx, drift, v_out, x_out) -> None:
-    """The received master motion moved by a passivity correction, into v_out and x_out.
-
-    v_out = v1 + J1^-1 (xdot - xdot_rx) [rad/s] (J1 square) and x_out = x1 + drift[:len(x1)]
-    [m] (the position rows of the task drift).
-    """
-    dv = _solve(J1, xdot - xdot_rx)
-    for i in range(v1.shape[0]):
-        v_out[i] = v1[i] + dv[i]
-    for i in range(x1.shape[0]):
-        x_out[i] = x1[i] + drift[i]
-
-
-@njit
 def held_work(tau: np.ndarray, q: np.ndarray, q_prev: np.ndarray) -> float:
     """tau^T (q - q_prev) [J]: the work of the torque tau [N m] held from q_prev to q [rad]."""
     work = 0.0

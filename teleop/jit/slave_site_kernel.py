@@ -18,7 +18,7 @@ import numpy as np
 
 from teleop.jit.compile import njit
 from teleop.jit.decomposition_blocks import null_torque
-from teleop.jit.small_matrix import matmul_nt, matvec, matvec_t, spd_solve
+from teleop.jit.small_matrix import matmul_nt, matvec, spd_solve
 from teleop.jit.task_inverse import gram_damping, task_inverse
 
 
@@ -55,9 +55,3 @@ def transpose_solve(J: np.ndarray, tau: np.ndarray) -> np.ndarray:
     not positive definite (J exactly singular).
     """
     return spd_solve(matmul_nt(J, J), matvec(J, tau))
-
-
-@njit
-def minimum_norm_step(J: np.ndarray, dx: np.ndarray) -> np.ndarray:
-    """The smallest joint velocity change dv [rad/s] with J dv = dx [m/s]: J^T (J J^T)^-1 dx."""
-    return matvec_t(J, spd_solve(matmul_nt(J, J), dx))

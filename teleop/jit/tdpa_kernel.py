@@ -13,6 +13,7 @@ import math
 import numpy as np
 
 from teleop.jit.compile import njit, njit_inline
+from teleop.jit.small_matrix import matmul_nt, matvec_t, spd_solve
 
 E_IN, E_OUT, E_PC, E_IN_REMOTE, W_OBSERVED, DISSIPATED = 0, 1, 2, 3, 4, 5
 BOOKS = 6  # entries of a port's books
@@ -76,6 +77,31 @@ def admittance_sample(books, drift, v_rx, f, E_in_remote, dt, drift_rate, force_
     ``force_min``; the power entering the channel is f . v; the drift d integrates
     v - v_rx (in place).
     """
+    _admittance(books, drift, v_rx, f, E_in_remote, dt, drift_rate, force_min, correction_max,
+                v_out)  # fmt: skip
+
+
+@njit
+def received_motion(books, drift, prm, J, v, x, xdot_rx, f, E_in_remote, dt, v_out, x_out,
+                    xdot_out) -> None:  # fmt: skip
+    """The admittance side's sample, and the received arm state moved with it.
+
+    The task velocity xdot_out as :func:`admittance_sample` (``prm`` = ``[drift_rate,
+    force_min, correction_max]``), the joint velocity v_out = v + J^T (J J^T)^-1 (xdot_out -
+    xdot_rx) [rad/s] (the smallest change that gives it; J^-1 for a square J) and the
+    position x_out = x + drift[:len(x)] [m], all into the ``*_out`` arrays.
+    """
+    _admittance(books, drift, xdot_rx, f, E_in_remote, dt, prm[0], prm[1], prm[2], xdot_out)
+    dv = matvec_t(J, spd_solve(matmul_nt(J, J), xdot_out - xdot_rx))
+    for i in range(v.shape[0]):
+        v_out[i] = v[i] + dv[i]
+    for i in range(x.shape[0]):
+        x_out[i] = x[i] + drift[i]
+
+
+@njit_inline
+def _admittance(books, drift, v_rx, f, E_in_remote, dt, drift_rate, force_min, correction_max,
+                v_out) -> None:  # fmt: skip
     m = v_rx.shape[0]
     p, f2 = 0.0, 0.0
     for i in range(m):

@@ -209,7 +209,7 @@ class AdmittancePassivityController(_PortController):
         super().__init__(params)
         self.drift: np.ndarray | None = None
         T = self.params.drift_time_s
-        self._drift_rate = 0.0 if T is None else 1.0 / T  # [1/s]
+        self.drift_rate = 0.0 if T is None else 1.0 / T  # 1 / drift_time_s [1/s]
 
     def velocity(self, v_rx: np.ndarray, f: np.ndarray, E_in_remote: float, dt: float):
         """One sample: the velocity to use [m/s] (the books as :meth:`step`'s, without them).
@@ -225,7 +225,7 @@ class AdmittancePassivityController(_PortController):
         p = self.params
         v = np.empty(len(v_rx))
         admittance_sample(
-            self._books, self.drift, v_rx, f, E_in_remote, dt, self._drift_rate, p.force_min,
+            self._books, self.drift, v_rx, f, E_in_remote, dt, self.drift_rate, p.force_min,
             p.correction_max, v,
         )  # fmt: skip
         return v

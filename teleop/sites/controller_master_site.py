@@ -23,7 +23,7 @@ from typing import NamedTuple
 import numpy as np
 
 from teleop.control.teleop_controller import ControlOutput, TeleopController
-from teleop.jit.slave_site_kernel import minimum_norm_step, transpose_solve
+from teleop.jit.slave_site_kernel import transpose_solve
 from teleop.link.packet import Packet
 from teleop.observer.human_torque_observer import HumanTorqueObserver
 from teleop.robot.robot_state import RobotState
@@ -104,9 +104,7 @@ class ControllerMasterSite:
             (self._start, -1) if packet is None else (packet.payload, packet.seq)
         )
         tau_h = tau_h_true if self.observer is None else self.observer.update(s1, dt)
-        xdot, drift = self.passivity.velocity(s2.xdot, self._f2, energy, seq, dt)
-        if drift is not None or xdot is not s2.xdot:
-            s2 = _corrected(s2, xdot, drift)
+        s2 = self.passivity.received(s2, self._f2, energy, seq, dt)
         controller = self.controller
         controller.set_clutch(clutch)
         out = controller.control(s1, s2, tau_e, dt, tau_h)
@@ -148,19 +146,6 @@ class ControllerMasterSite:
         if scale == 1.0:
             return out
         return out.with_master_side(scale * tau1_ctrl + g1, out.master, out.xE, out.saturated)
-
-
-def _corrected(s2: RobotState, xdot: np.ndarray, drift: np.ndarray | None) -> RobotState:
-    """The slave's state moved by the passivity layer's task velocity and position drift.
-
-    x + drift, the task velocity xdot and the joint velocity v + J2^T (J2 J2^T)^-1
-    (xdot - xdot_rx), the smallest joint velocity change that gives it; M2, C2, J2 are those
-    of the received state (first order in the correction, which stays small).
-    """
-    xdot = np.asarray(xdot, float)
-    v = s2.v + minimum_norm_step(s2.J, xdot - s2.xdot)
-    x = s2.x if drift is None else s2.x + drift[: len(s2.x)]
-    return RobotState(s2.q, v, s2.M, s2.C, s2.g, x, xdot, s2.J, s2.Jdot, s2.R, s2.potential_energy)
 
 
 def _task_force(J: np.ndarray, tau: np.ndarray, g: np.ndarray) -> np.ndarray:

@@ -39,9 +39,17 @@ class SlavePassivity:
         """The energy value of the next force packet [J]."""
         return 0.0
 
-    def velocity(self, xdot_rx, f_held, energy: float, seq: int, dt: float):
-        """(task velocity to use [m/s], position drift [m] or None) from the received one."""
-        return xdot_rx, None
+    def received(self, s: RobotState, f_held, energy: float, seq: int, dt: float) -> RobotState:
+        """The received remote arm's state the controller is to use (``none``: as received).
+
+        Args:
+            s: The remote arm's state from the newest packet.
+            f_held: The force this site held at the port over the last sample (m,) [N].
+            energy: The packet's passivity value [J].
+            seq: The packet's sequence number (-1 before the first).
+            dt: Sample period [s].
+        """
+        return s
 
     def torque_scale(self, s2: RobotState, tau2, work: float, dt: float) -> float:
         """Scale of the slave's controller torque tau2 (``work``: last sample's [J])."""

@@ -13,14 +13,12 @@ from typing import NamedTuple
 import numpy as np
 
 from teleop.control.teleop_controller import ControlOutput, TeleopController
-from teleop.jit.site_kernel import corrected_motion, task_force
+from teleop.jit.site_kernel import task_force
 from teleop.link.packet import Packet
 from teleop.robot.robot_state import RobotState
 from teleop.sites.layouts import ForceMessage, StateMessage, force_codec, state_codec
 from teleop.sites.passivity_base import SlavePassivity
 from teleop.sites.sampled_work import SampledWork
-
-_NO_DRIFT = np.zeros(6)  # no position drift (a task has at most 6 rows) [m]
 
 
 class SlaveStep(NamedTuple):
@@ -72,9 +70,7 @@ class SlaveSite:
         (s1, tau_h, clutch, energy), seq = (
             (self._start, -1) if packet is None else (packet.payload, packet.seq)
         )
-        xdot, drift = self.passivity.velocity(s1.xdot, self._f1, energy, seq, dt)
-        if drift is not None or xdot is not s1.xdot:
-            s1 = _corrected(s1, xdot, drift)
+        s1 = self.passivity.received(s1, self._f1, energy, seq, dt)
         controller = self.controller
         controller.set_clutch(clutch)
         out = controller.control(s1, s2, tau_e, dt, tau_h)
@@ -103,15 +99,3 @@ class SlaveSite:
             return out
         self._work.hold(scale * tau2_ctrl)
         return out.with_slave_side(scale * tau2_ctrl + g2, out.tau_null, s2, out.xE, out.saturated)
-
-
-def _corrected(s1: RobotState, xdot: np.ndarray, drift: np.ndarray | None) -> RobotState:
-    """The master's state moved by the passivity layer's task velocity and position drift.
-
-    x + drift, the task velocity xdot and the joint velocity v + J1^-1 (xdot - xdot_rx)
-    (J1 square); M1, C1, J1 are those of the received state (first order in the
-    correction, which stays small).
-    """
-    v, x = np.empty(len(s1.v)), np.empty(len(s1.x))
-    corrected_motion(s1.J, s1.v, s1.x, xdot, s1.xdot, _NO_DRIFT if drift is None else drift, v, x)
-    return RobotState(s1.q, v, s1.M, s1.C, s1.g, x, xdot, s1.J, s1.Jdot, s1.R, s1.potential_energy)

@@ -76,15 +76,15 @@ class TankSlave(SiteTank, SlavePassivity):
         super().__init__(params)
         self._packet = (-1, 0.0)  # (seq, energy [J]) of the newest packet, credited at the gate
 
-    def velocity(self, xdot_rx, f_held, energy: float, seq: int, dt: float):
-        """The velocity is used as received; the packet's energy is credited by the gate."""
+    def received(self, s: RobotState, f_held, energy: float, seq: int, dt: float) -> RobotState:
+        """The state is used as received; the packet's energy is credited by the gate."""
         self._packet = (seq, energy)
-        return xdot_rx, None
+        return s
 
     def torque_scale(self, s2: RobotState, tau2, work: float, dt: float) -> float:
         """Credit the packet's energy, book the last sample's work, then the gate s for tau2.
 
-        (One compiled call; nothing touches the tank between :meth:`velocity` and this.)
+        (One compiled call; nothing touches the tank between :meth:`received` and this.)
         """
         t = self.tank
         seq, energy = self._packet

@@ -6,6 +6,9 @@ section 4.
 
 from __future__ import annotations
 
+import numpy as np
+
+from teleop.jit.tdpa_kernel import received_motion
 from teleop.passivity.tdpa import (
     AdmittancePassivityController,
     ImpedancePassivityController,
@@ -40,6 +43,8 @@ class TdpaSlave(SlavePassivity):
 
     def __init__(self, params: TdpaParams | None = None):
         self.pc = AdmittancePassivityController(params)
+        p = self.pc.params
+        self._prm = np.array((self.pc.drift_rate, p.force_min, p.correction_max))
 
     @property
     def E_pc(self) -> float:
@@ -50,6 +55,18 @@ class TdpaSlave(SlavePassivity):
         """The slave port's E_in so far [J]."""
         return self.pc.observer.E_in
 
-    def velocity(self, xdot_rx, f_held, energy: float, seq: int, dt: float):
-        """The admittance correction of the received velocity, and the drift."""
-        return self.pc.velocity(xdot_rx, f_held, energy, dt), self.pc.drift
+    def received(self, s: RobotState, f_held, energy: float, seq: int, dt: float) -> RobotState:
+        """The received state moved by the admittance correction, in one compiled call.
+
+        Task velocity xdot as the admittance controller gives it, position x + drift, joint
+        velocity v + J^T (J J^T)^-1 (xdot - xdot_rx) (the smallest change that gives it;
+        J^-1 for a square J). M, C, J are those of the received state (first order in the
+        correction, which stays small).
+        """
+        pc = self.pc
+        if pc.drift is None:
+            pc.drift = np.zeros(len(s.xdot))
+        v, x, xdot = np.empty(len(s.v)), np.empty(len(s.x)), np.empty(len(s.xdot))
+        received_motion(pc.observer.books, pc.drift, self._prm, s.J, s.v, s.x, s.xdot, f_held,
+                        energy, dt, v, x, xdot)  # fmt: skip
+        return RobotState(s.q, v, s.M, s.C, s.g, x, xdot, s.J, s.Jdot, s.R, s.potential_energy)
