@@ -51,6 +51,10 @@ CONFIG_CASES = {
     "rate-negative": (paper_with(control_rate_hz=-100.0), "control_rate_hz must be > 0"),
     "rate-nan": (paper_with(physics_rate_hz=math.nan), "physics_rate_hz must be a finite"),
     "rate-not-multiple": (paper_with(physics_rate_hz=1500.0), "whole multiple"),
+    "site-rate-not-divisor": (
+        paper_with(link={"slave_control_rate_hz": 300.0}),
+        "link.slave_control_rate_hz = 300 must divide control_rate_hz = 1000",
+    ),
     "energy-limit-zero": (paper_with(energy_limit_J=0.0), "energy_limit_J must be > 0"),
     "bool-string": (paper_with(saturate_torques="false"), "must be true or false, got 'false'"),
     "gravity-string": (paper_with(master__gravity="no"), "master.gravity must be true or false"),

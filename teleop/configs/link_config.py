@@ -78,6 +78,12 @@ class LinkConfig(Section):
     loss: LossPerDirection = Field(0.0, description="independent loss probability")
     burst_loss: BurstLossConfig | None = None
     rate_hz: Rate | None = Field(None, description="packet rate [Hz] (None: control rate)")
+    master_control_rate_hz: Rate | None = Field(
+        None, description="the master site's control rate [Hz], a whole divisor of the run's"
+    )
+    slave_control_rate_hz: Rate | None = Field(
+        None, description="the slave site's control rate [Hz], a whole divisor of the run's"
+    )
     seed: Annotated[int, Field(ge=0)] = 0
     controller_site: Literal["slave", "master"] = Field(
         "slave", description="where the decomposition runs (master: simulated runs only)"

@@ -31,6 +31,7 @@ def build_split(
     tank: TankParams | None = None,
     saturate: bool = True,
     controller_site: str = "slave",
+    every: tuple[int, int] = (1, 1),
 ) -> SplitController | MasterControlledSplit:
     """The master site (``controller.master``, ``observer``) and the slave site (``controller``).
 
@@ -44,6 +45,7 @@ def build_split(
         saturate: Clip the torque a site applies to its arm's effort limits at that site.
         controller_site: Where the controller runs: ``"slave"`` (a
             :class:`SplitController`) or ``"master"`` (a :class:`MasterControlledSplit`).
+        every: (master, slave) control period of each site [ticks of the run].
     """
     if controller_site not in CONTROLLER_SITES:
         raise ConfigError(
@@ -52,12 +54,13 @@ def build_split(
         )
     layers = passivity_layers(passivity, tdpa, tank)
     if controller_site == "master":
-        return _master_controlled(controller, observer, link, layers, saturate)
+        return _master_controlled(controller, observer, link, layers, saturate, every)
     master = controller.master
     limit = np.asarray(master.limits.effort, float) if saturate else None
     return SplitController(
-        MasterSite(master, observer, layers[0], limit), SlaveSite(controller, layers[1]), link
-    )
+        MasterSite(master, observer, layers[0], limit), SlaveSite(controller, layers[1]), link,
+        every,
+    )  # fmt: skip
 
 
 def _master_controlled(
@@ -66,6 +69,7 @@ def _master_controlled(
     link: Link,
     layers: tuple[MasterPassivity, SlavePassivity],
     saturate: bool,
+    every: tuple[int, int],
 ) -> MasterControlledSplit:
     """The controller at the master site (with ``observer``), a commanded slave site.
 
@@ -92,4 +96,5 @@ def _master_controlled(
         ControllerMasterSite(controller, observer, admittance, limits),
         CommandedSlaveSite(arms[1], null, controller.decomposition, impedance, slave_limit),
         link,
+        every,
     )

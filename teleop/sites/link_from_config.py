@@ -6,6 +6,7 @@ import math
 
 from teleop.configs.link_config import LinkConfig
 from teleop.control.teleop_controller import TeleopController
+from teleop.errors import ConfigError
 from teleop.link.channel import Link
 from teleop.link.simulated_channel import ChannelParams, simulated_link
 from teleop.observer.human_torque_observer import HumanTorqueObserver
@@ -65,6 +66,28 @@ def split_from_config(
     """
     link = link_from_config(cfg, control_rate_hz)
     tdpa, tank = tdpa_params(cfg), tank_params(cfg)
+    every = site_periods(cfg, control_rate_hz)
     return build_split(
-        controller, observer, link, cfg.passivity, tdpa, tank, saturate, cfg.controller_site
-    )
+        controller, observer, link, cfg.passivity, tdpa, tank, saturate, cfg.controller_site,
+        every,
+    )  # fmt: skip
+
+
+def site_periods(cfg: LinkConfig, control_rate_hz: float) -> tuple[int, int]:
+    """(master, slave) control period of each site [ticks]: the run's rate over the site's.
+
+    Raises:
+        ConfigError: A site's rate is not a whole divisor of the run's control rate.
+    """
+    periods = []
+    for site in ("master", "slave"):
+        rate = getattr(cfg, f"{site}_control_rate_hz")
+        ratio = 1.0 if rate is None else control_rate_hz / rate
+        if ratio < 1 - 1e-9 or abs(ratio - round(ratio)) > 1e-9:
+            divisors = [control_rate_hz / n for n in range(1, 6)]
+            raise ConfigError(
+                f"link.{site}_control_rate_hz = {rate:g} must divide control_rate_hz = "
+                f"{control_rate_hz:g}; use one of {', '.join(f'{d:g}' for d in divisors)}, ..."
+            )
+        periods.append(round(ratio))
+    return periods[0], periods[1]

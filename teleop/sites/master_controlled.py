@@ -78,17 +78,34 @@ class MasterControlledSplit(SplitLoop):
         self._restart()
 
     def control(self, s1: RobotState, s2: RobotState, tau_e, dt: float, tau_h_true=None):
-        """One tick of both sites through the link (arguments as the controller's)."""
+        """One tick of both sites through the link (arguments as the controller's).
+
+        A site between its ticks holds its last step (its torque, zero-order hold) and
+        sends nothing.
+        """
         t, k = self._next_tick(dt)
         self.master_state = s1
         s2m, m2s = self.link.slave_to_master, self.link.master_to_slave
         master, slave = self.master_site, self.slave_site
-        s2m.send(t, slave.sense(t, k, s2, tau_e, s2m.ready(t)))
-        step = master.control(s2m.receive(t), s1, dt, tau_h_true, self._clutch)
-        m2s.send(t, master.packet(t, k, step.f2, m2s.ready(t)))
-        act = slave.act(s2, m2s.receive(t), dt)
+        m_due, s_due = self._due(k)
+        dt_m, dt_s = self.every[0] * dt, self.every[1] * dt
+        energy = 0.0
+        if s_due:
+            s2m.send(t, slave.sense(t, k, s2, tau_e, s2m.ready(t)))
+        if m_due:
+            step = master.control(s2m.receive(t), s1, dt_m, tau_h_true, self._clutch)
+            m2s.send(t, master.packet(t, k, step.f2, m2s.ready(t)))
+            energy += float(step.f2_held @ step.xdot2_used) * dt_m
+        else:
+            step = self._held[0]
+        if s_due:
+            act = slave.act(s2, m2s.receive(t), dt_s)
+            energy -= act.power * dt_s
+        else:
+            act = self._held[1]
+        self._held = (step, act)
         out = step.out
-        self._book(float(step.f2_held @ step.xdot2_used), act.power, dt, step.f1, act.f2, out.xE)
+        self._book(energy, step.f1, act.f2, out.xE)
         s1m = out.mapped_master
         xE = task_error(s1m.x, s1m.R, s2.x, s2.R)
         saturated = step.master_saturated or act.saturated

@@ -56,8 +56,9 @@ class SplitController(SplitLoop):
 
     Record = LinkRecord
 
-    def __init__(self, master_site: MasterSite, slave_site: SlaveSite, link: Link):
-        super().__init__(master_site, slave_site, link)
+    def __init__(self, master_site: MasterSite, slave_site: SlaveSite, link: Link,
+                 every: tuple[int, int] = (1, 1)):  # fmt: skip
+        super().__init__(master_site, slave_site, link, every)
         self._mapping = slave_site.controller.mapping
 
     @property
@@ -75,18 +76,32 @@ class SplitController(SplitLoop):
     def control(self, s1: RobotState, s2: RobotState, tau_e, dt: float, tau_h_true=None):
         """One tick of both sites through the link (arguments as the controller's).
 
-        The clutch flag travels in the master's state packet.
+        The clutch flag travels in the master's state packet. A site between its ticks
+        holds its last step (its torque, zero-order hold) and sends nothing.
         """
         t, k = self._next_tick(dt)
         self.master_state = s1
         m2s, s2m = self.link.master_to_slave, self.link.slave_to_master
         master, slave = self.master_site, self.slave_site
-        m2s.send(t, master.sense(t, k, s1, dt, tau_h_true, self._clutch, m2s.ready(t)))
-        step = slave.control(m2s.receive(t), s2, tau_e, dt)
-        s2m.send(t, slave.packet(t, k, step.f1, s2m.ready(t)))
-        act = master.act(s1, s2m.receive(t), dt)
+        m_due, s_due = self._due(k)
+        dt_m, dt_s = self.every[0] * dt, self.every[1] * dt
+        energy = 0.0
+        if m_due:
+            m2s.send(t, master.sense(t, k, s1, dt_m, tau_h_true, self._clutch, m2s.ready(t)))
+        if s_due:
+            step = slave.control(m2s.receive(t), s2, tau_e, dt_s)
+            s2m.send(t, slave.packet(t, k, step.f1, s2m.ready(t)))
+            energy += step.power * dt_s
+        else:
+            step = self._held[0]
+        if m_due:
+            act = master.act(s1, s2m.receive(t), dt_m)
+            energy -= act.power * dt_m
+        else:
+            act = self._held[1]
+        self._held = (step, act)
         out: ControlOutput = step.out
-        self._book(step.power, act.power, dt, act.f1, out.xE)
+        self._book(energy, act.f1, out.xE)
         s1m = self._mapping.apply(s1)
         xE = task_error(s1m.x, s1m.R, s2.x, s2.R)
         return out.with_master_side(act.tau1, s1, xE, out.saturated or act.saturated)

@@ -1,7 +1,9 @@
 """`SplitLoop`: what a split loop shares, wherever its controller runs (docs/delay.md).
 
 Two sites joined by a link, run tick by tick in one process behind the controller's interface
-(``start``, ``control``, ``set_clutch``), and the link's books: the tick count, the net energy
+(``start``, ``control``, ``set_clutch``), each site at its own control rate (a whole divisor
+of the run's: a site whose period is several ticks acts at its ticks and holds its torque in
+between, zero-order hold), and the link's books: the tick count, the net energy
 W_link the two sites have put into the link, the passivity layers' dissipation and tank
 levels, the packet counters and the log's link columns. A subclass says what one tick does
 (``start``, ``control``) and what its record holds besides the scalars (``Record``).
@@ -23,6 +25,7 @@ class SplitLoop:
         master_site: The master's site (``robot``: the master arm; ``passivity``: its layer).
         slave_site: The slave's site (``passivity``: its layer).
         link: The two one-way channels.
+        every: (master, slave) control period of each site [ticks of the run], >= 1.
 
     Attributes:
         Record: The record type: ``(W_link, E_pc, H_master, H_slave, *vectors)``.
@@ -31,10 +34,12 @@ class SplitLoop:
 
     Record: type[NamedTuple]
 
-    def __init__(self, master_site, slave_site, link: Link):
+    def __init__(self, master_site, slave_site, link: Link, every: tuple[int, int] = (1, 1)):
         self.master_site, self.slave_site, self.link = master_site, slave_site, link
+        self.every = every  # (master, slave): each site's control period [ticks]
         self.master_state = None
         self._last: tuple | None = None
+        self._held: tuple | None = None  # (controller site's step, other site's action)
         self._clutch = False
         self._k = 0
         self._W = 0.0
@@ -45,7 +50,7 @@ class SplitLoop:
 
     def _restart(self) -> None:
         """The books of a new run: clutch released, tick 0, W_link 0."""
-        self._clutch, self._k, self._W, self._last = False, 0, 0.0, None
+        self._clutch, self._k, self._W, self._last, self._held = False, 0, 0.0, None, None
 
     def _next_tick(self, dt: float) -> tuple[float, int]:
         """(t [s], k) of this tick; the count moves on."""
@@ -53,12 +58,19 @@ class SplitLoop:
         self._k = k + 1
         return k * dt, k
 
-    def _book(self, sent_W: float, taken_W: float, dt: float, *vectors: np.ndarray) -> None:
-        """W_link += (power the controller put in - power the other arm took) dt [J].
+    def _due(self, k: int) -> tuple[bool, bool]:
+        """Whether the master and the slave site act at tick k (each at its own period)."""
+        return k % self.every[0] == 0, k % self.every[1] == 0
 
-        ``vectors``: this tick's vector columns of the record, in its order.
+    def _book(self, energy_J: float, *vectors: np.ndarray) -> None:
+        """W_link += the energy both ports put into the link this tick [J].
+
+        The controller's port: its force held over its last sample times the velocity it
+        used, over its period; the other arm's port: minus its force times its velocity, over
+        its period (each booked at its own ticks). ``vectors``: this tick's vector columns of
+        the record, in its order.
         """
-        self._W += (sent_W - taken_W) * dt
+        self._W += energy_J
         self._last = (self._W, *vectors)
 
     @property
