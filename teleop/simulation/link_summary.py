@@ -62,6 +62,8 @@ def link_summary(log: RunLog, cfg: LinkConfig, packets: dict, settling_time_s: f
         "burst_loss": None if cfg.burst_loss is None else cfg.burst_loss.model_dump(),
         "passivity": cfg.passivity,
         "controller_site": cfg.controller_site,
+        "master_control_rate_hz": cfg.master_control_rate_hz,  # None: the run's rate
+        "slave_control_rate_hz": cfg.slave_control_rate_hz,
         "packets": packets,
         "W_link_J": {"min": r.W_min, "final": W_final},
         "E_pc_J": E_pc,
