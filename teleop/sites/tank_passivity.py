@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from teleop.jit.tank_kernel import draw_terms, gated_force, gated_torque
+from teleop.jit.tank_kernel import draw_terms, gated_force, gated_torque, withdraw_transfer
 from teleop.passivity.energy_tank import EnergyTank, TankInbox, TankParams
 from teleop.robot.robot_state import RobotState
 from teleop.sites.passivity_base import MasterPassivity, SlavePassivity
@@ -53,7 +53,8 @@ class SiteTank:
 
     def outgoing(self, ready: bool) -> float:
         """The energy packet withdrawn from the tank when a packet goes out [J]."""
-        return self.tank.withdraw_transfer() if ready else 0.0
+        t = self.tank
+        return withdraw_transfer(t.books, t.parameters) if ready else 0.0
 
 
 class TankMaster(SiteTank, MasterPassivity):

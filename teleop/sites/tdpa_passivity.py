@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from teleop.jit.tdpa_kernel import received_motion
+from teleop.jit.tdpa_kernel import E_IN, received_motion
 from teleop.passivity.tdpa import (
     AdmittancePassivityController,
     ImpedancePassivityController,
@@ -23,6 +23,7 @@ class TdpaMaster(MasterPassivity):
 
     def __init__(self, params: TdpaParams | None = None):
         self.pc = ImpedancePassivityController(params)
+        self._books = self.pc.observer.books
 
     @property
     def E_pc(self) -> float:
@@ -31,7 +32,7 @@ class TdpaMaster(MasterPassivity):
 
     def outgoing(self, ready: bool) -> float:
         """The master port's E_in so far [J]."""
-        return self.pc.observer.E_in
+        return float(self._books[E_IN])
 
     def force(self, s1: RobotState, f_rx, energy: float, seq: int, work: float, dt: float):
         """The received force with the adaptive damping of a deficit [N]."""
@@ -43,6 +44,7 @@ class TdpaSlave(SlavePassivity):
 
     def __init__(self, params: TdpaParams | None = None):
         self.pc = AdmittancePassivityController(params)
+        self._books = self.pc.observer.books
         p = self.pc.params
         self._prm = np.array((self.pc.drift_rate, p.force_min, p.correction_max))
 
@@ -53,7 +55,7 @@ class TdpaSlave(SlavePassivity):
 
     def outgoing(self, ready: bool) -> float:
         """The slave port's E_in so far [J]."""
-        return self.pc.observer.E_in
+        return float(self._books[E_IN])
 
     def received(self, s: RobotState, f_held, energy: float, seq: int, dt: float) -> RobotState:
         """The received state moved by the admittance correction, in one compiled call.
@@ -67,6 +69,6 @@ class TdpaSlave(SlavePassivity):
         if pc.drift is None:
             pc.drift = np.zeros(len(s.xdot))
         v, x, xdot = np.empty(len(s.v)), np.empty(len(s.x)), np.empty(len(s.xdot))
-        received_motion(pc.observer.books, pc.drift, self._prm, s.J, s.v, s.x, s.xdot, f_held,
+        received_motion(self._books, pc.drift, self._prm, s.J, s.v, s.x, s.xdot, f_held,
                         energy, dt, v, x, xdot)  # fmt: skip
         return RobotState(s.q, v, s.M, s.C, s.g, x, xdot, s.J, s.Jdot, s.R, s.potential_energy)
