@@ -17,6 +17,7 @@ from teleop.simulation.run_log import RunLog
 from teleop.simulation.scenario import Scenario
 from teleop.sites.build import build_split
 from teleop.sites.layouts import force_codec, state_codec
+from teleop.sites.link_from_config import tank_params, tdpa_params
 from teleop.sites.split_controller import SplitController
 
 ROLES = ("master", "slave")
@@ -109,7 +110,9 @@ def _build(role: str, scenario: Scenario, endpoint: UdpEndpoint, net: NetParams)
         UdpChannel(endpoint, forces, None if slave_rx else net.slave_to_master, rng_sm),
     )
     saturate = scenario.config.model.saturate_torques
-    split = build_split(controller, observer, link, net.passivity, saturate=saturate)
+    table = scenario.config.model.link  # its [link.tdpa] and [link.tank] parameters
+    tdpa, tank = (None, None) if table is None else (tdpa_params(table), tank_params(table))
+    split = build_split(controller, observer, link, net.passivity, tdpa, tank, saturate)
     if role == "master":
         return MasterLoop(scenario, split.master_site, endpoint, link, net.watchdog)
     return SlaveLoop(scenario, split.slave_site, endpoint, link, net.watchdog)
