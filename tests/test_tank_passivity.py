@@ -78,17 +78,19 @@ def test_the_layers_pass_a_payable_force_book_the_work_and_gate_at_an_empty_tank
     pushed = robot.update(q, along)  # moving along the force's torque: it draws
     braked = robot.update(q, -along)  # moving against it, too fast to be reversed: it harvests
     master, slave = TankMaster(), TankSlave()
-    assert master.force(pushed, f, 0.0, -1, 0.0, DT) is f  # a filled tank: untouched
+    q0, q1 = np.zeros(2), np.array([0.01, 0.0])  # joint coordinates at two ticks [rad]
+    assert master.force(pushed, f, 0.0, -1, q0, DT) is f  # a filled tank: untouched
     level = master.level
-    master.force(pushed, f, 1e-4, 0, 2e-4, DT)  # credit 0.1 mJ, book a draw of 0.2 mJ
+    master.hold(np.array([0.02, 5.0]))  # held from q0 to q1: 0.2 mJ of work
+    master.force(pushed, f, 1e-4, 0, q1, DT)  # credit 0.1 mJ, book the draw of 0.2 mJ
     assert master.level == pytest.approx(level - 1e-4)
-    assert slave.torque_scale(pushed, tau, 0.0, DT) == 1.0
+    assert slave.torque_scale(pushed, tau, q0, DT) == 1.0  # its first tick: no work
     for layer in (master, slave):
         layer.tank.add(-(layer.level - layer.tank.params.low_J))  # down to H_low
-    assert np.all(master.force(pushed, f, 0.0, 1, 0.0, DT) == 0.0)
-    assert slave.torque_scale(pushed, tau, 0.0, DT) == 0.0
-    assert master.force(braked, f, 0.0, 2, 0.0, DT) is f
-    assert slave.torque_scale(braked, tau, 0.0, DT) == 1.0
+    assert np.all(master.force(pushed, f, 0.0, 1, q1, DT) == 0.0)  # still at q1: no work
+    assert slave.torque_scale(pushed, tau, q0, DT) == 0.0
+    assert master.force(braked, f, 0.0, 2, q1, DT) is f
+    assert slave.torque_scale(braked, tau, q0, DT) == 1.0
 
 
 def _press(passivity: str, **changes):
@@ -151,15 +153,21 @@ def test_the_fused_tick_is_the_inbox_the_books_and_the_gate_one_after_the_other(
         n, m = 3, 2
         A = rng.normal(size=(n, n))
         M, J, v = A @ A.T + 0.1 * np.eye(n), rng.normal(size=(m, n)), rng.normal(size=n)
-        f, work, energy = rng.normal(size=m), rng.normal() * 1e-4, abs(rng.normal()) * 1e-4
+        f, energy = rng.normal(size=m), abs(rng.normal()) * 1e-4
         seq = k if k % 3 else k - 2  # some packets held or late
-        s = gated_force(fused.books, fused.parameters, seq, energy, work, M, J, v, f, DT)
+        held, q, q_prev = 1e-2 * rng.normal(size=n), rng.normal(size=n), rng.normal(size=n)
+        work = 0.0  # tau_prev^T (q - q_prev), summed in the kernel's order
+        for h, a, b in zip(held, q, q_prev, strict=True):
+            work += h * (a - b)
+        s = gated_force(fused.books, fused.parameters, seq, energy, held, q, q_prev, M, J, v, f, DT)
         if seq >= 0:  # the site's rule: no packet yet, nothing to credit
             inbox.accept(seq, energy)
         steps.add(-work)
         assert s == force_gate(M, J, v, f, DT, steps.budget_J(DT))
         tau = rng.normal(size=n)
-        s = gated_torque(fused.books, fused.parameters, seq + 1, energy, work, M, v, tau, DT)
+        s = gated_torque(
+            fused.books, fused.parameters, seq + 1, energy, held, q, q_prev, M, v, tau, DT
+        )
         if seq + 1 >= 0:
             inbox.accept(seq + 1, energy)
         steps.add(-work)

@@ -84,12 +84,3 @@ def applied_torque(J1, f1, g1, limit, xdot1, tau1_out) -> tuple[bool, float]:
     for r in range(m):
         power += f1[r] * xdot1[r]
     return clipped, power
-
-
-@njit
-def held_work(tau: np.ndarray, q: np.ndarray, q_prev: np.ndarray) -> float:
-    """tau^T (q - q_prev) [J]: the work of the torque tau [N m] held from q_prev to q [rad]."""
-    work = 0.0
-    for i in range(tau.shape[0]):
-        work += tau[i] * (q[i] - q_prev[i])
-    return work

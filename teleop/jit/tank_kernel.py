@@ -195,24 +195,37 @@ def budget(books: np.ndarray, prm: np.ndarray, dt: float) -> float:
     return _budget(books, prm, dt)
 
 
-@njit
-def gated_force(books, prm, seq, energy, work, M, J, v, f, dt) -> float:
-    """The master tank's tick: credit the packet (seq >= 0), book -work [J], gate J^T f.
+@njit_inline
+def _held_work(tau_prev: np.ndarray, q: np.ndarray, q_prev: np.ndarray) -> float:
+    """tau(k-1)^T (q(k) - q(k-1)) [J]: the held torque's exact work over the sample."""
+    work = 0.0
+    for i in range(tau_prev.shape[0]):
+        work += tau_prev[i] * (q[i] - q_prev[i])
+    return work
 
-    Returns the gate s in [0, 1] of the task force f [N] (see :mod:`teleop.jit.tank_kernel`).
+
+@njit
+def gated_force(books, prm, seq, energy, tau_prev, q, q_prev, M, J, v, f, dt) -> float:
+    """The master tank's tick: credit the packet (seq >= 0), book the sample, gate J^T f.
+
+    The sample's work is tau_prev^T (q - q_prev) [J] (the torque held since q_prev [N m],
+    joint coordinates [rad]). Returns the gate s in [0, 1] of the task force f [N].
     """
     if seq >= 0:
         _accept(books, prm, seq, energy)
-    _add(books, prm, -work)
+    _add(books, prm, -_held_work(tau_prev, q, q_prev))
     a, b = _force_terms(M, J, v, f, dt)
     return _largest_scale(a, b, _budget(books, prm, dt))
 
 
 @njit
-def gated_torque(books, prm, seq, energy, work, M, v, tau, dt) -> float:
-    """The slave tank's tick: credit the packet (seq >= 0), book -work [J], gate tau [N m]."""
+def gated_torque(books, prm, seq, energy, tau_prev, q, q_prev, M, v, tau, dt) -> float:
+    """The slave tank's tick: credit the packet (seq >= 0), book the sample, gate tau [N m].
+
+    The sample's work as in :func:`gated_force`.
+    """
     if seq >= 0:
         _accept(books, prm, seq, energy)
-    _add(books, prm, -work)
+    _add(books, prm, -_held_work(tau_prev, q, q_prev))
     a, b = _terms(M, v, tau, dt)
     return _largest_scale(a, b, _budget(books, prm, dt))

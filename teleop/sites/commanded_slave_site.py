@@ -29,7 +29,6 @@ from teleop.robot.robot import Robot
 from teleop.robot.robot_state import RobotState
 from teleop.sites.command_messages import SlaveStateMessage
 from teleop.sites.passivity_base import MasterPassivity
-from teleop.sites.sampled_work import SampledWork
 
 
 class SlaveAction(NamedTuple):
@@ -77,11 +76,10 @@ class CommandedSlaveSite:
         self._limit = np.array(np.broadcast_to(limit, robot.nv), float)
         self._no_force = np.zeros(robot.task_dim)
         self._zeros = np.zeros(robot.nv)
-        self._work = SampledWork(robot.angles)
 
     def start(self) -> None:
         """Forget the last sample's torque (a new run)."""
-        self._work.reset()
+        self.passivity.reset()
 
     def sense(self, t: float, seq: int, s2: RobotState, tau_e, ready: bool) -> Packet:
         """The state packet of this tick (``ready``: it will go out)."""
@@ -95,14 +93,14 @@ class CommandedSlaveSite:
         else:
             (f_rx, energy), seq = packet.payload, packet.seq
         layer = self.passivity
-        work = self._work.advance(s2.q) if layer.books_work else 0.0
-        f = layer.force(s2, f_rx, energy, seq, work, dt)
+        books = layer.books_work
+        f = layer.force(s2, f_rx, energy, seq, self.robot.angles(s2.q) if books else None, dt)
         tau_null = self.null_torque(s2)
         tau2 = np.empty(self.robot.nv)
         local = s2.g + tau_null  # what the slave site adds to the link's J2^T f2
         saturated, power = applied_torque(s2.J, f, local, self._limit, s2.xdot, tau2)
-        if layer.books_work:  # the tank pays for the link's torque only
-            self._work.hold(tau2 - local)
+        if books:  # the tank pays for the link's torque only
+            layer.hold(tau2 - local)
         return SlaveAction(tau2, f_rx, f, tau_null, saturated, power)
 
     def null_torque(self, s2: RobotState) -> np.ndarray:

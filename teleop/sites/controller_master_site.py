@@ -29,7 +29,6 @@ from teleop.observer.human_torque_observer import HumanTorqueObserver
 from teleop.robot.robot_state import RobotState
 from teleop.sites.command_messages import CommandMessage, SlaveStateMessage
 from teleop.sites.passivity_base import SlavePassivity
-from teleop.sites.sampled_work import SampledWork
 
 
 class ControllerStep(NamedTuple):
@@ -77,7 +76,6 @@ class ControllerMasterSite:
         m, n2 = self.robot.task_dim, controller.slave.nv
         self._f2 = np.zeros(m)
         self._start: SlaveStateMessage | None = None
-        self._work = SampledWork(self.robot.angles)
         self._zeros = np.zeros(n2)
 
     def start(self, q1, v1, q2, v2) -> RobotState:
@@ -94,7 +92,7 @@ class ControllerMasterSite:
         s2 = controller.slave.update(q2, np.zeros(controller.slave.nv))
         self._start = SlaveStateMessage(s2, self._zeros, 0.0)
         self._f2 = np.zeros(self.robot.task_dim)
-        self._work.reset()
+        self.passivity.reset()
         return s1
 
     def control(self, packet: Packet | None, s1: RobotState, dt: float, tau_h_true,
@@ -140,9 +138,9 @@ class ControllerMasterSite:
         """tau1 with its controller part scaled by the layer (tanks), gravity kept."""
         g1 = s1.g
         tau1_ctrl = out.tau1 - g1
-        work = self._work.advance(s1.q)
-        scale = self.passivity.torque_scale(s1, tau1_ctrl, work, dt)
-        self._work.hold(scale * tau1_ctrl)
+        layer = self.passivity
+        scale = layer.torque_scale(s1, tau1_ctrl, self.robot.angles(s1.q), dt)
+        layer.hold(scale * tau1_ctrl)
         if scale == 1.0:
             return out
         return out.with_master_side(scale * tau1_ctrl + g1, out.master, out.xE, out.saturated)

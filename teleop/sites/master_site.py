@@ -18,7 +18,6 @@ from teleop.robot.robot import Robot
 from teleop.robot.robot_state import RobotState
 from teleop.sites.layouts import StateMessage, force_codec, state_codec
 from teleop.sites.passivity_base import MasterPassivity
-from teleop.sites.sampled_work import SampledWork
 
 
 class MasterAction(NamedTuple):
@@ -63,14 +62,13 @@ class MasterSite:
         self.force_codec = force_codec(robot.task_dim)
         self._no_force = np.zeros(robot.task_dim)
         self._no_torque = np.zeros(robot.nv)
-        self._work = SampledWork(robot.angles)  # of the link's torque J1^T f1
 
     def start(self, s1: RobotState) -> None:
         """Reset the observer at the initial state; the state packets are shaped like s1."""
         self.state_codec = state_codec(s1)
         if self.observer is not None:
             self.observer.reset(s1.v)
-        self._work.reset()
+        self.passivity.reset()
 
     def sense(self, t: float, seq: int, s1: RobotState, dt: float, tau_h_true, clutch: bool,
               ready: bool) -> Packet:  # fmt: skip
@@ -93,12 +91,12 @@ class MasterSite:
         else:
             (f_rx, energy), seq = packet.payload, packet.seq
         layer = self.passivity
-        work = self._work.advance(s1.q) if layer.books_work else 0.0
-        f = layer.force(s1, f_rx, energy, seq, work, dt)
+        books = layer.books_work
+        f = layer.force(s1, f_rx, energy, seq, self.robot.angles(s1.q) if books else None, dt)
         tau1 = np.empty(self.robot.nv)
         saturated, power = applied_torque(s1.J, f, s1.g, self._limit, s1.xdot, tau1)
-        if layer.books_work:
-            self._work.hold(tau1 - s1.g)
+        if books:
+            layer.hold(tau1 - s1.g)  # the link's torque
         if self.observer is not None:
             self.observer.commit(tau1)
         return MasterAction(tau1, f_rx, f, saturated, power)

@@ -12,28 +12,46 @@ from __future__ import annotations
 from teleop.robot.robot_state import RobotState
 
 
-class MasterPassivity:
+class _HeldTorque:
+    """What a layer that books the sampled work (tanks) is given by its site.
+
+    A site whose layer ``books_work`` gives it the arm's joint coordinates at each tick and
+    the torque it then holds (:meth:`hold`).
+    """
+
+    books_work = False  # whether the layer needs the joint coordinates and the held torque
+
+    def reset(self) -> None:
+        """A new run: no sample booked yet."""
+
+    def hold(self, tau) -> None:
+        """The torque the site applies over the coming sample, gravity excluded [N m]."""
+
+
+class MasterPassivity(_HeldTorque):
     """``none``: the master applies the received force as is."""
 
     E_pc = 0.0
     level = float("nan")
-    books_work = False  # whether ``force`` needs the last sample's work
 
     def outgoing(self, ready: bool) -> float:
         """The energy value of the next state packet [J] (``ready``: it will go out)."""
         return 0.0
 
-    def force(self, s1: RobotState, f_rx, energy: float, seq: int, work: float, dt: float):
-        """The task force to apply [N] from the received one (``work``: last sample's [J])."""
+    def force(self, s1: RobotState, f_rx, energy: float, seq: int, angles, dt: float):
+        """The task force to apply [N] from the received one.
+
+        ``angles``: the arm's joint coordinates at this tick [rad] (None unless
+        :attr:`books_work`).
+        """
         return f_rx
 
 
-class SlavePassivity:
+class SlavePassivity(_HeldTorque):
     """``none``: the slave site uses the received velocity and its own torque as they are."""
 
     E_pc = 0.0
     level = float("nan")
-    books_work = False  # whether ``torque_scale`` needs the last sample's work
 
     def outgoing(self, ready: bool) -> float:
         """The energy value of the next force packet [J]."""
@@ -51,6 +69,6 @@ class SlavePassivity:
         """
         return s
 
-    def torque_scale(self, s2: RobotState, tau2, work: float, dt: float) -> float:
-        """Scale of the slave's controller torque tau2 (``work``: last sample's [J])."""
+    def torque_scale(self, s2: RobotState, tau2, angles, dt: float) -> float:
+        """Scale of the site's controller torque tau2 (``angles``: see ``force``)."""
         return 1.0

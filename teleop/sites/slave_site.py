@@ -18,7 +18,6 @@ from teleop.link.packet import Packet
 from teleop.robot.robot_state import RobotState
 from teleop.sites.layouts import ForceMessage, StateMessage, force_codec, state_codec
 from teleop.sites.passivity_base import SlavePassivity
-from teleop.sites.sampled_work import SampledWork
 
 
 class SlaveStep(NamedTuple):
@@ -53,7 +52,6 @@ class SlaveSite:
         self.state_codec = None
         self._start: StateMessage | None = None
         self._f1 = np.zeros(controller.master.task_dim)
-        self._work = SampledWork(controller.slave.angles)  # of the tank-scaled torque
 
     def start(self, q1, v1, q2, v2) -> None:
         """Latch the controller's mapping; until the first packet the master is at rest at q1."""
@@ -63,7 +61,7 @@ class SlaveSite:
         self._start = StateMessage(s1, np.zeros(master.nv), False, 0.0)
         self.state_codec = state_codec(s1)
         self._f1 = np.zeros(master.task_dim)
-        self._work.reset()
+        self.passivity.reset()
 
     def control(self, packet: Packet | None, s2: RobotState, tau_e, dt: float) -> SlaveStep:
         """One tick on the newest state packet (None before the first: the start state)."""
@@ -92,10 +90,10 @@ class SlaveSite:
         """tau2 with its controller part scaled by the layer (tanks), gravity kept."""
         g2 = s2.g
         tau2_ctrl = out.tau2 - g2
-        work = self._work.advance(s2.q)
-        scale = self.passivity.torque_scale(s2, tau2_ctrl, work, dt)
+        layer = self.passivity
+        scale = layer.torque_scale(s2, tau2_ctrl, self.controller.slave.angles(s2.q), dt)
         if scale == 1.0:
-            self._work.hold(tau2_ctrl)
+            layer.hold(tau2_ctrl)
             return out
-        self._work.hold(scale * tau2_ctrl)
+        layer.hold(scale * tau2_ctrl)
         return out.with_slave_side(scale * tau2_ctrl + g2, out.tau_null, s2, out.xE, out.saturated)

@@ -36,6 +36,27 @@ class SiteTank:
     def __init__(self, params: TankParams | None = None):
         self.tank = EnergyTank(params)
         self.inbox = TankInbox(self.tank)
+        self.reset()
+
+    def reset(self) -> None:
+        """A new run: no sample booked yet (the first tick books no work)."""
+        self._angles: np.ndarray | None = None  # joint coordinates at the last tick [rad]
+        self._held: np.ndarray | None = None  # torque held since then [N m]
+
+    def hold(self, tau) -> None:
+        """The torque held over the coming sample, gravity excluded [N m]."""
+        self._held = tau
+
+    def _sample(self, angles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(held torque, last joint coordinates) of the sample ending at ``angles``.
+
+        Before the first held torque: zeros (no work); the coordinates move on.
+        """
+        held, previous = self._held, self._angles
+        self._angles = angles
+        if held is None or previous is None:
+            return np.zeros(len(angles)), angles
+        return held, previous
 
     @property
     def E_pc(self) -> float:
@@ -60,13 +81,15 @@ class SiteTank:
 class TankMaster(SiteTank, MasterPassivity):
     """The master's tank pays for the force it applies; energy packets to and from the slave."""
 
-    def force(self, s1: RobotState, f_rx, energy: float, seq: int, work: float, dt: float):
+    def force(self, s1: RobotState, f_rx, energy: float, seq: int, angles, dt: float):
         """Credit the packet's energy, book the last sample, gate the force [N].
 
         The force is s f_rx, s the gate of tau1 = J1^T f_rx within the tank's budget.
         """
         t = self.tank
-        s = gated_force(t.books, t.parameters, seq, energy, work, s1.M, s1.J, s1.v, f_rx, dt)
+        held, previous = self._sample(angles)
+        s = gated_force(t.books, t.parameters, seq, energy, held, angles, previous, s1.M, s1.J,
+                        s1.v, f_rx, dt)  # fmt: skip
         return f_rx if s == 1.0 else s * f_rx
 
 
@@ -82,11 +105,13 @@ class TankSlave(SiteTank, SlavePassivity):
         self._packet = (seq, energy)
         return s
 
-    def torque_scale(self, s2: RobotState, tau2, work: float, dt: float) -> float:
+    def torque_scale(self, s2: RobotState, tau2, angles, dt: float) -> float:
         """Credit the packet's energy, book the last sample's work, then the gate s for tau2.
 
         (One compiled call; nothing touches the tank between :meth:`received` and this.)
         """
         t = self.tank
         seq, energy = self._packet
-        return gated_torque(t.books, t.parameters, seq, energy, work, s2.M, s2.v, tau2, dt)
+        held, previous = self._sample(angles)
+        return gated_torque(t.books, t.parameters, seq, energy, held, angles, previous, s2.M,
+                            s2.v, tau2, dt)  # fmt: skip
