@@ -81,16 +81,17 @@ def test_the_layers_pass_a_payable_force_book_the_work_and_gate_at_an_empty_tank
     q0, q1 = np.zeros(2), np.array([0.01, 0.0])  # joint coordinates at two ticks [rad]
     assert master.force(pushed, f, 0.0, -1, q0, DT) is f  # a filled tank: untouched
     level = master.level
-    master.hold(np.array([0.02, 5.0]))  # held from q0 to q1: 0.2 mJ of work
+    master.hold(np.array([0.03, 6.0]), np.array([0.01, 1.0]))  # pays 0.2 mJ from q0 to q1
     master.force(pushed, f, 1e-4, 0, q1, DT)  # credit 0.1 mJ, book the draw of 0.2 mJ
     assert master.level == pytest.approx(level - 1e-4)
-    assert slave.torque_scale(pushed, tau, q0, DT) == 1.0  # its first tick: no work
+    zeros = np.zeros(2)
+    assert slave.torque_scale(pushed, tau, zeros, q0, DT) == 1.0  # its first tick: no work
     for layer in (master, slave):
         layer.tank.add(-(layer.level - layer.tank.params.low_J))  # down to H_low
     assert np.all(master.force(pushed, f, 0.0, 1, q1, DT) == 0.0)  # still at q1: no work
-    assert slave.torque_scale(pushed, tau, q0, DT) == 0.0
+    assert slave.torque_scale(pushed, tau, zeros, q0, DT) == 0.0
     assert master.force(braked, f, 0.0, 2, q1, DT) is f
-    assert slave.torque_scale(braked, tau, q0, DT) == 1.0
+    assert slave.torque_scale(braked, tau, zeros, q0, DT) == 1.0
 
 
 def _press(passivity: str, **changes):
@@ -155,22 +156,25 @@ def test_the_fused_tick_is_the_inbox_the_books_and_the_gate_one_after_the_other(
         M, J, v = A @ A.T + 0.1 * np.eye(n), rng.normal(size=(m, n)), rng.normal(size=n)
         f, energy = rng.normal(size=m), abs(rng.normal()) * 1e-4
         seq = k if k % 3 else k - 2  # some packets held or late
-        held, q, q_prev = 1e-2 * rng.normal(size=n), rng.normal(size=n), rng.normal(size=n)
-        work = 0.0  # tau_prev^T (q - q_prev), summed in the kernel's order
-        for h, a, b in zip(held, q, q_prev, strict=True):
-            work += h * (a - b)
+        (tau_prev, offset), scale = 1e-2 * rng.normal(size=(2, n)), rng.uniform()
+        q, q_prev = rng.normal(size=n), rng.normal(size=n)
+        work = 0.0  # scale (tau_prev - offset)^T (q - q_prev), summed in the kernel's order
+        for h, o, a, b in zip(tau_prev, offset, q, q_prev, strict=True):
+            work += (h - o) * (a - b)
+        work *= scale
+        held = (tau_prev, offset, scale)
         s = gated_force(fused.books, fused.parameters, seq, energy, held, q, q_prev, M, J, v, f, DT)
         if seq >= 0:  # the site's rule: no packet yet, nothing to credit
             inbox.accept(seq, energy)
         steps.add(-work)
         assert s == force_gate(M, J, v, f, DT, steps.budget_J(DT))
-        tau = rng.normal(size=n)
+        tau, g = rng.normal(size=n), rng.normal(size=n)
         s = gated_torque(
-            fused.books, fused.parameters, seq + 1, energy, held, q, q_prev, M, v, tau, DT
+            fused.books, fused.parameters, seq + 1, energy, held, q, q_prev, M, v, tau, g, DT
         )
         if seq + 1 >= 0:
             inbox.accept(seq + 1, energy)
         steps.add(-work)
-        assert s == torque_gate(M, v, tau, DT, steps.budget_J(DT))
+        assert s == torque_gate(M, v, tau - g, DT, steps.budget_J(DT))
         np.testing.assert_array_equal(fused.books, steps.books)
     assert 0 < inbox.rejected < 300

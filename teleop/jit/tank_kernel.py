@@ -196,36 +196,42 @@ def budget(books: np.ndarray, prm: np.ndarray, dt: float) -> float:
 
 
 @njit_inline
-def _held_work(tau_prev: np.ndarray, q: np.ndarray, q_prev: np.ndarray) -> float:
-    """tau(k-1)^T (q(k) - q(k-1)) [J]: the held torque's exact work over the sample."""
+def _held_work(tau_prev, offset_prev, scale_prev, q, q_prev) -> float:
+    """tau(k-1)^T (q(k) - q(k-1)) [J]: the held torque's exact work over the sample.
+
+    The held torque is scale_prev (tau_prev - offset_prev) [N m] (the offset: what the site
+    adds that the tank does not pay for, gravity).
+    """
     work = 0.0
     for i in range(tau_prev.shape[0]):
-        work += tau_prev[i] * (q[i] - q_prev[i])
-    return work
+        work += (tau_prev[i] - offset_prev[i]) * (q[i] - q_prev[i])
+    return scale_prev * work
 
 
 @njit
-def gated_force(books, prm, seq, energy, tau_prev, q, q_prev, M, J, v, f, dt) -> float:
+def gated_force(books, prm, seq, energy, held, q, q_prev, M, J, v, f, dt) -> float:
     """The master tank's tick: credit the packet (seq >= 0), book the sample, gate J^T f.
 
-    The sample's work is tau_prev^T (q - q_prev) [J] (the torque held since q_prev [N m],
-    joint coordinates [rad]). Returns the gate s in [0, 1] of the task force f [N].
+    The sample's work is that of the torque held since q_prev (``held`` = (tau, offset,
+    scale): scale (tau - offset) [N m]; joint coordinates [rad]). Returns the gate s in
+    [0, 1] of the task force f [N].
     """
     if seq >= 0:
         _accept(books, prm, seq, energy)
-    _add(books, prm, -_held_work(tau_prev, q, q_prev))
+    _add(books, prm, -_held_work(held[0], held[1], held[2], q, q_prev))
     a, b = _force_terms(M, J, v, f, dt)
     return _largest_scale(a, b, _budget(books, prm, dt))
 
 
 @njit
-def gated_torque(books, prm, seq, energy, tau_prev, q, q_prev, M, v, tau, dt) -> float:
-    """The slave tank's tick: credit the packet (seq >= 0), book the sample, gate tau [N m].
+def gated_torque(books, prm, seq, energy, held, q, q_prev, M, v, tau, offset, dt) -> float:
+    """The slave tank's tick: credit the packet, book the sample, gate tau - offset [N m].
 
-    The sample's work as in :func:`gated_force`.
+    The sample's work as in :func:`gated_force`; the gated torque is the controller's tau
+    less what the tank does not pay for (``offset``: gravity).
     """
     if seq >= 0:
         _accept(books, prm, seq, energy)
-    _add(books, prm, -_held_work(tau_prev, q, q_prev))
-    a, b = _terms(M, v, tau, dt)
+    _add(books, prm, -_held_work(held[0], held[1], held[2], q, q_prev))
+    a, b = _terms(M, v, tau - offset, dt)
     return _largest_scale(a, b, _budget(books, prm, dt))

@@ -100,7 +100,7 @@ class CommandedSlaveSite:
         local = s2.g + tau_null  # what the slave site adds to the link's J2^T f2
         saturated, power = applied_torque(s2.J, f, local, self._limit, s2.xdot, tau2)
         if books:  # the tank pays for the link's torque only
-            layer.hold(tau2 - local)
+            layer.hold(tau2, local)
         return SlaveAction(tau2, f_rx, f, tau_null, saturated, power)
 
     def null_torque(self, s2: RobotState) -> np.ndarray:

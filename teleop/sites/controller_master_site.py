@@ -137,13 +137,11 @@ class ControllerMasterSite:
     def _scaled(self, out: ControlOutput, s1: RobotState, dt: float) -> ControlOutput:
         """tau1 with its controller part scaled by the layer (tanks), gravity kept."""
         g1 = s1.g
-        tau1_ctrl = out.tau1 - g1
-        layer = self.passivity
-        scale = layer.torque_scale(s1, tau1_ctrl, self.robot.angles(s1.q), dt)
-        layer.hold(scale * tau1_ctrl)
+        scale = self.passivity.torque_scale(s1, out.tau1, g1, self.robot.angles(s1.q), dt)
         if scale == 1.0:
             return out
-        return out.with_master_side(scale * tau1_ctrl + g1, out.master, out.xE, out.saturated)
+        tau1 = scale * (out.tau1 - g1) + g1
+        return out.with_master_side(tau1, out.master, out.xE, out.saturated)
 
 
 def _task_force(J: np.ndarray, tau: np.ndarray, g: np.ndarray) -> np.ndarray:

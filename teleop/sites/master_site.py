@@ -96,7 +96,7 @@ class MasterSite:
         tau1 = np.empty(self.robot.nv)
         saturated, power = applied_torque(s1.J, f, s1.g, self._limit, s1.xdot, tau1)
         if books:
-            layer.hold(tau1 - s1.g)  # the link's torque
+            layer.hold(tau1, s1.g)  # the tank pays for the link's torque
         if self.observer is not None:
             self.observer.commit(tau1)
         return MasterAction(tau1, f_rx, f, saturated, power)

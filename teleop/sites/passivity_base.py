@@ -24,8 +24,8 @@ class _HeldTorque:
     def reset(self) -> None:
         """A new run: no sample booked yet."""
 
-    def hold(self, tau) -> None:
-        """The torque the site applies over the coming sample, gravity excluded [N m]."""
+    def hold(self, tau, offset) -> None:
+        """The site applies tau [N m] over the coming sample (the layer books tau - offset)."""
 
 
 class MasterPassivity(_HeldTorque):
@@ -69,6 +69,10 @@ class SlavePassivity(_HeldTorque):
         """
         return s
 
-    def torque_scale(self, s2: RobotState, tau2, angles, dt: float) -> float:
-        """Scale of the site's controller torque tau2 (``angles``: see ``force``)."""
+    def torque_scale(self, s2: RobotState, tau2, offset, angles, dt: float) -> float:
+        """Scale s of the site's controller torque tau2 - offset.
+
+        The site then applies s (tau2 - offset) + offset (``offset``: gravity; ``angles``:
+        see ``force``).
+        """
         return 1.0

@@ -89,11 +89,9 @@ class SlaveSite:
     def _scaled(self, out: ControlOutput, s2: RobotState, dt: float) -> ControlOutput:
         """tau2 with its controller part scaled by the layer (tanks), gravity kept."""
         g2 = s2.g
-        tau2_ctrl = out.tau2 - g2
-        layer = self.passivity
-        scale = layer.torque_scale(s2, tau2_ctrl, self.controller.slave.angles(s2.q), dt)
+        angles = self.controller.slave.angles(s2.q)
+        scale = self.passivity.torque_scale(s2, out.tau2, g2, angles, dt)
         if scale == 1.0:
-            layer.hold(tau2_ctrl)
             return out
-        layer.hold(scale * tau2_ctrl)
-        return out.with_slave_side(scale * tau2_ctrl + g2, out.tau_null, s2, out.xE, out.saturated)
+        tau2 = scale * (out.tau2 - g2) + g2
+        return out.with_slave_side(tau2, out.tau_null, s2, out.xE, out.saturated)

@@ -41,21 +41,22 @@ class SiteTank:
     def reset(self) -> None:
         """A new run: no sample booked yet (the first tick books no work)."""
         self._angles: np.ndarray | None = None  # joint coordinates at the last tick [rad]
-        self._held: np.ndarray | None = None  # torque held since then [N m]
+        self._held: tuple | None = None  # (tau, offset, scale) held since then
 
-    def hold(self, tau) -> None:
-        """The torque held over the coming sample, gravity excluded [N m]."""
-        self._held = tau
+    def hold(self, tau: np.ndarray, offset: np.ndarray) -> None:
+        """The site holds tau [N m] over the coming sample, of which the tank pays tau - offset."""
+        self._held = (tau, offset, 1.0)
 
-    def _sample(self, angles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def _sample(self, angles: np.ndarray) -> tuple[tuple, np.ndarray]:
         """(held torque, last joint coordinates) of the sample ending at ``angles``.
 
-        Before the first held torque: zeros (no work); the coordinates move on.
+        Before the first held torque: none (no work); the coordinates move on.
         """
         held, previous = self._held, self._angles
         self._angles = angles
         if held is None or previous is None:
-            return np.zeros(len(angles)), angles
+            zeros = np.zeros(len(angles))
+            return (zeros, zeros, 0.0), angles
         return held, previous
 
     @property
@@ -105,13 +106,17 @@ class TankSlave(SiteTank, SlavePassivity):
         self._packet = (seq, energy)
         return s
 
-    def torque_scale(self, s2: RobotState, tau2, angles, dt: float) -> float:
-        """Credit the packet's energy, book the last sample's work, then the gate s for tau2.
+    def torque_scale(self, s2: RobotState, tau2, offset, angles, dt: float) -> float:
+        """Credit the packet, book the last sample, then the gate s of tau2 - offset.
+
+        The site then holds s (tau2 - offset) + offset.
 
         (One compiled call; nothing touches the tank between :meth:`received` and this.)
         """
         t = self.tank
         seq, energy = self._packet
         held, previous = self._sample(angles)
-        return gated_torque(t.books, t.parameters, seq, energy, held, angles, previous, s2.M,
-                            s2.v, tau2, dt)  # fmt: skip
+        s = gated_torque(t.books, t.parameters, seq, energy, held, angles, previous, s2.M, s2.v,
+                         tau2, offset, dt)  # fmt: skip
+        self._held = (tau2, offset, s)
+        return s
