@@ -143,13 +143,15 @@ def test_tdpa_and_tanks_keep_the_delayed_pair_stable(case, passivity):
 
 
 def test_the_tanks_books_close_over_a_lossy_run():
-    tank = {"initial_J": 0.1, "desired_J": 0.02, "transfer_fraction": 0.05}
+    tank = {"initial_J": 0.1, "max_J": 1.0, "desired_J": 0.02, "transfer_fraction": 0.05}
     _, split, books = _run("paper", "tank", 2.0, delay_ms=30.0, loss=0.1, seed=2, tank=tank)
     tanks = (split.master_site.passivity.tank, split.slave_site.passivity.tank)
     assert [t.balance_J() - t.level for t in tanks] == pytest.approx([0, 0], abs=1e-12)
     # both tanks: what they started with and booked, less what was lost on the way
     flows = sum(t.params.initial_J + t.stored_J - t.drawn_J - t.level for t in tanks)
-    assert flows == pytest.approx(books[-1].E_pc, abs=1e-12) and books[-1].E_pc > 1e-5
+    assert flows == pytest.approx(books[-1].E_pc, abs=1e-12)
+    assert all(t.overflow_J == 0 for t in tanks)  # E_pc is all energy lost on the way
+    assert sum(t.sent_J - t.received_J for t in tanks) > 1e-5
 
 
 def test_the_log_names_the_force_each_arm_applied():

@@ -52,3 +52,24 @@ def test_a_slower_master_site_holds_the_hands_force():
 def test_a_site_rate_that_does_not_divide_the_control_rate_is_refused(rate):
     with pytest.raises(ConfigError, match=r"link\.slave_control_rate_hz = .* must divide"):
         _run(slave_control_rate_hz=rate)
+
+
+def test_a_slower_master_site_that_runs_the_controller_holds_its_torque():
+    result, summary = _run(passivity="tdpa", controller_site="master",
+                           master_control_rate_hz=500.0)  # fmt: skip
+    assert np.all(_constant_runs(result.log.block("tau1")[1:])[1:-1] == 2)
+    assert np.median(_constant_runs(result.log.block("tau2")[1:])) == 1  # the slave acts each tick
+    assert summary["diverged"] is None and summary["link"]["W_link_J"]["min"] >= -1e-9
+
+
+@pytest.mark.parametrize("site", ["master", "slave"])
+def test_the_two_process_sites_refuse_a_site_control_rate(site, tmp_path, capsys):
+    from teleop.cli.main import main
+
+    out = tmp_path / "run"
+    argv = ["site", "slave", "paper_delayed", "--listen", "0", "--out", str(out),
+            "--set", f"link.{site}_control_rate_hz=500"]  # fmt: skip
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and f"link.{site}_control_rate_hz = 500" in err and "simulated" in err
+    assert not out.exists()

@@ -114,7 +114,7 @@ def test_a_packet_rate_below_the_control_rate_sends_every_kth_tick():
 
 def test_the_tanks_books_close_over_a_lossy_run():
     channel = ChannelParams(delay_s=0.03, loss=0.1)
-    tank = TankParams(initial_J=0.1, desired_J=0.02, transfer_fraction=0.05)
+    tank = TankParams(initial_J=0.1, max_J=1.0, desired_J=0.02, transfer_fraction=0.05)
     _, split, books = _run_logged("tank", channel, seed=2, duration=2.0, tank=tank)
     tanks = [split.master_site.passivity.tank, split.slave_site.passivity.tank]
     for tank in tanks:
@@ -123,7 +123,8 @@ def test_the_tanks_books_close_over_a_lossy_run():
     flows = sum(t.params.initial_J + t.stored_J - t.drawn_J for t in tanks)
     assert total == pytest.approx(flows - books[-1].E_pc, abs=1e-12)
     assert min(min(r.H_master, r.H_slave) for r in books) >= 0
-    assert books[-1].E_pc > 1e-4  # energy packets were lost on the way
+    assert all(t.overflow_J == 0 for t in tanks)  # E_pc is all energy lost on the way
+    assert sum(t.sent_J - t.received_J for t in tanks) > 1e-4
 
 
 class _WireChannel(SimulatedChannel):
@@ -154,3 +155,18 @@ def test_messages_in_process_give_the_run_their_bytes_give(passivity):
     assert np.array_equal(result.log.data, direct.log.data)
     assert split.packet_stats() == split_direct.packet_stats()
     assert split.packet_stats()["lost"] > 0
+
+
+@pytest.mark.parametrize("controller_site", ["slave", "master"])
+@pytest.mark.parametrize("passivity", ["none", "tdpa", "tank"])
+def test_a_scenario_run_twice_gives_the_same_run(passivity, controller_site):
+    config = PairConfig.load("paper_delayed").with_overrides(
+        {"duration_s": 0.5, "link.passivity": passivity, "link.controller_site": controller_site,
+         "link.jitter_ms": 3.0, "link.loss": 0.05}
+    )  # fmt: skip
+    scenario = Scenario.from_config(config)
+    first = scenario.run()
+    a, stats = first.log.data.copy(), scenario.simulator.controller.packet_stats()
+    second = scenario.run()
+    np.testing.assert_array_equal(second.log.data, a)  # NaN columns (no tanks) compare equal
+    assert scenario.simulator.controller.packet_stats() == stats

@@ -230,6 +230,13 @@ def run(args: argparse.Namespace) -> int:
             'link.controller_site = "master" is only for simulated runs (teleop run): teleop '
             'site runs the controller at the slave site; set link.controller_site = "slave"'
         )
+    for site in ("master", "slave") if table is not None else ():
+        rate = getattr(table, f"{site}_control_rate_hz")
+        if rate is not None:
+            raise ConfigError(
+                f"link.{site}_control_rate_hz = {rate:g} is only for simulated runs (teleop "
+                "run): each teleop site runs at control_rate_hz; remove the key"
+            )
     net = net_params(args, table)
     config_file = Path(args.config) if Path(args.config).is_file() else None
     name = f"{config['name']}-{args.role}"

@@ -88,13 +88,18 @@ def received_motion(books, drift, prm, J, v, x, xdot_rx, f, E_in_remote, dt, v_o
 
     The task velocity xdot_out as :func:`admittance_sample` (``prm`` = ``[drift_rate,
     force_min, correction_max]``), the joint velocity v_out = v + J^T (J J^T)^-1 (xdot_out -
-    xdot_rx) [rad/s] (the smallest change that gives it; J^-1 for a square J) and the
-    position x_out = x + drift[:len(x)] [m], all into the ``*_out`` arrays.
+    xdot_rx) [rad/s] (the smallest change that gives it; J^-1 for a square J; none when
+    xdot_out = xdot_rx or J is exactly singular) and the position x_out = x + drift[:len(x)]
+    [m], all into the ``*_out`` arrays.
     """
     _admittance(books, drift, xdot_rx, f, E_in_remote, dt, prm[0], prm[1], prm[2], xdot_out)
-    dv = matvec_t(J, spd_solve(matmul_nt(J, J), xdot_out - xdot_rx))
-    for i in range(v.shape[0]):
-        v_out[i] = v[i] + dv[i]
+    dx = xdot_out - xdot_rx
+    v_out[:] = v
+    if np.any(dx != 0.0):
+        dv = matvec_t(J, spd_solve(matmul_nt(J, J), dx))
+        if np.all(np.isfinite(dv)):  # J exactly singular: the task velocity alone moves
+            for i in range(v.shape[0]):
+                v_out[i] += dv[i]
     for i in range(x.shape[0]):
         x_out[i] = x[i] + drift[i]
 

@@ -47,6 +47,10 @@ class Channel(ABC):
         if rate_hz is not None and not (math.isfinite(rate_hz) and rate_hz > 0):
             raise ConfigError(f"link rate_hz = {rate_hz!r} must be a positive number of Hz")
         self.rate_hz = rate_hz
+        self.reset()
+
+    def reset(self) -> None:
+        """A new run: no packet sent or received, the counters at zero."""
         self._next_slot = 0
         self._newest: Packet | None = None
         self.sent = self.lost = self.late_dropped = self.delivered = 0

@@ -84,9 +84,15 @@ class SimulatedChannel(Channel):
     """
 
     def __init__(self, params: ChannelParams, rng: np.random.Generator):
-        super().__init__(params.rate_hz)
         self.params = params
         self._rng = rng
+        self._rng_start = rng.bit_generator.state  # so that a reset replays the same draws
+        super().__init__(params.rate_hz)
+
+    def reset(self) -> None:
+        """A new run: nothing in flight, the generator back at its start (the same draws)."""
+        super().reset()
+        self._rng.bit_generator.state = self._rng_start
         self._bad = False
         self._in_flight: list[tuple[float, int, Packet]] = []
         self._order = 0

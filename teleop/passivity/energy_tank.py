@@ -86,6 +86,12 @@ class TankParams:
                 raise ConfigError(f"tank {key} = {value!r} must be a finite number >= 0 [J]")
         if not self.low_J + self.band_J <= self.max_J:
             raise ConfigError(f"tank low_J + band_J must not exceed max_J = {self.max_J!r}")
+        for key in ("initial_J", "desired_J"):
+            if getattr(self, key) > self.max_J:
+                raise ConfigError(
+                    f"tank {key} = {getattr(self, key)!r} must not exceed max_J = "
+                    f"{self.max_J!r} [J]; lower it or raise max_J"
+                )
         if not (math.isfinite(self.drain_time_s) and self.drain_time_s > 0):
             raise ConfigError(
                 f"tank drain_time_s = {self.drain_time_s!r} must be a finite number > 0 [s]"
@@ -115,8 +121,12 @@ class EnergyTank:
              p.drain_time_s)
         )  # fmt: skip
         self.books = np.zeros(BOOKS)
-        self.books[LEVEL] = min(p.initial_J, p.max_J)
-        self.books[OVERFLOW] = p.initial_J - self.books[LEVEL]
+        self.reset()
+
+    def reset(self) -> None:
+        """A new run: the level at ``initial_J``, no flows, no packet credited yet."""
+        self.books[:] = 0.0
+        self.books[LEVEL] = self.params.initial_J
         self.books[LAST_SEQ] = -1.0
 
     @property

@@ -44,6 +44,7 @@ from teleop.jit.tdpa_kernel import (
     admittance_sample,
     impedance_sample,
     observe_sample,
+    received_motion,
 )
 
 
@@ -132,6 +133,10 @@ class _PortController:
         self.observer = PassivityObserver()
         self._books = self.observer.books
 
+    def reset(self) -> None:
+        """A new run: every energy booked so far back to zero."""
+        self._books[:] = 0.0
+
     def _correction(self, value: np.ndarray) -> PortCorrection:
         """The last sample's books with its corrected value."""
         b = self._books
@@ -207,9 +212,11 @@ class AdmittancePassivityController(_PortController):
 
     def __init__(self, params: TdpaParams | None = None):
         super().__init__(params)
-        self.drift: np.ndarray | None = None
+        self.drift: np.ndarray | None = None  # the position drift [m] (None before a sample)
         T = self.params.drift_time_s
         self.drift_rate = 0.0 if T is None else 1.0 / T  # 1 / drift_time_s [1/s]
+        p = self.params
+        self._prm = np.array((self.drift_rate, p.force_min, p.correction_max))
 
     def velocity(self, v_rx: np.ndarray, f: np.ndarray, E_in_remote: float, dt: float):
         """One sample: the velocity to use [m/s] (the books as :meth:`step`'s, without them).
@@ -233,6 +240,34 @@ class AdmittancePassivityController(_PortController):
     def step(self, v_rx: np.ndarray, f: np.ndarray, E_in_remote: float, dt: float):
         """One sample: the velocity to use [m/s] and the books (:class:`PortCorrection`)."""
         return self._correction(self.velocity(v_rx, f, E_in_remote, dt))
+
+    def reset(self) -> None:
+        """A new run: the books at zero, no drift."""
+        super().reset()
+        self.drift = None
+
+    def moved(self, J, v, x, v_rx, f, E_in_remote: float, dt: float):
+        """One sample, and the received arm's motion moved with its correction.
+
+        Args:
+            J: The arm's task Jacobian (m, n) [m/rad].
+            v: Its received joint velocity (n,) [rad/s].
+            x: Its received task position (k <= m,) [m].
+            v_rx: Its received task velocity (m,) [m/s].
+            f: Force held at the port over this sample (m,) [N].
+            E_in_remote: Newest E_in the other side sent [J].
+            dt: Sample period [s].
+
+        Returns:
+            (joint velocity v + J^T (J J^T)^-1 (v_cmd - v_rx) [rad/s], position x + drift
+            [m], task velocity v_cmd [m/s]), as :func:`teleop.jit.tdpa_kernel.received_motion`.
+        """
+        if self.drift is None:
+            self.drift = np.zeros(len(v_rx))
+        v_out, x_out, v_cmd = np.empty(len(v)), np.empty(len(x)), np.empty(len(v_rx))
+        received_motion(self._books, self.drift, self._prm, J, v, x, v_rx, f, E_in_remote, dt,
+                        v_out, x_out, v_cmd)  # fmt: skip
+        return v_out, x_out, v_cmd
 
     def position(self, x_rx: np.ndarray) -> np.ndarray:
         """The position consistent with the corrected velocity, x_rx + drift [m]."""

@@ -7,7 +7,8 @@ environment torque tau_e the force cancellation uses (tau_fE, eq. 29, holds -Psi
 tau_e) and the slave site's passivity value. Master -> slave, :class:`CommandMessage`: the
 slave's task force f2 in its own task coordinates and the controller site's passivity value.
 In one process a packet carries its message as is (the arrays are never written after they
-are made).
+are made). This split runs in simulation only (``teleop site`` refuses it), so these messages
+have no wire form yet.
 """
 
 from __future__ import annotations

@@ -27,7 +27,7 @@ class LinkRecord(NamedTuple):
 
     Attributes:
         W_link: Net energy the two sites have put into the link and its passivity
-            controllers so far [J] (master port -f1 . xdot1, slave port f1 . xdot1_used).
+            controllers so far [J] (master port -f1 . xdot1, slave port f1_held . xdot1_used).
         E_pc: Energy the passivity layer dissipated [J] (TDPA: both controllers; tanks:
             overflow and the energy of packets lost or not yet credited).
         H_master: Master tank level [J] (nan without tanks).

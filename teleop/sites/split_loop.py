@@ -49,8 +49,10 @@ class SplitLoop:
         self._clutch = bool(pressed)
 
     def _restart(self) -> None:
-        """The books of a new run: clutch released, tick 0, W_link 0."""
+        """The books of a new run: clutch released, tick 0, W_link 0, the channels empty."""
         self._clutch, self._k, self._W, self._last, self._held = False, 0, 0.0, None, None
+        for channel in self.link:
+            channel.reset()
 
     def _next_tick(self, dt: float) -> tuple[float, int]:
         """(t [s], k) of this tick; the count moves on."""

@@ -39,7 +39,8 @@ class SiteTank:
         self.reset()
 
     def reset(self) -> None:
-        """A new run: no sample booked yet (the first tick books no work)."""
+        """A new run: the tank refilled, no sample booked yet (the first tick books no work)."""
+        self.tank.reset()
         self._angles: np.ndarray | None = None  # joint coordinates at the last tick [rad]
         self._held: tuple | None = None  # (tau, offset, scale) held since then
 
@@ -97,8 +98,9 @@ class TankMaster(SiteTank, MasterPassivity):
 class TankSlave(SiteTank, SlavePassivity):
     """The slave site's tank pays for the slave's controller torque."""
 
-    def __init__(self, params: TankParams | None = None):
-        super().__init__(params)
+    def reset(self) -> None:
+        """A new run (see :meth:`SiteTank.reset`), no packet seen yet."""
+        super().reset()
         self._packet = (-1, 0.0)  # (seq, energy [J]) of the newest packet, credited at the gate
 
     def received(self, s: RobotState, f_held, energy: float, seq: int, dt: float) -> RobotState:

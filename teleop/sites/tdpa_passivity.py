@@ -6,9 +6,7 @@ section 4.
 
 from __future__ import annotations
 
-import numpy as np
-
-from teleop.jit.tdpa_kernel import E_IN, received_motion
+from teleop.jit.tdpa_kernel import E_IN
 from teleop.passivity.tdpa import (
     AdmittancePassivityController,
     ImpedancePassivityController,
@@ -34,7 +32,11 @@ class TdpaMaster(MasterPassivity):
         """The master port's E_in so far [J]."""
         return float(self._books[E_IN])
 
-    def force(self, s1: RobotState, f_rx, energy: float, seq: int, work: float, dt: float):
+    def reset(self) -> None:
+        """A new run: the port's books at zero."""
+        self.pc.reset()
+
+    def force(self, s1: RobotState, f_rx, energy: float, seq: int, angles, dt: float):
         """The received force with the adaptive damping of a deficit [N]."""
         return self.pc.force(s1.xdot, f_rx, energy, dt)
 
@@ -45,8 +47,10 @@ class TdpaSlave(SlavePassivity):
     def __init__(self, params: TdpaParams | None = None):
         self.pc = AdmittancePassivityController(params)
         self._books = self.pc.observer.books
-        p = self.pc.params
-        self._prm = np.array((self.pc.drift_rate, p.force_min, p.correction_max))
+
+    def reset(self) -> None:
+        """A new run: the port's books at zero, no drift."""
+        self.pc.reset()
 
     @property
     def E_pc(self) -> float:
@@ -65,10 +69,5 @@ class TdpaSlave(SlavePassivity):
         J^-1 for a square J). M, C, J are those of the received state (first order in the
         correction, which stays small).
         """
-        pc = self.pc
-        if pc.drift is None:
-            pc.drift = np.zeros(len(s.xdot))
-        v, x, xdot = np.empty(len(s.v)), np.empty(len(s.x)), np.empty(len(s.xdot))
-        received_motion(self._books, pc.drift, self._prm, s.J, s.v, s.x, s.xdot, f_held,
-                        energy, dt, v, x, xdot)  # fmt: skip
+        v, x, xdot = self.pc.moved(s.J, s.v, s.x, s.xdot, f_held, energy, dt)
         return RobotState(s.q, v, s.M, s.C, s.g, x, xdot, s.J, s.Jdot, s.R, s.potential_energy)
