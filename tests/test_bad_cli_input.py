@@ -51,6 +51,14 @@ CONFIG_CASES = {
     "rate-negative": (paper_with(control_rate_hz=-100.0), "control_rate_hz must be > 0"),
     "rate-nan": (paper_with(physics_rate_hz=math.nan), "physics_rate_hz must be a finite"),
     "rate-not-multiple": (paper_with(physics_rate_hz=1500.0), "whole multiple"),
+    "tank-initial-above-max": (
+        paper_with(link={"passivity": "tank", "tank": {"initial_J": 0.1}}),
+        "link.tank.initial_J must not exceed max_J = 0.05, got 0.1",
+    ),
+    "null-tank-initial-above-max": (
+        paper_with(null_space__passivity="tank", null_space__tank_initial_J=0.5),
+        "null_space.tank_initial_J must not exceed tank_max_J = 0.1, got 0.5",
+    ),
     "site-rate-not-divisor": (
         paper_with(link={"slave_control_rate_hz": 300.0}),
         "link.slave_control_rate_hz = 300 must divide control_rate_hz = 1000",

@@ -152,6 +152,12 @@ class NullSpaceConfig(Section):
                 self.tank_max_J,
                 "tank_max_J",
             )
+        if self.tank_initial_J > self.tank_max_J:
+            raise invalid(
+                f"must not exceed tank_max_J = {self.tank_max_J!r}",
+                self.tank_initial_J,
+                "tank_initial_J",
+            )
         return self
 
 

@@ -9,9 +9,9 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from pydantic import Discriminator, Field, Tag
+from pydantic import Discriminator, Field, Tag, model_validator
 
-from teleop.configs.config_types import NonNegative, Positive, Rate, Section, entries
+from teleop.configs.config_types import NonNegative, Positive, Rate, Section, entries, invalid
 
 _DIRECTIONS = entries(2, "master_to_slave, slave_to_master")
 Probability = Annotated[float, Field(ge=0.0, lt=1.0, allow_inf_nan=False)]
@@ -56,6 +56,13 @@ class TankConfig(Section):
     drain_time_s: Positive = Field(
         0.2, description="a tank gives at most (H - H_low) / drain_time_s [W]"
     )
+
+    @model_validator(mode="after")
+    def _levels(self) -> TankConfig:
+        for key in ("initial_J", "desired_J"):
+            if getattr(self, key) > self.max_J:
+                raise invalid(f"must not exceed max_J = {self.max_J!r}", getattr(self, key), key)
+        return self
 
 
 class TdpaConfig(Section):

@@ -221,7 +221,7 @@ def _null_tank(section: NullSpaceConfig, period_s: float) -> NullSpaceTank | Non
     if section.passivity != "tank":
         return None
     levels = (section.tank_initial_J, section.tank_low_J, section.tank_band_J, section.tank_max_J)
-    return NullSpaceTank(TankParams(*levels), period_s)
+    return NullSpaceTank(TankParams(*levels, desired_J=0.0), period_s)  # it sends nothing
 
 
 def _observer(section, master: Robot) -> HumanTorqueObserver:
