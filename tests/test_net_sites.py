@@ -39,7 +39,9 @@ def _junk(port: int) -> dict:
 
 
 def test_two_site_processes_match_the_simulated_run(tmp_path):
-    settle = ["--set", "settling_time_s=4.0"]
+    # a stall of a loaded machine below 0.5 s must not fire the watchdog (its hold and re-latch
+    # are another run: tested below); here the two processes must give the simulated run
+    settle = ["--set", "settling_time_s=4.0", "--watchdog-ms", "500"]
     with site_pair(tmp_path, "paper", RUN_S, settle) as (master, slave, port):
         master.wait_for("running")
         sent = _junk(port)
