@@ -22,12 +22,12 @@ import numpy as np
 
 from teleop.control.null_space_controller import NullSpaceController
 from teleop.decomposition.passive_decomposition import PassiveDecomposition
-from teleop.jit.site_kernel import applied_torque
 from teleop.jit.slave_site_kernel import slave_null_torque
 from teleop.link.packet import Packet
 from teleop.robot.robot import Robot
 from teleop.robot.robot_state import RobotState
 from teleop.sites.command_messages import SlaveStateMessage
+from teleop.sites.force_port import applied_force
 from teleop.sites.passivity_base import MasterPassivity
 
 
@@ -74,7 +74,6 @@ class CommandedSlaveSite:
         self.decomposer = decomposer
         limit = np.inf if effort_limit is None else effort_limit
         self._limit = np.array(np.broadcast_to(limit, robot.nv), float)
-        self._no_force = np.zeros(robot.task_dim)
         self._zeros = np.zeros(robot.nv)
 
     def start(self) -> None:
@@ -88,19 +87,11 @@ class CommandedSlaveSite:
 
     def act(self, s2: RobotState, packet: Packet | None, dt: float) -> SlaveAction:
         """The torque from the newest command packet (None before the first)."""
-        if packet is None:
-            f_rx, energy, seq = self._no_force, 0.0, -1
-        else:
-            (f_rx, energy), seq = packet.payload, packet.seq
-        layer = self.passivity
-        books = layer.books_work
-        f = layer.force(s2, f_rx, energy, seq, self.robot.angles(s2.q) if books else None, dt)
         tau_null = self.null_torque(s2)
-        tau2 = np.empty(self.robot.nv)
         local = s2.g + tau_null  # what the slave site adds to the link's J2^T f2
-        saturated, power = applied_torque(s2.J, f, local, self._limit, s2.xdot, tau2)
-        if books:  # the tank pays for the link's torque only
-            layer.hold(tau2, local)
+        tau2, f_rx, f, saturated, power = applied_force(
+            self.passivity, self.robot.angles, s2, packet, local, self._limit, dt
+        )
         return SlaveAction(tau2, f_rx, f, tau_null, saturated, power)
 
     def null_torque(self, s2: RobotState) -> np.ndarray:

@@ -11,11 +11,11 @@ from typing import NamedTuple
 
 import numpy as np
 
-from teleop.jit.site_kernel import applied_torque
 from teleop.link.packet import Packet
 from teleop.observer.human_torque_observer import HumanTorqueObserver
 from teleop.robot.robot import Robot
 from teleop.robot.robot_state import RobotState
+from teleop.sites.force_port import applied_force
 from teleop.sites.layouts import StateMessage, force_codec, state_codec
 from teleop.sites.passivity_base import MasterPassivity
 
@@ -60,7 +60,6 @@ class MasterSite:
         self._limit = np.full(robot.nv, np.inf) if effort_limit is None else self.effort_limit
         self.state_codec = None
         self.force_codec = force_codec(robot.task_dim)
-        self._no_force = np.zeros(robot.task_dim)
         self._no_torque = np.zeros(robot.nv)
 
     def start(self, s1: RobotState) -> None:
@@ -86,17 +85,9 @@ class MasterSite:
         tau1 = J1(q1)^T f1 + g1(q1), clipped to the effort limits (s1.g is zero without
         gravity).
         """
-        if packet is None:
-            f_rx, energy, seq = self._no_force, 0.0, -1
-        else:
-            (f_rx, energy), seq = packet.payload, packet.seq
-        layer = self.passivity
-        books = layer.books_work
-        f = layer.force(s1, f_rx, energy, seq, self.robot.angles(s1.q) if books else None, dt)
-        tau1 = np.empty(self.robot.nv)
-        saturated, power = applied_torque(s1.J, f, s1.g, self._limit, s1.xdot, tau1)
-        if books:
-            layer.hold(tau1, s1.g)  # the tank pays for the link's torque
+        tau1, f_rx, f, saturated, power = applied_force(
+            self.passivity, self.robot.angles, s1, packet, s1.g, self._limit, dt
+        )
         if self.observer is not None:
             self.observer.commit(tau1)
         return MasterAction(tau1, f_rx, f, saturated, power)
