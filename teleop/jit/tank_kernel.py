@@ -10,7 +10,7 @@ s = -a / b, the torque that just stops the free arm at the end of the sample. Be
 torque reverses the motion within the sample, and any other force that slows the arm (the
 hand's damping, a wall) makes that reversal draw: the exact free-arm term allows twice that
 torque and was seen to let a tank fall below zero at 100 Hz. b = |L^-1 tau|^2 dt^2 with
-M = L L^T (Cholesky and one forward substitution in one loop, no solve).
+M = L L^T (the Cholesky factor of small_matrix and one forward substitution, no solve).
 
 The gate is the largest s in [0, 1] with s a + s^2 b <= B, B >= 0 the tank's budget
 (:meth:`~teleop.passivity.energy_tank.EnergyTank.budget_J`): a torque whose bound is within B
@@ -32,6 +32,7 @@ import math
 import numpy as np
 
 from teleop.jit.compile import njit, njit_inline
+from teleop.jit.small_matrix import cholesky
 
 LEVEL, STORED, DRAWN, SENT, RECEIVED, OVERFLOW, LAST_SEQ, REJECTED = range(8)
 BOOKS = 8
@@ -89,23 +90,14 @@ def _force_terms(M, J, v, f, dt) -> tuple[float, float]:
 
 @njit_inline
 def _terms(M: np.ndarray, v: np.ndarray, tau: np.ndarray, dt: float) -> tuple[float, float]:
-    """(a, b) [J] of :func:`draw_terms`: Cholesky of M and forward substitution together."""
+    """(a, b) [J] of :func:`draw_terms`: b = |L^-1 tau|^2 dt^2 with M = L L^T."""
     n = M.shape[0]
-    L = np.zeros((n, n))
+    L = cholesky(M)
+    if not L[0, 0] > 0.0:  # NaN-filled: M is not positive definite
+        return np.nan, np.nan
     a, b = 0.0, 0.0
     y = np.empty(n)
-    for j in range(n):
-        d = M[j, j]
-        for r in range(j):
-            d -= L[j, r] * L[j, r]
-        if not d > 0.0:
-            return np.nan, np.nan
-        L[j, j] = np.sqrt(d)
-        for i in range(j + 1, n):
-            s = M[i, j]
-            for r in range(j):
-                s -= L[i, r] * L[j, r]
-            L[i, j] = s / L[j, j]
+    for j in range(n):  # forward substitution L y = tau
         s = tau[j]
         for r in range(j):
             s -= L[j, r] * y[r]
