@@ -38,6 +38,12 @@ def _junk(port: int) -> dict:
     return {"wrong_version": 2, "truncated": 2, "garbage": 2}
 
 
+def _merge(tmp_path, *extra: str) -> int:
+    """``teleop merge`` of the two site folders under tmp_path into ``merged``."""
+    folders = [str(tmp_path / "master"), str(tmp_path / "slave")]
+    return main(["merge", *folders, "--out", str(tmp_path / "merged"), *extra])
+
+
 def test_two_site_processes_match_the_simulated_run(tmp_path):
     # a stall of a loaded machine below 0.5 s must not fire the watchdog (its hold and re-latch
     # are another run: tested below); here the two processes must give the simulated run
@@ -47,18 +53,7 @@ def test_two_site_processes_match_the_simulated_run(tmp_path):
         sent = _junk(port)
         assert master.finish(RUN_S + 60) == 0, master.stderr
         assert slave.finish(30) == 0, slave.stderr
-    assert (
-        main(
-            [
-                "merge",
-                str(tmp_path / "master"),
-                str(tmp_path / "slave"),
-                "--out",
-                str(tmp_path / "merged"),
-            ]
-        )
-        == 0
-    )
+    assert _merge(tmp_path) == 0
     merged = summary(tmp_path / "merged")
     config = PairConfig.load("paper").with_overrides(duration_s=RUN_S, settling_time_s=4.0)
     ref = Scenario.from_config(config)
@@ -105,19 +100,7 @@ def test_a_delayed_lossy_real_link_stays_passive_with_wall_contact(tmp_path, pas
     with site_pair(tmp_path, "paper", duration, extra) as (master, slave, _):
         assert master.finish(duration + 90) == 0, master.stderr
         assert slave.finish(30) == 0, slave.stderr
-    assert (
-        main(
-            [
-                "merge",
-                str(tmp_path / "master"),
-                str(tmp_path / "slave"),
-                "--out",
-                str(tmp_path / "merged"),
-                "--no-plots",
-            ]
-        )
-        == 0
-    )
+    assert _merge(tmp_path, "--no-plots") == 0
     s = summary(tmp_path / "merged")
     assert s["diverged"] is None
     assert s["coordination_error_m"]["max"] < 0.2  # bounded: the start error is 0.107 m

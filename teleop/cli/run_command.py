@@ -25,6 +25,18 @@ EXIT_DIVERGED = 3
 EXIT_INTERRUPTED = 130
 
 
+def add_set_option(p: argparse.ArgumentParser) -> None:
+    """``--set KEY=VALUE`` (repeatable, a TOML value), the config overrides of run and site."""
+    p.add_argument(
+        "--set",
+        dest="assignments",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="set a config key, a TOML value (repeatable): --set shape.kp=[8.0,5.0]",
+    )
+
+
 def add_parser(sub) -> None:
     """Register ``run`` on the sub-command parser."""
     p = sub.add_parser(
@@ -65,14 +77,7 @@ def add_parser(sub) -> None:
         action="store_true",
         help="give the controller the true human torque instead of the observer's",
     )
-    p.add_argument(
-        "--set",
-        dest="assignments",
-        action="append",
-        default=[],
-        metavar="KEY=VALUE",
-        help="set a config key, a TOML value (repeatable): --set shape.kp=[8.0,5.0]",
-    )
+    add_set_option(p)
     p.add_argument("--delay-ms", type=float, default=None, help="[link] one-way delay [ms]")
     p.add_argument("--jitter-ms", type=float, default=None, help="[link] delay std [ms]")
     p.add_argument("--loss", type=float, default=None, help="[link] packet loss probability")

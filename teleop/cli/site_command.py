@@ -14,7 +14,7 @@ from pathlib import Path
 
 from teleop.cli import run_command
 from teleop.cli.output_folder import OutputFolder, discard
-from teleop.cli.run_command import config_from_args, write_run
+from teleop.cli.run_command import add_set_option, config_from_args, write_run
 from teleop.cli.stop_request import StopRequest
 from teleop.errors import ConfigError
 from teleop.link.simulated_channel import JITTERS, ChannelParams
@@ -37,14 +37,7 @@ def add_parser(sub) -> None:
     p.add_argument("--host", default="0.0.0.0", help="local address to bind")
     p.add_argument("--duration", type=float, default=None, help="run time [s]")
     p.add_argument("--out", default=None, help="output folder (default: a new one under runs/)")
-    p.add_argument(
-        "--set",
-        dest="assignments",
-        action="append",
-        default=[],
-        metavar="KEY=VALUE",
-        help="set a config key, a TOML value (repeatable)",
-    )
+    add_set_option(p)
     p.add_argument("--force", action="store_true", help="replace an earlier run in --out")
     p.add_argument(
         "--delay-ms",

@@ -12,20 +12,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from teleop.jit.tank_kernel import draw_terms, gated_force, gated_torque, withdraw_transfer
+from teleop.jit.tank_kernel import gated_force, gated_torque, withdraw_transfer
 from teleop.passivity.energy_tank import EnergyTank, TankInbox, TankParams
 from teleop.robot.robot_state import RobotState
 from teleop.sites.passivity_base import MasterPassivity, SlavePassivity
-
-
-def predicted_draw(state: RobotState, tau: np.ndarray, dt: float) -> float:
-    """The draw bound [J] of a torque tau held over dt from ``state``: a + b.
-
-    a = tau^T v dt, b = tau^T M^-1 tau dt^2 (twice the free arm's second-order term
-    tau^T M^-1 tau dt^2 / 2; see :mod:`teleop.jit.tank_kernel`).
-    """
-    a, b = draw_terms(state.M, state.v, tau, dt)
-    return a + b
 
 
 class SiteTank:
