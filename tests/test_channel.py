@@ -187,3 +187,22 @@ def test_packet_rate_below_the_control_rate_sends_every_kth_tick_and_holds():
 def test_bad_channel_parameters_name_the_key(kw, key):
     with pytest.raises(ConfigError, match=key):
         _channel(**kw)
+
+
+def test_a_block_of_packet_fates_is_the_gilbert_elliott_chain_stepped_packet_by_packet():
+    from teleop.jit.channel_kernel import LOST, block_delays
+
+    rng = np.random.default_rng(3)
+    params = ChannelParams(delay_s=0.01, jitter_s=0.004, loss=0.1, burst_enter=0.05,
+                           burst_leave=0.3)  # fmt: skip
+    draws = np.vstack((rng.random((2, 500)), rng.standard_normal(500)))
+    for bad0 in (False, True):
+        delays, bad_end = block_delays(draws, params, bad0)
+        bad, expected = bad0, []
+        for u_loss, u_state, e in draws.T:
+            bad = u_state >= params.burst_leave if bad else u_state < params.burst_enter
+            lost = bad or u_loss < params.loss
+            expected.append(LOST if lost else max(0.0, params.delay_s + params.jitter_s * e))
+        np.testing.assert_array_equal(delays, expected)
+        assert bad_end == bad
+        assert 0.1 < np.mean(delays == LOST) < 0.5  # both kinds of loss occur

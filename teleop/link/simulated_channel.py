@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from teleop.errors import ConfigError, listing
+from teleop.jit.channel_kernel import block_delays
 from teleop.link.channel import Channel, Link
 from teleop.link.packet import Packet
 
@@ -96,39 +97,41 @@ class SimulatedChannel(Channel):
         self._bad = False
         self._in_flight: list[tuple[float, int, Packet]] = []
         self._order = 0
-        self._draws: list[tuple[float, float, float]] = []
+        self._delays: list[float] = []
 
     def _transmit(self, t: float, packet: Packet) -> None:
-        p = self.params
-        if not self._draws:
-            self._draws = self._draw_block()
-        u_loss, u_state, e = self._draws.pop()
-        self._bad = (u_state >= p.burst_leave) if self._bad else (u_state < p.burst_enter)
-        if self._bad or u_loss < p.loss:
+        if not self._delays:
+            self._delays = self._delay_block()
+        delay = self._delays.pop()
+        if delay < 0.0:  # lost
             self.lost += 1
             return
-        arrival = t + max(0.0, p.delay_s + p.jitter_s * e)
-        heapq.heappush(self._in_flight, (arrival, self._order, packet))
+        heapq.heappush(self._in_flight, (t + delay, self._order, packet))
         self._order += 1
 
-    def _draw_block(self) -> list[tuple[float, float, float]]:
-        """The next DRAW_BLOCK packets' (u_loss, u_state, e), e of mean 0 and deviation 1.
+    def _delay_block(self) -> list[float]:
+        """The next DRAW_BLOCK packets' delays [s] (LOST: lost), the block's first packet last.
 
-        Taken from the end of the list (``pop``): the block's first packet is its last entry.
+        The draws of the block: the uniforms (u_loss, u_state) of each packet, then its
+        jitter samples e of mean 0 and deviation 1 (:mod:`teleop.jit.channel_kernel`).
         """
         rng = self._rng
-        u = rng.random((DRAW_BLOCK, 2))
+        draws = np.empty((3, DRAW_BLOCK))
+        draws[:2] = rng.random((DRAW_BLOCK, 2)).T
         kind = self.params.jitter
         if kind == "uniform":
-            e = math.sqrt(3.0) * (2.0 * rng.random(DRAW_BLOCK) - 1.0)
+            draws[2] = math.sqrt(3.0) * (2.0 * rng.random(DRAW_BLOCK) - 1.0)
         elif kind == "normal":
-            e = rng.standard_normal(DRAW_BLOCK)
+            draws[2] = rng.standard_normal(DRAW_BLOCK)
         else:
-            e = rng.standard_exponential(DRAW_BLOCK) - 1.0
-        return list(zip(u[::-1, 0].tolist(), u[::-1, 1].tolist(), e[::-1].tolist(), strict=True))
+            draws[2] = rng.standard_exponential(DRAW_BLOCK) - 1.0
+        delays, self._bad = block_delays(draws, self.params, self._bad)
+        return delays[::-1].tolist()
 
     def _arrivals(self, t: float) -> list[Packet]:
         flight, due = self._in_flight, t + ARRIVAL_TOLERANCE_S
+        if not flight or flight[0][0] > due:
+            return []
         out = []
         while flight and flight[0][0] <= due:
             out.append(heapq.heappop(flight)[2])
