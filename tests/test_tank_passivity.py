@@ -79,19 +79,26 @@ def test_the_layers_pass_a_payable_force_book_the_work_and_gate_at_an_empty_tank
     braked = robot.update(q, -along)  # moving against it, too fast to be reversed: it harvests
     master, slave = TankMaster(), TankSlave()
     q0, q1 = np.zeros(2), np.array([0.01, 0.0])  # joint coordinates at two ticks [rad]
-    assert master.force(pushed, f, 0.0, -1, q0, DT) is f  # a filled tank: untouched
+    zeros, local, limit = np.zeros(2), np.array([0.01, 1.0]), np.full(2, np.inf)
+
+    def applied(state, seq, energy, angles, offset=zeros):
+        tau_out = np.empty(2)
+        f_out, _, _ = master.applied(state, f, energy, seq, angles, offset, limit, DT, tau_out)
+        return f_out, tau_out
+
+    f_out, tau_out = applied(pushed, -1, 0.0, q0, local)
+    np.testing.assert_array_equal(f_out, f)  # a filled tank: untouched
+    np.testing.assert_allclose(tau_out, tau + local, rtol=1e-12)
     level = master.level
-    master.hold(np.array([0.03, 6.0]), np.array([0.01, 1.0]))  # pays 0.2 mJ from q0 to q1
-    master.force(pushed, f, 1e-4, 0, q1, DT)  # credit 0.1 mJ, book the draw of 0.2 mJ
-    assert master.level == pytest.approx(level - 1e-4)
-    zeros = np.zeros(2)
-    assert slave.torque_scale(pushed, tau, zeros, q0, DT) == 1.0  # its first tick: no work
+    applied(pushed, 0, 1e-4, q1)  # credit 0.1 mJ; book J^T f's work from q0 to q1, not local's
+    assert master.level == pytest.approx(level + 1e-4 - tau @ (q1 - q0), rel=1e-12)
+    assert slave.gated(pushed, tau, zeros, q0, DT) is tau  # its first tick: no work
     for layer in (master, slave):
         layer.tank.add(-(layer.level - layer.tank.params.low_J))  # down to H_low
-    assert np.all(master.force(pushed, f, 0.0, 1, q1, DT) == 0.0)  # still at q1: no work
-    assert slave.torque_scale(pushed, tau, zeros, q0, DT) == 0.0
-    assert master.force(braked, f, 0.0, 2, q1, DT) is f
-    assert slave.torque_scale(braked, tau, zeros, q0, DT) == 1.0
+    assert np.all(applied(pushed, 1, 0.0, q1)[0] == 0.0)  # still at q1: no work
+    assert np.all(slave.gated(pushed, tau, zeros, q0, DT) == 0.0)
+    np.testing.assert_array_equal(applied(braked, 2, 0.0, q1)[0], f)
+    assert slave.gated(braked, tau, zeros, q0, DT) is tau
 
 
 def _press(passivity: str, **changes):
@@ -143,7 +150,7 @@ def test_at_100_hz_the_gate_keeps_both_tanks_above_empty():
 
 
 def test_the_fused_tick_is_the_inbox_the_books_and_the_gate_one_after_the_other():
-    from teleop.jit.tank_kernel import gated_force, gated_torque
+    from teleop.jit.tank_kernel import gated_force_torque, gated_torque
     from teleop.passivity.energy_tank import EnergyTank, TankInbox, TankParams
 
     rng = np.random.default_rng(11)
@@ -162,19 +169,27 @@ def test_the_fused_tick_is_the_inbox_the_books_and_the_gate_one_after_the_other(
         for h, o, a, b in zip(tau_prev, offset, q, q_prev, strict=True):
             work += (h - o) * (a - b)
         work *= scale
-        held = (tau_prev, offset, scale)
-        s = gated_force(fused.books, fused.parameters, seq, energy, held, q, q_prev, M, J, v, f, DT)
+        held = np.concatenate(([1.0, scale], tau_prev, offset, q_prev))
+        local, limit = rng.normal(size=n), np.full(n, 0.5)
+        tau_out, f_out = np.empty(n), np.empty(m)
+        gated_force_torque(fused.books, fused.parameters, held, seq, energy, q, M, J, v, J @ v,
+                           f, local, limit, DT, tau_out, f_out)  # fmt: skip
         if seq >= 0:  # the site's rule: no packet yet, nothing to credit
             inbox.accept(seq, energy)
         steps.add(-work)
-        assert s == force_gate(M, J, v, f, DT, steps.budget_J(DT))
+        s = force_gate(M, J, v, f, DT, steps.budget_J(DT))
+        np.testing.assert_array_equal(f_out, s * f)
+        np.testing.assert_allclose(tau_out, np.clip(J.T @ (s * f) + local, -0.5, 0.5), atol=1e-15)
+        np.testing.assert_array_equal(held, np.concatenate(([1.0, 1.0], tau_out, local, q)))
+        held = np.concatenate(([1.0, scale], tau_prev, offset, q_prev))
         tau, g = rng.normal(size=n), rng.normal(size=n)
-        s = gated_torque(
-            fused.books, fused.parameters, seq + 1, energy, held, q, q_prev, M, v, tau, g, DT
-        )
+        s = gated_torque(fused.books, fused.parameters, held, seq + 1, energy, q, M, v, tau, g,
+                         DT, tau_out)  # fmt: skip
         if seq + 1 >= 0:
             inbox.accept(seq + 1, energy)
         steps.add(-work)
         assert s == torque_gate(M, v, tau - g, DT, steps.budget_J(DT))
+        np.testing.assert_array_equal(tau_out, tau if s == 1.0 else s * (tau - g) + g)
+        np.testing.assert_array_equal(held, np.concatenate(([1.0, s], tau, g, q)))
         np.testing.assert_array_equal(fused.books, steps.books)
     assert 0 < inbox.rejected < 300

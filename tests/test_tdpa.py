@@ -157,3 +157,21 @@ def test_the_damping_force_is_clamped_not_the_damping_so_slow_motion_is_covered(
     c = imp.step(np.array([1e-6, 0.0]), np.array([2.0, 0.0]), 0.0, DT)
     assert np.linalg.norm(c.value - np.array([2.0, 0.0])) == pytest.approx(1.0)  # the clamp
     assert c.W < 0  # the rest is carried
+
+
+def test_the_impedance_port_in_one_call_is_the_damped_force_then_its_clipped_joint_torque():
+    from teleop.jit.site_kernel import applied_torque
+
+    rng = np.random.default_rng(5)
+    params = TdpaParams(damping_max=3.0)
+    fused, steps = ImpedancePassivityController(params), ImpedancePassivityController(params)
+    for _ in range(200):
+        J, xdot, f_rx = rng.normal(size=(2, 3)), 0.2 * rng.normal(size=2), rng.normal(size=2)
+        local, limit, E_remote = 0.1 * rng.normal(size=3), np.full(3, 1.0), 1e-3 * rng.uniform()
+        tau = np.empty(3)
+        f, clipped, power = fused.torque(J, xdot, f_rx, E_remote, 1e-3, local, limit, tau)
+        f_ref, tau_ref = steps.force(xdot, f_rx, E_remote, 1e-3), np.empty(3)
+        assert (clipped, power) == applied_torque(J, f_ref, local, limit, xdot, tau_ref)
+        np.testing.assert_array_equal(f, f_ref)
+        np.testing.assert_array_equal(tau, tau_ref)
+    assert fused.E_pc == steps.E_pc > 0  # the damping acted, and the books agree

@@ -69,18 +69,24 @@ def applied_torque(J1, f1, g1, limit, xdot1, tau1_out) -> tuple[bool, float]:
     Returns:
         (some entry was clipped, the port power f1 . xdot1 [W]).
     """
-    m, n = J1.shape
+    return _applied_torque(J1, f1, g1, limit, xdot1, tau1_out)
+
+
+@njit_inline
+def _applied_torque(J, f, local, limit, xdot, tau_out) -> tuple[bool, float]:
+    """:func:`applied_torque` for compiled callers (the passivity layers' fused ports)."""
+    m, n = J.shape
     clipped = False
     for i in range(n):
-        acc = g1[i]
+        acc = local[i]
         for r in range(m):
-            acc += J1[r, i] * f1[r]
+            acc += J[r, i] * f[r]
         if acc > limit[i]:
             acc, clipped = limit[i], True
         elif acc < -limit[i]:
             acc, clipped = -limit[i], True
-        tau1_out[i] = acc
+        tau_out[i] = acc
     power = 0.0
     for r in range(m):
-        power += f1[r] * xdot1[r]
+        power += f[r] * xdot[r]
     return clipped, power

@@ -32,6 +32,7 @@ import math
 import numpy as np
 
 from teleop.jit.compile import njit, njit_inline
+from teleop.jit.site_kernel import _applied_torque
 from teleop.jit.small_matrix import cholesky
 
 LEVEL, STORED, DRAWN, SENT, RECEIVED, OVERFLOW, LAST_SEQ, REJECTED = range(8)
@@ -188,42 +189,73 @@ def budget(books: np.ndarray, prm: np.ndarray, dt: float) -> float:
 
 
 @njit_inline
-def _held_work(tau_prev, offset_prev, scale_prev, q, q_prev) -> float:
-    """tau(k-1)^T (q(k) - q(k-1)) [J]: the held torque's exact work over the sample.
+def _book_held(books: np.ndarray, prm: np.ndarray, held: np.ndarray, q: np.ndarray) -> None:
+    """Draw the held torque's exact work over the sample that ends at q [rad] from the tank.
 
-    The held torque is scale_prev (tau_prev - offset_prev) [N m] (the offset: what the site
-    adds that the tank does not pay for, gravity).
+    ``held`` = ``[valid, scale, tau (n), offset (n), q_prev (n)]``: the site held scale (tau
+    - offset) [N m] since the joint coordinates q_prev [rad] (the offset: what the site adds
+    that the tank does not pay for, gravity); the work is scale (tau - offset)^T (q - q_prev)
+    [J], none before the first held torque (valid 0). q becomes the next sample's start.
     """
+    n = q.shape[0]
     work = 0.0
-    for i in range(tau_prev.shape[0]):
-        work += (tau_prev[i] - offset_prev[i]) * (q[i] - q_prev[i])
-    return scale_prev * work
+    if held[0] != 0.0:
+        for i in range(n):
+            work += (held[2 + i] - held[2 + n + i]) * (q[i] - held[2 + 2 * n + i])
+    _add(books, prm, -(held[1] * work))
+    for i in range(n):
+        held[2 + 2 * n + i] = q[i]
+
+
+@njit_inline
+def _hold(held: np.ndarray, tau: np.ndarray, offset: np.ndarray, scale: float) -> None:
+    """The site holds scale (tau - offset) [N m] over the coming sample (see _book_held)."""
+    n = tau.shape[0]
+    held[0], held[1] = 1.0, scale
+    for i in range(n):
+        held[2 + i], held[2 + n + i] = tau[i], offset[i]
 
 
 @njit
-def gated_force(books, prm, seq, energy, held, q, q_prev, M, J, v, f, dt) -> float:
-    """The master tank's tick: credit the packet (seq >= 0), book the sample, gate J^T f.
+def gated_force_torque(books, prm, held, seq, energy, q, M, J, v, xdot, f_rx, local, limit, dt,
+                       tau_out, f_out) -> tuple[bool, float]:  # fmt: skip
+    """The impedance side's tank tick: credit, book the sample, gate, apply, hold.
 
-    The sample's work is that of the torque held since q_prev (``held`` = (tau, offset,
-    scale): scale (tau - offset) [N m]; joint coordinates [rad]). Returns the gate s in
-    [0, 1] of the task force f [N].
+    Credits the packet (seq >= 0), draws the held torque's work (:func:`_book_held`), gates
+    the received task force f_rx [N] by the largest s of its torque J^T f_rx within the
+    budget, f_out = s f_rx, and applies tau_out = J^T f_out + local [N m] clipped to ``limit``
+    (:func:`~teleop.jit.site_kernel.applied_torque`); the tank pays for tau_out - local
+    over the coming sample.
+
+    Returns:
+        (some entry was clipped, the port power f_out . xdot [W]).
     """
     if seq >= 0:
         _accept(books, prm, seq, energy)
-    _add(books, prm, -_held_work(held[0], held[1], held[2], q, q_prev))
-    a, b = _force_terms(M, J, v, f, dt)
-    return _largest_scale(a, b, _budget(books, prm, dt))
+    _book_held(books, prm, held, q)
+    a, b = _force_terms(M, J, v, f_rx, dt)
+    s = _largest_scale(a, b, _budget(books, prm, dt))
+    for i in range(f_rx.shape[0]):
+        f_out[i] = f_rx[i] if s == 1.0 else s * f_rx[i]
+    clipped, power = _applied_torque(J, f_out, local, limit, xdot, tau_out)
+    _hold(held, tau_out, local, 1.0)
+    return clipped, power
 
 
 @njit
-def gated_torque(books, prm, seq, energy, held, q, q_prev, M, v, tau, offset, dt) -> float:
-    """The slave tank's tick: credit the packet, book the sample, gate tau - offset [N m].
+def gated_torque(books, prm, held, seq, energy, q, M, v, tau, offset, dt, tau_out) -> float:
+    """The admittance side's tank tick: credit, book the sample, gate tau - offset [N m].
 
-    The sample's work as in :func:`gated_force`; the gated torque is the controller's tau
-    less what the tank does not pay for (``offset``: gravity).
+    Credits and books as :func:`gated_force_torque`; tau_out = s (tau - offset) + offset
+    with s the gate of tau - offset (the controller's torque less what the tank does not pay
+    for, gravity), held over the coming sample. Returns s in [0, 1].
     """
     if seq >= 0:
         _accept(books, prm, seq, energy)
-    _add(books, prm, -_held_work(held[0], held[1], held[2], q, q_prev))
+    _book_held(books, prm, held, q)
     a, b = _terms(M, v, tau - offset, dt)
-    return _largest_scale(a, b, _budget(books, prm, dt))
+    s = _largest_scale(a, b, _budget(books, prm, dt))
+    for i in range(tau.shape[0]):
+        tau_out[i] = tau[i] if s == 1.0 else s * (tau[i] - offset[i]) + offset[i]
+    _hold(held, tau, offset, s)
+    return s

@@ -13,6 +13,7 @@ import math
 import numpy as np
 
 from teleop.jit.compile import njit, njit_inline
+from teleop.jit.site_kernel import _applied_torque
 from teleop.jit.small_matrix import matmul_nt, matvec_t, spd_solve
 
 E_IN, E_OUT, E_PC, E_IN_REMOTE, W_OBSERVED, DISSIPATED = 0, 1, 2, 3, 4, 5
@@ -52,6 +53,29 @@ def impedance_sample(books, v, f_rx, E_in_remote, dt, damping_max, damping_force
     beta = min(-W / (dt |v|^2), damping_max, damping_force_max / |v|) on a deficit W < 0,
     none below ``velocity_min``; the power entering the channel is -f_rx . v.
     """
+    _impedance(books, v, f_rx, E_in_remote, dt, damping_max, damping_force_max, velocity_min,
+               f_out)  # fmt: skip
+
+
+@njit
+def impedance_torque(books, prm, J, xdot, f_rx, E_in_remote, dt, local, limit, tau_out,
+                     f_out) -> tuple[bool, float]:  # fmt: skip
+    """The impedance side's port in one call: :func:`impedance_sample`, then the torque.
+
+    ``prm`` = ``[damping_max, damping_force_max, velocity_min]``; the force f_out as
+    :func:`impedance_sample` at the port velocity xdot, then tau_out = J^T f_out + local
+    clipped to ``limit`` (:func:`~teleop.jit.site_kernel.applied_torque`).
+
+    Returns:
+        (some entry was clipped, the port power f_out . xdot [W]).
+    """
+    _impedance(books, xdot, f_rx, E_in_remote, dt, prm[0], prm[1], prm[2], f_out)
+    return _applied_torque(J, f_out, local, limit, xdot, tau_out)
+
+
+@njit_inline
+def _impedance(books, v, f_rx, E_in_remote, dt, damping_max, damping_force_max, velocity_min,
+               f_out) -> None:  # fmt: skip
     m = v.shape[0]
     p, v2 = 0.0, 0.0
     for i in range(m):

@@ -43,6 +43,7 @@ from teleop.jit.tdpa_kernel import (
     W_OBSERVED,
     admittance_sample,
     impedance_sample,
+    impedance_torque,
     observe_sample,
     received_motion,
 )
@@ -171,6 +172,25 @@ class ImpedancePassivityController(_PortController):
     (written f = f_rx + beta v in the literature's sign for the force the arm exerts),
     which dissipates beta |v|^2 dt; none below ``velocity_min``.
     """
+
+    def __init__(self, params: TdpaParams | None = None):
+        super().__init__(params)
+        p = self.params
+        self._prm = np.array((p.damping_max, p.damping_force_max, p.velocity_min))
+
+    def torque(self, J, xdot, f_rx, E_in_remote: float, dt: float, local, limit, tau_out):
+        """One sample at the arm's port, and the torque it applies, in one compiled call.
+
+        The force f as :meth:`force` at the port velocity xdot, and tau_out = J^T f + local
+        [N m] clipped to ``limit`` (:func:`teleop.jit.tdpa_kernel.impedance_torque`).
+
+        Returns:
+            (f [N], some entry was clipped, the port power f . xdot [W]).
+        """
+        f = np.empty(len(f_rx))
+        clipped, power = impedance_torque(self._books, self._prm, J, xdot, f_rx, E_in_remote,
+                                          dt, local, limit, tau_out, f)  # fmt: skip
+        return f, clipped, power
 
     def force(self, v: np.ndarray, f_rx: np.ndarray, E_in_remote: float, dt: float):
         """One sample: the force to apply [N] (the books as :meth:`step`'s, without them).

@@ -136,11 +136,9 @@ class ControllerMasterSite:
 
     def _scaled(self, out: ControlOutput, s1: RobotState, dt: float) -> ControlOutput:
         """tau1 with its controller part scaled by the layer (tanks), gravity kept."""
-        g1 = s1.g
-        scale = self.passivity.torque_scale(s1, out.tau1, g1, self.robot.angles(s1.q), dt)
-        if scale == 1.0:
+        tau1 = self.passivity.gated(s1, out.tau1, s1.g, self.robot.angles(s1.q), dt)
+        if tau1 is out.tau1:
             return out
-        tau1 = scale * (out.tau1 - g1) + g1
         return out.with_master_side(tau1, out.master, out.xE, out.saturated)
 
 

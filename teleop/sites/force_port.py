@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from teleop.jit.site_kernel import applied_torque
 from teleop.link.packet import Packet
 from teleop.robot.robot_state import RobotState
 from teleop.sites.passivity_base import MasterPassivity
@@ -38,10 +37,7 @@ def applied_force(layer: MasterPassivity, angles, s: RobotState, packet: Packet 
         f_rx, energy, seq = np.zeros(len(s.xdot)), 0.0, -1
     else:
         (f_rx, energy), seq = packet.payload, packet.seq
-    books = layer.books_work
-    f = layer.force(s, f_rx, energy, seq, angles(s.q) if books else None, dt)
     tau = np.empty(len(s.v))
-    saturated, power = applied_torque(s.J, f, local, limit, s.xdot, tau)
-    if books:  # the tank pays for the link's torque only
-        layer.hold(tau, local)
+    q = angles(s.q) if layer.books_work else None
+    f, saturated, power = layer.applied(s, f_rx, energy, seq, q, local, limit, dt, tau)
     return tau, f_rx, f, saturated, power

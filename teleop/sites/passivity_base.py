@@ -9,23 +9,21 @@ supply only what differs.
 
 from __future__ import annotations
 
+from teleop.jit.site_kernel import applied_torque
 from teleop.robot.robot_state import RobotState
 
 
 class _HeldTorque:
     """What a layer that books the sampled work (tanks) is given by its site.
 
-    A site whose layer ``books_work`` gives it the arm's joint coordinates at each tick and
-    the torque it then holds (:meth:`hold`).
+    A site whose layer ``books_work`` gives it the arm's joint coordinates at each tick; the
+    layer keeps the torque the site then holds itself.
     """
 
-    books_work = False  # whether the layer needs the joint coordinates and the held torque
+    books_work = False  # whether the layer needs the joint coordinates
 
     def reset(self) -> None:
         """A new run: no sample booked yet."""
-
-    def hold(self, tau, offset) -> None:
-        """The site applies tau [N m] over the coming sample (the layer books tau - offset)."""
 
 
 class MasterPassivity(_HeldTorque):
@@ -38,13 +36,31 @@ class MasterPassivity(_HeldTorque):
         """The energy value of the next state packet [J] (``ready``: it will go out)."""
         return 0.0
 
-    def force(self, s1: RobotState, f_rx, energy: float, seq: int, angles, dt: float):
-        """The task force to apply [N] from the received one.
+    def applied(self, s: RobotState, f_rx, energy: float, seq: int, angles, local, limit,
+                dt: float, tau_out):  # fmt: skip
+        """The task force to apply [N] from the received one, and its joint torque.
 
-        ``angles``: the arm's joint coordinates at this tick [rad] (None unless
-        :attr:`books_work`).
+        tau_out = J(q)^T f + local [N m], clipped to |tau| <= limit, with the arm's own
+        current Jacobian (:func:`teleop.jit.site_kernel.applied_torque`), in one compiled
+        call with the layer's own correction of f.
+
+        Args:
+            s: The arm's state at this tick.
+            f_rx: The received task force (m,) [N].
+            energy: The packet's passivity value [J].
+            seq: The packet's sequence number (-1 before the first).
+            angles: The arm's joint coordinates at this tick [rad] (None unless
+                :attr:`books_work`).
+            local: What the site adds to J^T f [N m] (its gravity, a local null-space torque).
+            limit: |tau| bound [N m] (inf: none).
+            dt: The site's sample period [s].
+            tau_out: The joint torque, written in place (n,) [N m].
+
+        Returns:
+            (f applied [N], some entry was clipped, the port power f . xdot [W]).
         """
-        return f_rx
+        clipped, power = applied_torque(s.J, f_rx, local, limit, s.xdot, tau_out)
+        return f_rx, clipped, power
 
 
 class SlavePassivity(_HeldTorque):
@@ -69,10 +85,10 @@ class SlavePassivity(_HeldTorque):
         """
         return s
 
-    def torque_scale(self, s2: RobotState, tau2, offset, angles, dt: float) -> float:
-        """Scale s of the site's controller torque tau2 - offset.
+    def gated(self, s: RobotState, tau, offset, angles, dt: float):
+        """The site's own torque after the layer [N m]: tau itself, or s (tau - offset) + offset.
 
-        The site then applies s (tau2 - offset) + offset (``offset``: gravity; ``angles``:
-        see ``force``).
+        ``s``: the site's arm's state; ``offset``: what the layer does not touch (gravity);
+        ``angles``: see :meth:`MasterPassivity.applied`.
         """
-        return 1.0
+        return tau

@@ -88,10 +88,8 @@ class SlaveSite:
 
     def _scaled(self, out: ControlOutput, s2: RobotState, dt: float) -> ControlOutput:
         """tau2 with its controller part scaled by the layer (tanks), gravity kept."""
-        g2 = s2.g
         angles = self.controller.slave.angles(s2.q)
-        scale = self.passivity.torque_scale(s2, out.tau2, g2, angles, dt)
-        if scale == 1.0:
+        tau2 = self.passivity.gated(s2, out.tau2, s2.g, angles, dt)
+        if tau2 is out.tau2:
             return out
-        tau2 = scale * (out.tau2 - g2) + g2
         return out.with_slave_side(tau2, out.tau_null, s2, out.xE, out.saturated)

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from teleop.jit.tank_kernel import gated_force, gated_torque, withdraw_transfer
+from teleop.jit.tank_kernel import gated_force_torque, gated_torque, withdraw_transfer
 from teleop.passivity.energy_tank import EnergyTank, TankInbox, TankParams
 from teleop.robot.robot_state import RobotState
 from teleop.sites.passivity_base import MasterPassivity, SlavePassivity
@@ -31,24 +31,13 @@ class SiteTank:
     def reset(self) -> None:
         """A new run: the tank refilled, no sample booked yet (the first tick books no work)."""
         self.tank.reset()
-        self._angles: np.ndarray | None = None  # joint coordinates at the last tick [rad]
-        self._held: tuple | None = None  # (tau, offset, scale) held since then
+        self._held: np.ndarray | None = None  # held torque and sample start (tank_kernel)
 
-    def hold(self, tau: np.ndarray, offset: np.ndarray) -> None:
-        """The site holds tau [N m] over the coming sample, of which the tank pays tau - offset."""
-        self._held = (tau, offset, 1.0)
-
-    def _sample(self, angles: np.ndarray) -> tuple[tuple, np.ndarray]:
-        """(held torque, last joint coordinates) of the sample ending at ``angles``.
-
-        Before the first held torque: none (no work); the coordinates move on.
-        """
-        held, previous = self._held, self._angles
-        self._angles = angles
-        if held is None or previous is None:
-            zeros = np.zeros(len(angles))
-            return (zeros, zeros, 0.0), angles
-        return held, previous
+    def _held_record(self, n: int) -> np.ndarray:
+        """The held torque and the last joint coordinates, ``[valid, scale, tau, offset, q]``."""
+        if self._held is None:
+            self._held = np.zeros(2 + 3 * n)
+        return self._held
 
     @property
     def E_pc(self) -> float:
@@ -73,16 +62,20 @@ class SiteTank:
 class TankMaster(SiteTank, MasterPassivity):
     """The master's tank pays for the force it applies; energy packets to and from the slave."""
 
-    def force(self, s1: RobotState, f_rx, energy: float, seq: int, angles, dt: float):
-        """Credit the packet's energy, book the last sample, gate the force [N].
+    def applied(self, s: RobotState, f_rx, energy: float, seq: int, angles, local, limit,
+                dt: float, tau_out):  # fmt: skip
+        """Credit the packet's energy, book the last sample, gate the force, apply it.
 
-        The force is s f_rx, s the gate of tau1 = J1^T f_rx within the tank's budget.
+        The force is s f_rx, s the gate of J^T f_rx within the tank's budget; the tank pays
+        for tau - local over the coming sample (one compiled call,
+        :func:`teleop.jit.tank_kernel.gated_force_torque`).
         """
-        t = self.tank
-        held, previous = self._sample(angles)
-        s = gated_force(t.books, t.parameters, seq, energy, held, angles, previous, s1.M, s1.J,
-                        s1.v, f_rx, dt)  # fmt: skip
-        return f_rx if s == 1.0 else s * f_rx
+        t, f = self.tank, np.empty(len(f_rx))
+        clipped, power = gated_force_torque(
+            t.books, t.parameters, self._held_record(len(angles)), seq, energy, angles, s.M,
+            s.J, s.v, s.xdot, f_rx, local, limit, dt, tau_out, f,
+        )  # fmt: skip
+        return f, clipped, power
 
 
 class TankSlave(SiteTank, SlavePassivity):
@@ -98,17 +91,15 @@ class TankSlave(SiteTank, SlavePassivity):
         self._packet = (seq, energy)
         return s
 
-    def torque_scale(self, s2: RobotState, tau2, offset, angles, dt: float) -> float:
-        """Credit the packet, book the last sample, then the gate s of tau2 - offset.
+    def gated(self, s: RobotState, tau, offset, angles, dt: float):
+        """Credit the packet, book the last sample, then tau gated: s (tau - offset) + offset.
 
-        The site then holds s (tau2 - offset) + offset.
-
-        (One compiled call; nothing touches the tank between :meth:`received` and this.)
+        s is the gate of tau - offset (:func:`teleop.jit.tank_kernel.gated_torque`); tau
+        itself when s = 1. The site holds what this returns over the coming sample.
         """
         t = self.tank
         seq, energy = self._packet
-        held, previous = self._sample(angles)
-        s = gated_torque(t.books, t.parameters, seq, energy, held, angles, previous, s2.M, s2.v,
-                         tau2, offset, dt)  # fmt: skip
-        self._held = (tau2, offset, s)
-        return s
+        out = np.empty(len(tau))
+        s = gated_torque(t.books, t.parameters, self._held_record(len(angles)), seq, energy,
+                         angles, s.M, s.v, tau, offset, dt, out)  # fmt: skip
+        return tau if s == 1.0 else out

@@ -36,9 +36,10 @@ class TdpaMaster(MasterPassivity):
         """A new run: the port's books at zero."""
         self.pc.reset()
 
-    def force(self, s1: RobotState, f_rx, energy: float, seq: int, angles, dt: float):
-        """The received force with the adaptive damping of a deficit [N]."""
-        return self.pc.force(s1.xdot, f_rx, energy, dt)
+    def applied(self, s: RobotState, f_rx, energy: float, seq: int, angles, local, limit,
+                dt: float, tau_out):  # fmt: skip
+        """The received force with the adaptive damping of a deficit [N], and its torque."""
+        return self.pc.torque(s.J, s.xdot, f_rx, energy, dt, local, limit, tau_out)
 
 
 class TdpaSlave(SlavePassivity):
