@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
+
 from teleop.benchmark.control_step_bench import bench_pair, paper_pair
 
 
@@ -55,7 +57,30 @@ def test_link_bench_prints_each_passivity_layer_against_the_step(capsys):
 
     assert cli_main(["bench", "--link", "--steps", "400", "--json"]) == 0
     costs = json.loads(capsys.readouterr().out)
-    assert list(costs) == ["step", "ideal", "none", "tdpa", "tank"]
+    assert list(costs) == ["step", "ideal", "bare", "none", "tdpa", "tank"]
     assert costs["step"]["median_ratio"] == 1.0
     for c in costs.values():
         assert c["p99_us"] >= c["median_us"] > 0
+
+
+def test_the_bare_split_gives_the_torques_of_the_split_over_a_lossless_delayed_link():
+    from teleop.benchmark.control_step_bench import paper_pair, visited_states
+    from teleop.benchmark.link_bench import bare_split
+    from teleop.simulation import Scenario
+
+    config = paper_pair().with_overrides({"link.delay_ms": 20.0, "link.passivity": "none"})
+    states = visited_states(Scenario.from_config(paper_pair()), 0.3)
+    split, bare = Scenario.from_config(config), Scenario.from_config(config)
+    q1, v1, q2, v2, _ = states[0]
+    for scenario in (split, bare):
+        scenario.simulator.controller.start(q1, v1, q2, v2)
+    tick = bare_split(bare, q1, 20)
+    m, s, dt = split.master, split.slave, split.simulator.control_dt
+    moved = 0
+    for q1, v1, q2, v2, tau_e in states:
+        s1, s2 = m.update(q1, v1), s.update(q2, v2)
+        a, b = split.simulator.controller.control(s1, s2, tau_e, dt), tick(s1, s2, tau_e)
+        for name in ("tau1", "tau2", "xE"):
+            np.testing.assert_array_equal(getattr(a, name), getattr(b, name))
+        moved += bool(np.any(a.tau1 != 0.0))
+    assert moved > 200  # the force came back and the master moved with it
