@@ -6,7 +6,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from teleop.configs.config_model import ArmConfig, NullSpaceConfig, OperatorConfig, WallConfig
+from teleop.configs.config_model import ArmConfig, OperatorConfig, WallConfig
+from teleop.configs.null_space_config import NullSpaceConfig
 from teleop.configs.pair_config import PairConfig
 from teleop.control import NullSpaceController, ShapeGains
 from teleop.control.null_space_tank import NullSpaceTank
