@@ -66,30 +66,12 @@ def summarize(
         limits: (master, slave) :class:`JointLimits`, to report limit excursions.
         integrator: The simulator's integrator.
     """
-    log = result.log
-    layout = log.layout
-    r, settled_r = _Reduction(), _Reduction()
-    rows, excess, energy = 0, 0.0, _EnergyBooks()
-    for chunk in log.chunks():
-        rows += chunk.rows
-        settled = chunk.column("t") >= settling_time_s
-        for name, values in _series(chunk, layout.position_dim, secondary_cost).items():
-            r.add(name, values)
-            settled_r.add(name, values, settled)
-        for arm, group in ((0, "q1"), (1, "q2")):
-            arm_limits = None if limits is None else limits[arm]
-            excess = max(excess, _limit_excess(chunk.block(group), arm_limits))
-        energy.add(chunk)
+    layout = result.log.layout
+    books = _SummaryBooks(layout.position_dim, settling_time_s, secondary_cost, limits)
+    for chunk in result.log.chunks():
+        books.add(chunk)
     dt = 1.0 / control_rate_hz
-    duration = r.last["t"]
-
-    def settled_max(name: str) -> float | None:
-        return settled_r.max.get(name)
-
-    def rms(name: str) -> float:
-        return float(np.sqrt(r.sum[name] / rows))
-
-    rotation = layout.size("xE") > layout.position_dim
+    duration = books.all.last["t"]
     return {
         "mode": mode,
         "n1": layout.size("q1"),
@@ -99,38 +81,101 @@ def summarize(
         "physics_rate_hz": physics_rate_hz,
         "integrator": integrator,
         "settling_time_s": settling_time_s,
-        "coordination_error_m": {
-            "max": r.max["err"],
-            "rms": rms("err2"),
-            "final": r.last["err"],
-            "settled": settled_max("err"),
-        },
-        "orientation_error_rad": {
-            "max": r.max["rot"],
-            "final": r.last["rot"],
-            "settled": settled_max("rot"),
+        **books.error_figures(rotation=layout.size("xE") > layout.position_dim),
+        **books.effort_figures(dt),
+        "energy": books.energy.figures(),
+        **_outcome(result, duration),
+    }
+
+
+class _SummaryBooks:
+    """The summary's running reductions over the chunks of a log (all rows, settled rows)."""
+
+    def __init__(self, k: int, settling_time_s: float, secondary_cost, limits):
+        """Empty books.
+
+        Args:
+            k: The task's position dimension (the first k entries of xE are positions [m]).
+            settling_time_s: Start of the ``settled`` window [s].
+            secondary_cost: q2 -> g(q2), the secondary task's cost, if any.
+            limits: (master, slave) :class:`JointLimits`, or None.
+        """
+        self.all, self.settled = _Reduction(), _Reduction()
+        self.rows, self.limit_excess_rad, self.energy = 0, 0.0, _EnergyBooks()
+        self._k, self._settling_time_s = k, settling_time_s
+        self._secondary_cost, self._limits = secondary_cost, limits
+
+    def add(self, chunk: LogView) -> None:
+        """Fold in one chunk: its series, its joint-limit excursions [rad], its energy."""
+        self.rows += chunk.rows
+        settled = chunk.column("t") >= self._settling_time_s
+        for name, values in _series(chunk, self._k, self._secondary_cost).items():
+            self.all.add(name, values)
+            self.settled.add(name, values, settled)
+        for arm, group in ((0, "q1"), (1, "q2")):
+            arm_limits = None if self._limits is None else self._limits[arm]
+            excess = _limit_excess(chunk.block(group), arm_limits)
+            self.limit_excess_rad = max(self.limit_excess_rad, excess)
+        self.energy.add(chunk)
+
+    def _rms(self, name: str) -> float:
+        """Root mean square over all rows of a series of squares (``err2`` [m^2]: [m])."""
+        return float(np.sqrt(self.all.sum[name] / self.rows))
+
+    def error_figures(self, rotation: bool) -> dict:
+        """The coordination error [m] and, for a task with rotation, the orientation error [rad]."""
+        r, settled = self.all, self.settled.max
+        return {
+            "coordination_error_m": {
+                "max": r.max["err"],
+                "rms": self._rms("err2"),
+                "final": r.last["err"],
+                "settled": settled.get("err"),
+            },
+            "orientation_error_rad": {
+                "max": r.max["rot"],
+                "final": r.last["rot"],
+                "settled": settled.get("rot"),
+            }
+            if rotation
+            else None,
         }
-        if rotation
-        else None,
-        "events": {
-            "saturated_ticks": int(r.sum["saturated"]),
-            "damped_ticks": int(r.sum["damped"]),
-            "clutch_s": r.sum["clutch"] * dt,
-            "joint_limit_excess_rad": excess,
-        },
-        "max_abs_tau1_Nm": r.max["tau1"],
-        "max_abs_tau2_Nm": r.max["tau2"],
-        "secondary_task": {"final": r.last["cost"], "max_settled": settled_max("cost")},
-        "observer_rms_error_Nm": rms("observer2"),
-        "wall_contact_s": r.sum["contact"] * dt,
-        "max_wall_force_N": r.max["f_e"],
-        "energy": energy.figures(),
+
+    def effort_figures(self, dt: float) -> dict:
+        """Events (ticks, clutch time [s]), torques [N m], secondary cost, observer, wall [N].
+
+        Args:
+            dt: The control period [s] (a tick's share of the clutch and contact times).
+        """
+        r = self.all
+        return {
+            "events": {
+                "saturated_ticks": int(r.sum["saturated"]),
+                "damped_ticks": int(r.sum["damped"]),
+                "clutch_s": r.sum["clutch"] * dt,
+                "joint_limit_excess_rad": self.limit_excess_rad,
+            },
+            "max_abs_tau1_Nm": r.max["tau1"],
+            "max_abs_tau2_Nm": r.max["tau2"],
+            "secondary_task": {
+                "final": r.last["cost"],
+                "max_settled": self.settled.max.get("cost"),
+            },
+            "observer_rms_error_Nm": self._rms("observer2"),
+            "wall_contact_s": r.sum["contact"] * dt,
+            "max_wall_force_N": r.max["f_e"],
+        }
+
+
+def _outcome(result: RunResult, duration_s: float) -> dict:
+    """How the run ended: divergence, interruption, wall-clock time [s], real-time factor [-]."""
+    return {
         "diverged": None
         if result.diverged is None
         else {"time_s": result.diverged.time_s, "cause": result.diverged.cause},
         "interrupted": result.interrupted,
         "wall_clock_s": result.wall_clock_s,
-        "real_time_factor": duration / result.wall_clock_s if result.wall_clock_s > 0 else None,
+        "real_time_factor": duration_s / result.wall_clock_s if result.wall_clock_s > 0 else None,
     }
 
 
