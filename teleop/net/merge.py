@@ -64,72 +64,116 @@ def merge_logs(scenario: Scenario, master: LogView, slave: LogView, theta: float
         slave: The slave site's log.
         theta: The slave's wall clock minus the master's [s] (:func:`clock_offset`).
     """
-    wall = master.column("t_wall")
-    ts = slave.column("t_wall") - theta
-    keep = (wall >= ts[0]) & (wall <= ts[-1])
-    tw, tm = wall[keep], master.column("t")[keep]
-
-    def mc(name):
-        return master.block(name)[keep]
-
-    def sc(name):
-        block = slave.block(name)
-        return np.column_stack([np.interp(tw, ts, block[:, j]) for j in range(block.shape[1])])
-
-    def ss(name):
-        return sc(name)[:, 0]
-
-    k = master.layout.position_dim
-    xE = sc("xE_delayed")
+    at = _Instants(master, slave, theta)
     scale = scenario.controller.mapping.scale
-    xE[:, :k] += scale * (mc("x1")[:, :k] - sc("x1_rx"))  # x1(t) for the delayed x1 received
-    clutch = np.maximum(master.column("clutch")[keep], np.round(ss("clutch")))
-    saturated = np.maximum(master.column("saturated")[keep], np.round(ss("saturated")))
-    e_kin = master.column("E_kin")[keep] + ss("E_kin")
-    e_pot = master.column("E_pot")[keep] + ss("E_pot")
-    w_ctrl = master.column("W_ctrl")[keep] + ss("W_ctrl")
-    scalars = np.column_stack(
-        (
-            clutch,
-            saturated,
-            np.round(ss("damped")),
-            e_kin,
-            e_pot,
-            w_ctrl,
-            master.column("W_human")[keep],
-            ss("W_env"),
-        )
-    )
-    link = np.column_stack(
-        (
-            master.column("W_port")[keep] + ss("W_port"),
-            master.column("E_pc")[keep] + ss("E_pc"),
-            master.column("H")[keep],
-            ss("H"),
-        )
-    )
     parts = (
-        tm[:, None],
-        mc("q1"),
-        mc("dq1"),
-        sc("q2"),
-        sc("dq2"),
-        mc("x1"),
-        sc("x2"),
-        mc("tau1"),
-        sc("tau2"),
-        mc("tau_h"),
-        mc("tau_h_hat"),
-        sc("tau_e"),
-        sc("f_e"),
-        xE,
-        scalars,
-        link,
-        mc("f1_k"),
-        sc("xE_delayed"),
+        at.t[:, None],
+        *_arm_blocks(at),
+        _coordination_error(at, scale, master.layout.position_dim),
+        _scalars(at),
+        _link_books(at),
+        at.master("f1_k"),
+        at.slave("xE_delayed"),
     )
     log = RunLog(merged_layout(scenario))
     for row in np.hstack(parts):
         log.append(row)
     log.flush()
     return log
+
+
+class _Instants:
+    """Both sites' logs at the master's ticks over the time both cover (module docstring)."""
+
+    def __init__(self, master: LogView, slave: LogView, theta: float):
+        """The master's rows whose wall-clock instants [s] the slave's log covers.
+
+        Args:
+            master: The master site's log.
+            slave: The slave site's log.
+            theta: The slave's wall clock minus the master's [s].
+        """
+        wall = master.column("t_wall")
+        self._ts = slave.column("t_wall") - theta  # the slave's rows on the master's clock [s]
+        self._keep = (wall >= self._ts[0]) & (wall <= self._ts[-1])
+        self._tw = wall[self._keep]
+        self._master, self._slave = master, slave
+        self.t = master.column("t")[self._keep]  # the master's tick times [s]
+
+    def master(self, name: str) -> np.ndarray:
+        """A block of the master's log at the kept rows (rows x width)."""
+        return self._master.block(name)[self._keep]
+
+    def master_column(self, name: str) -> np.ndarray:
+        """A column of the master's log at the kept rows."""
+        return self._master.column(name)[self._keep]
+
+    def slave(self, name: str) -> np.ndarray:
+        """A block of the slave's log interpolated linearly at the kept rows' instants."""
+        block = self._slave.block(name)
+        return np.column_stack(
+            [np.interp(self._tw, self._ts, block[:, j]) for j in range(block.shape[1])]
+        )
+
+    def slave_column(self, name: str) -> np.ndarray:
+        """A column of the slave's log interpolated at the kept rows' instants."""
+        return self.slave(name)[:, 0]
+
+
+def _arm_blocks(at: _Instants) -> tuple[np.ndarray, ...]:
+    """Each arm's own blocks, in the log's order: q [rad], dq [rad/s], x [m], torques [N m]."""
+    return (
+        at.master("q1"),
+        at.master("dq1"),
+        at.slave("q2"),
+        at.slave("dq2"),
+        at.master("x1"),
+        at.slave("x2"),
+        at.master("tau1"),
+        at.slave("tau2"),
+        at.master("tau_h"),
+        at.master("tau_h_hat"),
+        at.slave("tau_e"),
+        at.slave("f_e"),
+    )
+
+
+def _coordination_error(at: _Instants, scale: float, k: int) -> np.ndarray:
+    """The coordination error xE [m]: the slave's delayed one, with x1(t) for the x1 received.
+
+    Args:
+        at: Both logs at the master's ticks.
+        scale: The mapping's position scale [m/m].
+        k: The task's position dimension (the first k entries of xE are positions).
+    """
+    xE = at.slave("xE_delayed")
+    xE[:, :k] += scale * (at.master("x1")[:, :k] - at.slave("x1_rx"))
+    return xE
+
+
+def _scalars(at: _Instants) -> np.ndarray:
+    """Clutch, saturated, damped flags (either site's) and the energy books [J] of both arms."""
+    return np.column_stack(
+        (
+            np.maximum(at.master_column("clutch"), np.round(at.slave_column("clutch"))),
+            np.maximum(at.master_column("saturated"), np.round(at.slave_column("saturated"))),
+            np.round(at.slave_column("damped")),
+            at.master_column("E_kin") + at.slave_column("E_kin"),
+            at.master_column("E_pot") + at.slave_column("E_pot"),
+            at.master_column("W_ctrl") + at.slave_column("W_ctrl"),
+            at.master_column("W_human"),
+            at.slave_column("W_env"),
+        )
+    )
+
+
+def _link_books(at: _Instants) -> np.ndarray:
+    """The link's books [J]: W_link (both ports' work), E_pc (dissipated), each site's tank H."""
+    return np.column_stack(
+        (
+            at.master_column("W_port") + at.slave_column("W_port"),
+            at.master_column("E_pc") + at.slave_column("E_pc"),
+            at.master_column("H"),
+            at.slave_column("H"),
+        )
+    )
