@@ -16,6 +16,7 @@ from teleop.cli import run_command
 from teleop.cli.output_folder import OutputFolder, discard
 from teleop.cli.run_command import add_set_option, config_from_args, write_run
 from teleop.cli.stop_request import StopRequest
+from teleop.configs.pair_config import PairConfig
 from teleop.errors import ConfigError
 from teleop.link.simulated_channel import JITTERS, ChannelParams
 from teleop.net.build import ROLES, NetParams, site_loop
@@ -25,6 +26,8 @@ from teleop.net.udp_channel import UdpEndpoint
 from teleop.net.watchdog import WatchdogParams
 from teleop.simulation.scenario import Scenario
 from teleop.sites.site_passivity import PASSIVITY
+
+Peer = tuple[str, int] | None  # the peer's (host, port); None: answer whoever sends first
 
 
 def add_parser(sub) -> None:
@@ -90,10 +93,8 @@ def net_params(args: argparse.Namespace, table=None) -> NetParams:
     loss = _directions(args.loss, table, "loss")
     kind = _scalar(args.jitter, table, "jitter", "uniform")
     params = [ChannelParams(1e-3 * delay[i], 1e-3 * jitter[i], kind, loss[i]) for i in (0, 1)]
-    seed, passivity = (
-        _scalar(args.seed, table, "seed", 0),
-        _scalar(args.passivity, table, "passivity", "none"),
-    )
+    seed = _scalar(args.seed, table, "seed", 0)
+    passivity = _scalar(args.passivity, table, "passivity", "none")
     return NetParams(params[0], params[1], seed, passivity, _watchdog(args))
 
 
@@ -134,7 +135,7 @@ def _watchdog(args: argparse.Namespace) -> WatchdogParams:
     )
 
 
-def _peer(text: str | None, role: str) -> tuple[str, int] | None:
+def _peer(text: str | None, role: str) -> Peer:
     if role == "slave":
         return None if text is None else _peer(text, "master")
     if text is None:
@@ -208,13 +209,36 @@ class SiteRecord:
 
 def run(args: argparse.Namespace) -> int:
     """Check the inputs, wait for the peer, run, write the site's run folder."""
+    peer = _checked_flags(args)
+    config = _site_config(args)
+    net = net_params(args, getattr(config.model, "link", None))
+    config_file = Path(args.config) if Path(args.config).is_file() else None
+    folder = OutputFolder.check(args.out, f"{config['name']}-{args.role}", config_file, args.force)
+    _renice(args.nice)
+    _realtime(args.realtime)
+    scenario = Scenario.from_config(config)
+    outcome = _run_site(args, scenario, peer, net, float(config["duration_s"]))
+    if outcome.result is None:
+        print(f"teleop site {args.role}: {outcome.message}", file=sys.stderr)
+        return outcome.status
+    out = _write_site_run(folder, SiteRecord(scenario, outcome, net), outcome)
+    _report(args.role, outcome, out)
+    return outcome.status
+
+
+def _checked_flags(args: argparse.Namespace) -> Peer:
+    """Check the site's own flags before anything is built; return the peer's (host, port)."""
     if args.role == "slave" and args.listen is None:
         raise ConfigError("teleop site slave needs --listen PORT (where the master sends)")
     peer = _peer(args.peer, args.role)
     _watchdog(args)
     if args.ros2_every < 1:
         raise ConfigError(f"--ros2-every {args.ros2_every}: give a number of ticks >= 1")
-    # teleop run's defaults for its flags; the link flags are this command's (the real link's)
+    return peer
+
+
+def _site_config(args: argparse.Namespace) -> PairConfig:
+    """The config: ``teleop run``'s flag defaults, this command's link flags, ``[link]`` checked."""
     link_flags = dict.fromkeys(("delay_ms", "jitter_ms", "loss", "passivity"))
     config = config_from_args(argparse.Namespace(**(_run_defaults() | vars(args) | link_flags)))
     table = getattr(config.model, "link", None)
@@ -230,13 +254,13 @@ def run(args: argparse.Namespace) -> int:
                 f"link.{site}_control_rate_hz = {rate:g} is only for simulated runs (teleop "
                 "run): each teleop site runs at control_rate_hz; remove the key"
             )
-    net = net_params(args, table)
-    config_file = Path(args.config) if Path(args.config).is_file() else None
-    name = f"{config['name']}-{args.role}"
-    folder = OutputFolder.check(args.out, name, config_file, args.force)
-    _renice(args.nice)
-    _realtime(args.realtime)
-    scenario = Scenario.from_config(config)
+    return config
+
+
+def _run_site(
+    args: argparse.Namespace, scenario: Scenario, peer: Peer, net: NetParams, duration_s: float
+) -> SiteRun:
+    """Open the UDP endpoint, wait for the peer, run for duration_s [s] (or to a stop, a loss)."""
     endpoint = UdpEndpoint(args.listen or 0, peer, args.host)
     try:
         loop = site_loop(args.role, scenario, endpoint, net)
@@ -246,25 +270,30 @@ def run(args: argparse.Namespace) -> int:
             f"teleop site {args.role}: UDP port {endpoint.port}, waiting for the peer", flush=True
         )
         with StopRequest() as stop:
-            outcome = loop.run(float(config["duration_s"]), stop, on_start=_running(args.role))
+            return loop.run(duration_s, stop, on_start=_running(args.role))
     finally:
         endpoint.close()
-    if outcome.result is None:
-        print(f"teleop site {args.role}: {outcome.message}", file=sys.stderr)
-        return outcome.status
+
+
+def _write_site_run(folder: OutputFolder, record: SiteRecord, outcome: SiteRun) -> Path:
+    """Write the site's run folder (staged, then moved into place); return where it is."""
     staging = folder.stage()
     try:
-        write_run(SiteRecord(scenario, outcome, net), outcome.result, staging, plots=False)
+        write_run(record, outcome.result, staging, plots=False)
         out = folder.commit(staging)
         staging = None
     finally:
         discard(staging)
+    return out
+
+
+def _report(role: str, outcome: SiteRun, out: Path) -> None:
+    """Print the loop's figures (ticks, median period [ms], deadline misses) and how it ended."""
     loop_stats = outcome.summary["loop"]
     print(
-        f"teleop site {args.role}: {loop_stats['ticks']} ticks, median period "
+        f"teleop site {role}: {loop_stats['ticks']} ticks, median period "
         f"{1e3 * loop_stats['median_period_s']:.3f} ms, {loop_stats['deadline_misses']} "
         f"deadline misses; run in {out}"
     )
     if outcome.message is not None:
-        print(f"teleop site {args.role}: {outcome.message}; log kept in {out}", file=sys.stderr)
-    return outcome.status
+        print(f"teleop site {role}: {outcome.message}; log kept in {out}", file=sys.stderr)
