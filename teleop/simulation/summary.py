@@ -70,7 +70,6 @@ def summarize(
     books = _SummaryBooks(layout.position_dim, settling_time_s, secondary_cost, limits)
     for chunk in result.log.chunks():
         books.add(chunk)
-    dt = 1.0 / control_rate_hz
     duration = books.all.last["t"]
     return {
         "mode": mode,
@@ -82,7 +81,7 @@ def summarize(
         "integrator": integrator,
         "settling_time_s": settling_time_s,
         **books.error_figures(rotation=layout.size("xE") > layout.position_dim),
-        **books.effort_figures(dt),
+        **books.effort_figures(1.0 / control_rate_hz),
         "energy": books.energy.figures(),
         **_outcome(result, duration),
     }
