@@ -4,7 +4,9 @@ import numpy as np
 import pytest
 
 from teleop.configs import PairConfig
+from teleop.errors import TeleopError
 from teleop.jit.tank_kernel import draw_terms, force_gate, largest_scale, torque_gate
+from teleop.passivity.energy_tank import TankParams
 from teleop.robot.loading import load_robot
 from teleop.simulation import Scenario
 from teleop.sites.tank_passivity import TankMaster, TankSlave
@@ -167,7 +169,8 @@ def test_the_fused_tick_is_the_inbox_the_books_and_the_gate_one_after_the_other(
         q, q_prev = rng.normal(size=n), rng.normal(size=n)
         work = 0.0  # scale (tau_prev - offset)^T (q - q_prev), summed in the kernel's order
         for h, o, a, b in zip(tau_prev, offset, q, q_prev, strict=True):
-            work += (h - o) * (a - b)
+            d = a - b  # a step beyond pi is a continuous joint's: the short way round
+            work += (h - o) * (d if -np.pi <= d < np.pi else (d + np.pi) % (2 * np.pi) - np.pi)
         work *= scale
         held = np.concatenate(([1.0, scale], tau_prev, offset, q_prev))
         local, limit = rng.normal(size=n), np.full(n, 0.5)
@@ -193,3 +196,31 @@ def test_the_fused_tick_is_the_inbox_the_books_and_the_gate_one_after_the_other(
         np.testing.assert_array_equal(held, np.concatenate(([1.0, s], tau, g, q)))
         np.testing.assert_array_equal(fused.books, steps.books)
     assert 0 < inbox.rejected < 300
+
+
+def test_a_continuous_joint_crossing_the_cut_draws_the_work_of_its_short_step():
+    state = load_robot("phantom_omni_2dof", None, "xy", gravity=False).update(
+        np.array([0.26, -0.37]), np.zeros(2)
+    )
+    tau, zeros = np.array([2.0, 0.0]), np.zeros(2)  # [N m]
+    for step in (0.02, -0.02):  # [rad], across +pi and across -pi
+        before = np.array([np.pi - 0.01 if step > 0 else -np.pi + 0.01, 0.0])
+        after = np.array([before[0] + step - np.sign(step) * 2 * np.pi, 0.0])  # in (-pi, pi]
+        slave = TankSlave(TankParams(initial_J=0.03))
+        held = slave.gated(state, tau, zeros, before, DT)  # the torque held from here
+        level = slave.level
+        slave.gated(state, tau, zeros, after, DT)
+        assert slave.level == pytest.approx(level - held[0] * step, rel=1e-9)
+        assert abs(held[0] * step) > 1e-3  # [J]: 2 pi the other way would be 300 times more
+
+
+def test_a_tank_layer_refuses_another_arm_before_a_reset():
+    state = load_robot("phantom_omni_2dof", None, "xy", gravity=False).update(
+        np.array([0.26, -0.37]), np.zeros(2)
+    )
+    slave, tau = TankSlave(), np.array([0.01, 0.0])
+    slave.gated(state, tau, np.zeros(2), np.zeros(2), DT)
+    with pytest.raises(TeleopError, match="holds the torque of 2 joints, got 3"):
+        slave.gated(state, np.zeros(3), np.zeros(3), np.zeros(3), DT)
+    slave.reset()
+    assert slave.gated(state, tau, np.zeros(2), np.zeros(2), DT) is tau

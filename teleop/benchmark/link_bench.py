@@ -62,14 +62,14 @@ def bare_split(scenario: Scenario, q1: np.ndarray, delay_ticks: int):
     m, dt = scenario.master, scenario.simulator.control_dt
     start = (m.update(q1, np.zeros(m.nv)), np.zeros(m.nv))
     states, forces = deque([start] * delay_ticks), deque([np.zeros(m.task_dim)] * delay_ticks)
-    limit = np.full(m.nv, np.inf)
+    limit, no_force = np.full(m.nv, np.inf), np.zeros(m.task_dim)
 
     def tick(s1, s2, tau_e):
         states.append((s1, observer.update(s1, dt)))
         r1, tau_h = states.popleft()
         out = controller.control(r1, s2, tau_e, dt, tau_h)
         f1 = np.empty(m.task_dim)
-        task_force(r1.J, out.tau1, r1.g, f1, r1.xdot, f1)
+        task_force(r1.J, out.tau1, r1.g, no_force, r1.xdot, f1)  # (its power unused)
         forces.append(f1)
         tau1 = np.empty(m.nv)
         saturated, _ = applied_torque(s1.J, forces.popleft(), s1.g, limit, s1.xdot, tau1)

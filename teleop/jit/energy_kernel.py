@@ -1,16 +1,15 @@
 """The energy books' update of one control period, compiled (:mod:`teleop.control.energy_terms`).
 
-W_i += tau_i^T (theta(k+1) - theta(k)) for every term i, the displacement optionally wrapped
-to (-pi, pi] (continuous joints).
+W_i += tau_i^T (theta(k+1) - theta(k)) for every term i, the displacement of a continuous
+joint taken the short way round (:mod:`teleop.jit.joint_step`).
 """
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from teleop.jit.compile import njit
+from teleop.jit.joint_step import joint_step
 
 
 @njit
@@ -22,7 +21,8 @@ def book_period(held, previous, theta1, theta2, wrap, works, interval) -> None:
         previous: Joint coordinates at the period's start (n1 + n2,) [rad]; set to the new.
         theta1: Master joint coordinates at its end (n1,) [rad].
         theta2: Slave joint coordinates at its end (n2,) [rad].
-        wrap: Wrap the displacement to (-pi, pi].
+        wrap: Take a step beyond pi the short way round (continuous joints,
+            :func:`~teleop.jit.joint_step.joint_step`).
         works: Cumulative works (terms,) [J], increased by the period's.
         interval: Filled with the period's works (terms,) [J].
     """
@@ -30,10 +30,7 @@ def book_period(held, previous, theta1, theta2, wrap, works, interval) -> None:
     dq = np.empty(n)
     for j in range(n):
         now = theta1[j] if j < n1 else theta2[j - n1]
-        d = now - previous[j]
-        if wrap:
-            d = (d + math.pi) % (2.0 * math.pi) - math.pi
-        dq[j] = d
+        dq[j] = joint_step(now, previous[j], wrap)
         previous[j] = now
     for i in range(held.shape[0]):
         w = 0.0

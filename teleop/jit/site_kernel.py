@@ -10,6 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from teleop.jit.compile import njit, njit_inline
+from teleop.jit.port_torque import port_torque
 
 SINGULAR_PIVOT = 1e-300  # a pivot below this makes J1^T singular for the solve
 
@@ -69,24 +70,4 @@ def applied_torque(J1, f1, g1, limit, xdot1, tau1_out) -> tuple[bool, float]:
     Returns:
         (some entry was clipped, the port power f1 . xdot1 [W]).
     """
-    return _applied_torque(J1, f1, g1, limit, xdot1, tau1_out)
-
-
-@njit_inline
-def _applied_torque(J, f, local, limit, xdot, tau_out) -> tuple[bool, float]:
-    """:func:`applied_torque` for compiled callers (the passivity layers' fused ports)."""
-    m, n = J.shape
-    clipped = False
-    for i in range(n):
-        acc = local[i]
-        for r in range(m):
-            acc += J[r, i] * f[r]
-        if acc > limit[i]:
-            acc, clipped = limit[i], True
-        elif acc < -limit[i]:
-            acc, clipped = -limit[i], True
-        tau_out[i] = acc
-    power = 0.0
-    for r in range(m):
-        power += f[r] * xdot[r]
-    return clipped, power
+    return port_torque(J1, f1, g1, limit, xdot1, tau1_out)

@@ -32,7 +32,8 @@ import math
 import numpy as np
 
 from teleop.jit.compile import njit, njit_inline
-from teleop.jit.site_kernel import _applied_torque
+from teleop.jit.joint_step import joint_step
+from teleop.jit.port_torque import port_torque
 from teleop.jit.small_matrix import cholesky
 
 LEVEL, STORED, DRAWN, SENT, RECEIVED, OVERFLOW, LAST_SEQ, REJECTED = range(8)
@@ -195,13 +196,15 @@ def _book_held(books: np.ndarray, prm: np.ndarray, held: np.ndarray, q: np.ndarr
     ``held`` = ``[valid, scale, tau (n), offset (n), q_prev (n)]``: the site held scale (tau
     - offset) [N m] since the joint coordinates q_prev [rad] (the offset: what the site adds
     that the tank does not pay for, gravity); the work is scale (tau - offset)^T (q - q_prev)
-    [J], none before the first held torque (valid 0). q becomes the next sample's start.
+    [J], none before the first held torque (valid 0), with a continuous joint's step taken the
+    short way round (:func:`~teleop.jit.joint_step.joint_step`). q becomes the next sample's
+    start.
     """
     n = q.shape[0]
     work = 0.0
     if held[0] != 0.0:
         for i in range(n):
-            work += (held[2 + i] - held[2 + n + i]) * (q[i] - held[2 + 2 * n + i])
+            work += (held[2 + i] - held[2 + n + i]) * joint_step(q[i], held[2 + 2 * n + i], True)
     _add(books, prm, -(held[1] * work))
     for i in range(n):
         held[2 + 2 * n + i] = q[i]
@@ -224,8 +227,26 @@ def gated_force_torque(books, prm, held, seq, energy, q, M, J, v, xdot, f_rx, lo
     Credits the packet (seq >= 0), draws the held torque's work (:func:`_book_held`), gates
     the received task force f_rx [N] by the largest s of its torque J^T f_rx within the
     budget, f_out = s f_rx, and applies tau_out = J^T f_out + local [N m] clipped to ``limit``
-    (:func:`~teleop.jit.site_kernel.applied_torque`); the tank pays for tau_out - local
+    (:func:`~teleop.jit.port_torque.port_torque`); the tank pays for tau_out - local
     over the coming sample.
+
+    Args:
+        books: The tank's books (BOOKS,) [J and counts], updated in place.
+        prm: The tank's parameters (see the module) [J], [s].
+        held: The held record (see :func:`_book_held`), updated in place.
+        seq: The packet's sequence number (-1: none yet).
+        energy: The packet's energy [J].
+        q: The arm's joint coordinates at this tick (n,) [rad].
+        M: Its joint inertia (n, n) [kg m^2].
+        J: Its task Jacobian (m, n).
+        v: Its joint velocity (n,) [rad/s].
+        xdot: Its task velocity (m,) [m/s].
+        f_rx: The received task force (m,) [N].
+        local: What the site adds to J^T f (n,) [N m] (gravity, a local null-space torque).
+        limit: |tau| bound (n,) [N m].
+        dt: Sample period [s].
+        tau_out: The joint torque (n,) [N m], written in place.
+        f_out: The force applied (m,) [N], written in place.
 
     Returns:
         (some entry was clipped, the port power f_out . xdot [W]).
@@ -237,7 +258,7 @@ def gated_force_torque(books, prm, held, seq, energy, q, M, J, v, xdot, f_rx, lo
     s = _largest_scale(a, b, _budget(books, prm, dt))
     for i in range(f_rx.shape[0]):
         f_out[i] = f_rx[i] if s == 1.0 else s * f_rx[i]
-    clipped, power = _applied_torque(J, f_out, local, limit, xdot, tau_out)
+    clipped, power = port_torque(J, f_out, local, limit, xdot, tau_out)
     _hold(held, tau_out, local, 1.0)
     return clipped, power
 

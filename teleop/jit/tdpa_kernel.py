@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 from teleop.jit.compile import njit, njit_inline
-from teleop.jit.site_kernel import _applied_torque
+from teleop.jit.port_torque import port_torque
 from teleop.jit.small_matrix import matmul_nt, matvec_t, spd_solve
 
 E_IN, E_OUT, E_PC, E_IN_REMOTE, W_OBSERVED, DISSIPATED = 0, 1, 2, 3, 4, 5
@@ -62,20 +62,33 @@ def impedance_torque(books, prm, J, xdot, f_rx, E_in_remote, dt, local, limit, t
                      f_out) -> tuple[bool, float]:  # fmt: skip
     """The impedance side's port in one call: :func:`impedance_sample`, then the torque.
 
-    ``prm`` = ``[damping_max, damping_force_max, velocity_min]``; the force f_out as
-    :func:`impedance_sample` at the port velocity xdot, then tau_out = J^T f_out + local
-    clipped to ``limit`` (:func:`~teleop.jit.site_kernel.applied_torque`).
+    The force f_out as :func:`impedance_sample` at the port velocity xdot, then tau_out =
+    J^T f_out + local clipped to ``limit`` (:func:`~teleop.jit.port_torque.port_torque`).
+
+    Args:
+        books: The port's books (BOOKS,) [J], updated in place.
+        prm: ``[damping_max [N s/m], damping_force_max [N], velocity_min [m/s]]``.
+        J: The arm's task Jacobian (m, n).
+        xdot: The port's task velocity (m,) [m/s].
+        f_rx: The received task force (m,) [N].
+        E_in_remote: The newest E_in the other side sent [J].
+        dt: Sample period [s].
+        local: What the site adds to J^T f (n,) [N m].
+        limit: |tau| bound (n,) [N m].
+        tau_out: The joint torque (n,) [N m], written in place.
+        f_out: The force applied (m,) [N], written in place.
 
     Returns:
         (some entry was clipped, the port power f_out . xdot [W]).
     """
     _impedance(books, xdot, f_rx, E_in_remote, dt, prm[0], prm[1], prm[2], f_out)
-    return _applied_torque(J, f_out, local, limit, xdot, tau_out)
+    return port_torque(J, f_out, local, limit, xdot, tau_out)
 
 
 @njit_inline
 def _impedance(books, v, f_rx, E_in_remote, dt, damping_max, damping_force_max, velocity_min,
                f_out) -> None:  # fmt: skip
+    """:func:`impedance_sample` for compiled callers (the force into ``f_out``, the books)."""
     m = v.shape[0]
     p, v2 = 0.0, 0.0
     for i in range(m):

@@ -175,7 +175,7 @@ class ImpedancePassivityController(_PortController):
 
     def __init__(self, params: TdpaParams | None = None):
         super().__init__(params)
-        p = self.params
+        p = self.params  # frozen: the kernel's copy of the three below stays theirs
         self._prm = np.array((p.damping_max, p.damping_force_max, p.velocity_min))
 
     def torque(self, J, xdot, f_rx, E_in_remote: float, dt: float, local, limit, tau_out):
@@ -183,6 +183,16 @@ class ImpedancePassivityController(_PortController):
 
         The force f as :meth:`force` at the port velocity xdot, and tau_out = J^T f + local
         [N m] clipped to ``limit`` (:func:`teleop.jit.tdpa_kernel.impedance_torque`).
+
+        Args:
+            J: The arm's task Jacobian (m, n).
+            xdot: Port velocity (m,) [m/s].
+            f_rx: Received force (m,) [N].
+            E_in_remote: Newest E_in the other side sent [J].
+            dt: Sample period [s].
+            local: What the site adds to J^T f (n,) [N m].
+            limit: |tau| bound (n,) [N m].
+            tau_out: The joint torque (n,) [N m], written in place.
 
         Returns:
             (f [N], some entry was clipped, the port power f . xdot [W]).

@@ -86,9 +86,17 @@ class SlavePassivity(_HeldTorque):
         return s
 
     def gated(self, s: RobotState, tau, offset, angles, dt: float):
-        """The site's own torque after the layer [N m]: tau itself, or s (tau - offset) + offset.
+        """The site's own torque after the layer [N m]: tau itself, or c (tau - offset) + offset.
 
-        ``s``: the site's arm's state; ``offset``: what the layer does not touch (gravity);
-        ``angles``: see :meth:`MasterPassivity.applied`.
+        Args:
+            s: The site's arm's state at this tick.
+            tau: The controller's torque for the arm (n,) [N m].
+            offset: What the layer does not touch (n,) [N m] (gravity).
+            angles: The arm's joint coordinates [rad] (None unless :attr:`books_work`).
+            dt: The site's sample period [s].
+
+        Returns:
+            ``tau`` itself when the layer leaves it whole (``none``: always), else the gated
+            torque with its factor c in [0, 1).
         """
         return tau

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from teleop.errors import TeleopError
 from teleop.jit.tank_kernel import gated_force_torque, gated_torque, withdraw_transfer
 from teleop.passivity.energy_tank import EnergyTank, TankInbox, TankParams
 from teleop.robot.robot_state import RobotState
@@ -34,10 +35,20 @@ class SiteTank:
         self._held: np.ndarray | None = None  # held torque and sample start (tank_kernel)
 
     def _held_record(self, n: int) -> np.ndarray:
-        """The held torque and the last joint coordinates, ``[valid, scale, tau, offset, q]``."""
-        if self._held is None:
-            self._held = np.zeros(2 + 3 * n)
-        return self._held
+        """The held torque and the last joint coordinates, ``[valid, scale, tau, offset, q]``.
+
+        Made at the first tick of a run for its arm's n joints; another n before a ``reset``
+        is refused (:class:`~teleop.errors.TeleopError`), since the kernels do not check.
+        """
+        held = self._held
+        if held is None:
+            held = self._held = np.zeros(2 + 3 * n)
+        elif len(held) != 2 + 3 * n:
+            raise TeleopError(
+                f"tank layer holds the torque of {(len(held) - 2) // 3} joints, got {n}; "
+                "a layer serves one arm: reset() it before another"
+            )
+        return held
 
     @property
     def E_pc(self) -> float:
