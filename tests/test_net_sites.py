@@ -115,6 +115,23 @@ def test_a_delayed_lossy_real_link_stays_passive_with_wall_contact(tmp_path, pas
         assert s["link"]["H_J"]["min"] >= 0.0
 
 
+def test_the_sites_send_at_the_tables_packet_rate_and_apply_its_burst_loss(tmp_path):
+    duration, rate = 2.0, 250.0  # [s], [Hz]
+    extra = ["--set", f"link.rate_hz={rate}", "--set", "link.burst_loss={enter=0.05,leave=0.5}"]
+    with site_pair(tmp_path, "paper", duration, extra) as (master, slave, _):
+        assert master.finish(duration + 90) == 0, master.stderr
+        assert slave.finish(30) == 0, slave.stderr
+    for site in ("master", "slave"):
+        s = summary(tmp_path / site)
+        assert s["net"]["rate_hz"] == rate
+        assert s["net"]["burst_loss"] == {"enter": 0.05, "leave": 0.5}
+        packets = s["packets"]
+        assert abs(packets["sent"] - rate * duration) <= 5  # not one a tick: 2000
+        assert packets["wire_lost"] <= 2  # loopback: a packet skipped by the rate is no loss
+        # bursts of 2 packets on average, 9 % of them (enter / (enter + leave)) on average
+        assert 0.02 * rate * duration < packets["impairment_lost"] < 0.2 * rate * duration
+
+
 def test_the_slave_holds_when_the_master_is_killed_and_stops_with_its_log(tmp_path):
     extra = ["--peer-timeout", "1.5"]
     with site_pair(tmp_path, "paper", 20.0, extra) as (master, slave, _):

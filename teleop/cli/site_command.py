@@ -15,15 +15,15 @@ from pathlib import Path
 from teleop.cli import run_command
 from teleop.cli.output_folder import OutputFolder, discard
 from teleop.cli.run_command import add_set_option, config_from_args, write_run
+from teleop.cli.site_link_flags import net_params, watchdog_params
 from teleop.cli.stop_request import StopRequest
 from teleop.configs.pair_config import PairConfig
 from teleop.errors import ConfigError
-from teleop.link.simulated_channel import JITTERS, ChannelParams
+from teleop.link.simulated_channel import JITTERS
 from teleop.net.build import ROLES, NetParams, site_loop
 from teleop.net.ros2_joint_states import JointStatePublisher
 from teleop.net.site_loop import SiteRun
 from teleop.net.udp_channel import UdpEndpoint
-from teleop.net.watchdog import WatchdogParams
 from teleop.simulation.scenario import Scenario
 from teleop.sites.site_passivity import PASSIVITY
 
@@ -84,55 +84,6 @@ def add_parser(sub) -> None:
         "--ros2-every", type=int, default=10, help="publish every N ticks (10: 100 Hz at 1 kHz)"
     )
     p.set_defaults(handler=run)
-
-
-def net_params(args: argparse.Namespace, table=None) -> NetParams:
-    """The impairments, passivity layer and watchdog: the flags, else the ``[link]`` table."""
-    delay = _directions(args.delay_ms, table, "delay_ms")
-    jitter = _directions(args.jitter_ms, table, "jitter_ms")
-    loss = _directions(args.loss, table, "loss")
-    kind = _scalar(args.jitter, table, "jitter", "uniform")
-    params = [ChannelParams(1e-3 * delay[i], 1e-3 * jitter[i], kind, loss[i]) for i in (0, 1)]
-    seed = _scalar(args.seed, table, "seed", 0)
-    passivity = _scalar(args.passivity, table, "passivity", "none")
-    return NetParams(params[0], params[1], seed, passivity, _watchdog(args))
-
-
-def _directions(flag: list[float] | None, table, key: str) -> tuple[float, float]:
-    """(master->slave, slave->master) from a flag's one or two values, or the table, or 0."""
-    if flag is not None:
-        if len(flag) not in (1, 2):
-            name = "--" + key.replace("_", "-")
-            raise ConfigError(f"{name} takes one value or two (master->slave slave->master)")
-        return flag[0], flag[-1]
-    if table is None:
-        return 0.0, 0.0
-    return table.direction(key, 0), table.direction(key, 1)
-
-
-def _scalar(flag, table, key: str, default):
-    """A flag's value, or the table's, or the default."""
-    if flag is not None:
-        return flag
-    return default if table is None else getattr(table, key)
-
-
-def _watchdog(args: argparse.Namespace) -> WatchdogParams:
-    for name, value in (
-        ("--watchdog-ms", args.watchdog_ms),
-        ("--fade-ms", args.fade_ms),
-        ("--connect-timeout", args.connect_timeout),
-        ("--peer-timeout", args.peer_timeout),
-    ):
-        if not value > 0:
-            raise ConfigError(f"{name} = {value!r} must be positive")
-    return WatchdogParams(
-        1e-3 * args.watchdog_ms,
-        min(0.01, 0.2e-3 * args.watchdog_ms),
-        1e-3 * args.fade_ms,
-        args.peer_timeout,
-        args.connect_timeout,
-    )
 
 
 def _peer(text: str | None, role: str) -> Peer:
@@ -211,7 +162,7 @@ def run(args: argparse.Namespace) -> int:
     """Check the inputs, wait for the peer, run, write the site's run folder."""
     peer = _checked_flags(args)
     config = _site_config(args)
-    net = net_params(args, getattr(config.model, "link", None))
+    net = net_params(args, getattr(config.model, "link", None), config["control_rate_hz"])
     config_file = Path(args.config) if Path(args.config).is_file() else None
     folder = OutputFolder.check(args.out, f"{config['name']}-{args.role}", config_file, args.force)
     _renice(args.nice)
@@ -231,7 +182,7 @@ def _checked_flags(args: argparse.Namespace) -> Peer:
     if args.role == "slave" and args.listen is None:
         raise ConfigError("teleop site slave needs --listen PORT (where the master sends)")
     peer = _peer(args.peer, args.role)
-    _watchdog(args)
+    watchdog_params(args)
     if args.ros2_every < 1:
         raise ConfigError(f"--ros2-every {args.ros2_every}: give a number of ticks >= 1")
     return peer

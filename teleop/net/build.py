@@ -33,6 +33,9 @@ class NetParams:
         seed: Seed of the impairments' generators.
         passivity: ``"none"``, ``"tdpa"`` or ``"tank"``.
         watchdog: The watchdog's thresholds.
+        rate_hz: Packets per second each site sends [Hz], or None: one at every control
+            tick (a rate below the control rate sends at the ticks where a new packet
+            period has begun, and the receiver holds the newest).
     """
 
     master_to_slave: ChannelParams = ChannelParams()
@@ -40,6 +43,7 @@ class NetParams:
     seed: int = 0
     passivity: str = "none"
     watchdog: WatchdogParams = field(default_factory=WatchdogParams)
+    rate_hz: float | None = None
 
     def block(self) -> dict:
         """The summary's description of the impairments and the passivity layer."""
@@ -49,6 +53,10 @@ class NetParams:
             "jitter_ms": [1e3 * a.jitter_s, 1e3 * b.jitter_s],
             "jitter": a.jitter,
             "loss": [a.loss, b.loss],
+            "burst_loss": None
+            if a.burst_enter == 0
+            else {"enter": a.burst_enter, "leave": a.burst_leave},
+            "rate_hz": self.rate_hz,
             "seed": self.seed,
             "passivity": self.passivity,
         }
@@ -104,10 +112,11 @@ def _build(role: str, scenario: Scenario, endpoint: UdpEndpoint, net: NetParams)
     states = state_codec(master.update(scenario.q1_0, np.zeros(master.nv)))
     forces = force_codec(master.task_dim)
     rng_ms, rng_sm = (np.random.default_rng(s) for s in np.random.SeedSequence(net.seed).spawn(2))
+    sending = ChannelParams(rate_hz=net.rate_hz)  # the sender's end: its packet rate only
     slave_rx = role == "slave"
     link = Link(
-        UdpChannel(endpoint, states, net.master_to_slave if slave_rx else None, rng_ms),
-        UdpChannel(endpoint, forces, None if slave_rx else net.slave_to_master, rng_sm),
+        UdpChannel(endpoint, states, net.master_to_slave if slave_rx else sending, rng_ms),
+        UdpChannel(endpoint, forces, sending if slave_rx else net.slave_to_master, rng_sm),
     )
     saturate = scenario.config.model.saturate_torques
     table = scenario.config.model.link  # its [link.tdpa] and [link.tank] parameters

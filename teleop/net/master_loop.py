@@ -83,8 +83,8 @@ class MasterLoop(SiteLoop):
         packet = self.site.sense(
             t, self._seq, s1, self.dt, load.tau if self.true_torque else None, clutch, out.ready(t)
         )
-        self._seq += 1
-        out.send(t, packet)
+        if out.send(t, packet):  # one sequence number per packet sent (a packet rate skips)
+            self._seq += 1
         rx, state, gain = self.receive()
         act = self.site.act(s1, self._faded(rx, gain), self.dt)
         self.tau = act.tau1

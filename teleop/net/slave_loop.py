@@ -41,6 +41,7 @@ class SlaveLoop(SiteLoop):
         self._x1_start = master.update(scenario.q1_0, np.zeros(master.nv)).x[: self.k]
         self.W_ctrl = self.W_env = self.W_port = 0.0
         self.tau = np.zeros(self.robot.nv)  # the torque applied at the last tick [N m]
+        self._seq = 0  # the next force packet's sequence number (one per packet sent)
 
     @property
     def incoming(self):
@@ -68,7 +69,8 @@ class SlaveLoop(SiteLoop):
         packet = self._held(rx) if state == LOST else rx
         step = self.site.control(packet, s2, load.tau, self.dt)
         out = self.outgoing
-        out.send(t, self.site.packet(t, k, step.f1, out.ready(t)))
+        if out.send(t, self.site.packet(t, self._seq, step.f1, out.ready(t))):
+            self._seq += 1
         self.W_port += step.power * self.dt
         o = step.out
         self.tau = o.tau2

@@ -1,0 +1,78 @@
+"""What ``teleop site`` does besides the sockets, from its flags and the config's ``[link]``.
+
+Each of ``--delay-ms``, ``--jitter-ms``, ``--jitter``, ``--loss``, ``--seed`` and
+``--passivity`` overrides the table's key; the table's burst loss (Gilbert-Elliott) is applied
+with the rest of the impairment on the receiving side, and its packet rate ``rate_hz`` by the
+sender (docs/network.md).
+"""
+
+from __future__ import annotations
+
+import argparse
+
+from teleop.errors import ConfigError
+from teleop.link.simulated_channel import ChannelParams
+from teleop.net.build import NetParams
+from teleop.net.watchdog import WatchdogParams
+
+
+def net_params(args: argparse.Namespace, table=None, control_rate_hz: float = 1000.0) -> NetParams:
+    """The impairments, packet rate, passivity layer and watchdog: the flags, else the table.
+
+    Args:
+        args: The command's flags.
+        table: The config's ``[link]`` table (a ``LinkConfig``), or None.
+        control_rate_hz: The sites' control rate [Hz]: a ``rate_hz`` equal to it is no limit.
+    """
+    delay = _directions(args.delay_ms, table, "delay_ms")
+    jitter = _directions(args.jitter_ms, table, "jitter_ms")
+    loss = _directions(args.loss, table, "loss")
+    kind = _scalar(args.jitter, table, "jitter", "uniform")
+    burst = None if table is None else table.burst_loss
+    enter, leave = (0.0, 1.0) if burst is None else (burst.enter, burst.leave)
+    rate = None if table is None or table.rate_hz == control_rate_hz else table.rate_hz
+    params = [
+        ChannelParams(1e-3 * delay[i], 1e-3 * jitter[i], kind, loss[i], enter, leave)
+        for i in (0, 1)
+    ]
+    seed = _scalar(args.seed, table, "seed", 0)
+    passivity = _scalar(args.passivity, table, "passivity", "none")
+    return NetParams(params[0], params[1], seed, passivity, watchdog_params(args), rate)
+
+
+def watchdog_params(args: argparse.Namespace) -> WatchdogParams:
+    """The watchdog's thresholds from ``--watchdog-ms``, ``--fade-ms`` and the timeouts."""
+    for name, value in (
+        ("--watchdog-ms", args.watchdog_ms),
+        ("--fade-ms", args.fade_ms),
+        ("--connect-timeout", args.connect_timeout),
+        ("--peer-timeout", args.peer_timeout),
+    ):
+        if not value > 0:
+            raise ConfigError(f"{name} = {value!r} must be positive")
+    return WatchdogParams(
+        1e-3 * args.watchdog_ms,
+        min(0.01, 0.2e-3 * args.watchdog_ms),
+        1e-3 * args.fade_ms,
+        args.peer_timeout,
+        args.connect_timeout,
+    )
+
+
+def _directions(flag: list[float] | None, table, key: str) -> tuple[float, float]:
+    """(master->slave, slave->master) from a flag's one or two values, or the table, or 0."""
+    if flag is not None:
+        if len(flag) not in (1, 2):
+            name = "--" + key.replace("_", "-")
+            raise ConfigError(f"{name} takes one value or two (master->slave slave->master)")
+        return flag[0], flag[-1]
+    if table is None:
+        return 0.0, 0.0
+    return table.direction(key, 0), table.direction(key, 1)
+
+
+def _scalar(flag, table, key: str, default):
+    """A flag's value, or the table's, or the default."""
+    if flag is not None:
+        return flag
+    return default if table is None else getattr(table, key)
