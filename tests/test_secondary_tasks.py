@@ -99,3 +99,38 @@ def test_joint_limit_task_ignores_unlimited_joints():
     q = np.array([0.5, 3.0, 0.0])
     np.testing.assert_allclose(task.gradient(q), [0.5 / 4 / 2, 0.0, -1.0 / 4 / 2])
     assert task.cost(q) == pytest.approx((0.25**2 + 0.5**2) / 4)
+
+
+def test_joint_tasks_take_a_continuous_joint_the_short_way_round():
+    continuous = np.array([False, True])
+    reference = JointReferenceTask(np.array([0.0, -np.pi + 0.01]), continuous=continuous)
+    across = np.array([0.2, np.pi - 0.01])  # 0.02 rad from the reference, across the cut
+    np.testing.assert_allclose(reference.gradient(across), [0.2, -0.02], atol=1e-12)
+    assert reference.cost(across) == pytest.approx(0.5 * (0.2**2 + 0.02**2), rel=1e-9)
+    difference = JointDifferenceTask(0, 1, continuous)
+    q = np.array([np.pi - 0.01, -np.pi + 0.02])
+    np.testing.assert_allclose(difference.gradient(q), [-0.06, 0.06], atol=1e-12)
+    for task in (reference, difference):  # away from the half-turn: the gradient of the cost
+        for q in (np.array([0.3, 2.9]), np.array([-0.4, -3.0]), np.array([1.0, 0.5])):
+            np.testing.assert_allclose(task.gradient(q), fd_gradient(task, q), atol=1e-7)
+    unwrapped = JointReferenceTask(np.array([0.0, -np.pi + 0.01]))  # a revolute joint
+    assert unwrapped.gradient(across)[1] == pytest.approx(2 * np.pi - 0.02)
+
+
+def test_joint_limits_are_given_per_joint_coordinate_for_an_arm_with_continuous_joints(kinova):
+    limits = kinova.limits
+    assert limits.angle_lower.shape == limits.continuous.shape == (kinova.nv,)
+    model = kinova.model
+    for joint in model.joints[1:]:
+        v = joint.idx_v
+        if joint.nq == 2:  # continuous: stored as (cos, sin), unlimited
+            assert limits.continuous[v] and np.isinf(limits.angle_lower[v])
+        else:
+            assert not limits.continuous[v]
+            assert limits.angle_lower[v] == limits.lower[joint.idx_q]
+            assert limits.angle_upper[v] == limits.upper[joint.idx_q]
+    assert limits.continuous.any() and not limits.continuous.all()
+    task = JointLimitTask(limits)
+    theta = kinova.angles(kinova.neutral())
+    assert task.gradient(theta).shape == (kinova.nv,)
+    np.testing.assert_allclose(task.gradient(theta), fd_gradient(task, theta), atol=1e-7)

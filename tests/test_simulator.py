@@ -176,3 +176,15 @@ def test_plants_given_to_the_simulator_replace_the_default_ones(paper_scenario):
     gap = np.abs(ours.log.block("x2") - rk4.log.block("x2")).max()
     assert 0 < gap < 1e-4  # [m]: another integrator, the same motion
     assert energy_figures(ours.log)["balance_residual_rel"] < 1e-4
+
+
+def test_joint_limit_excess_counts_the_revolute_joints_of_an_arm_with_continuous_ones(kinova):
+    from teleop.simulation.summary import _limit_excess
+
+    limits = kinova.limits
+    revolute = int(np.flatnonzero(np.isfinite(limits.angle_lower))[0])
+    theta = np.tile(limits.center, (3, 1))  # mid-range, 0 for the continuous joints
+    theta[1, revolute] = limits.angle_lower[revolute] - 0.05  # [rad] below its limit
+    theta[2, limits.continuous] = 3.0  # continuous joints: anywhere
+    assert _limit_excess(theta, limits) == pytest.approx(0.05, rel=1e-9)
+    assert _limit_excess(theta[[0, 2]], limits) == 0.0

@@ -17,12 +17,27 @@ class JointLimits:
         upper: Upper position limits (nq,) [rad or m]; +inf where the URDF has none.
         velocity: Velocity limits (nv,) [rad/s]; +inf where the URDF has none.
         effort: Effort limits (nv,) [N m]; +inf where the URDF has none.
+        angle_lower: Lower limits of the joint coordinates of ``RobotModel.angles`` (nv,)
+            [rad or m] (default: ``lower``, for an arm whose q are its joint coordinates).
+        angle_upper: Upper limits of the joint coordinates (nv,) [rad or m].
+        continuous: Which joint coordinates are the angle of a continuous joint (nv,): no
+            limits, and the angle wraps at +-pi (Pinocchio stores the joint as cos, sin).
     """
 
     lower: np.ndarray
     upper: np.ndarray
     velocity: np.ndarray
     effort: np.ndarray
+    angle_lower: np.ndarray | None = None
+    angle_upper: np.ndarray | None = None
+    continuous: np.ndarray | None = None
+
+    def __post_init__(self):
+        if self.angle_lower is None:  # one coordinate per joint: q are the joint coordinates
+            object.__setattr__(self, "angle_lower", self.lower)
+            object.__setattr__(self, "angle_upper", self.upper)
+        if self.continuous is None:
+            object.__setattr__(self, "continuous", np.zeros(len(self.angle_lower), bool))
 
     @classmethod
     def from_model(cls, model: pin.Model) -> JointLimits:
@@ -45,7 +60,17 @@ class JointLimits:
                 upper[joint.idx_q : joint.idx_q + joint.nq] = np.inf
         none = lower >= upper
         lower[none], upper[none] = -np.inf, np.inf
-        return cls(lower=lower, upper=upper, velocity=velocity, effort=effort)
+        angle_lower, angle_upper = np.full(model.nv, -np.inf), np.full(model.nv, np.inf)
+        continuous = np.zeros(model.nv, bool)
+        for joint in model.joints[1:]:
+            if joint.idx_v < 0:
+                continue
+            if joint.nq == joint.nv == 1:
+                angle_lower[joint.idx_v] = lower[joint.idx_q]
+                angle_upper[joint.idx_v] = upper[joint.idx_q]
+            elif joint.nq == 2 and joint.nv == 1:
+                continuous[joint.idx_v] = True
+        return cls(lower, upper, velocity, effort, angle_lower, angle_upper, continuous)
 
     def violation(self, q: np.ndarray, tol: float = 0.0) -> np.ndarray:
         """Boolean mask of the coordinates of q outside [lower - tol, upper + tol]."""
@@ -53,8 +78,9 @@ class JointLimits:
 
     @property
     def center(self) -> np.ndarray:
-        """Middle of the position range (nq,); 0 where a joint has no limits."""
-        finite = np.isfinite(self.lower) & np.isfinite(self.upper)
-        center = np.zeros_like(self.lower)
-        center[finite] = 0.5 * (self.lower[finite] + self.upper[finite])
+        """Middle of each joint coordinate's range (nv,) [rad or m]; 0 where it has none."""
+        lo, hi = self.angle_lower, self.angle_upper
+        finite = np.isfinite(lo) & np.isfinite(hi)
+        center = np.zeros_like(lo)
+        center[finite] = 0.5 * (lo[finite] + hi[finite])
         return center

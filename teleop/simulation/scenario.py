@@ -194,12 +194,13 @@ def _null_space(
     theta0 = slave.angles(s2.q)
     for spec in section.tasks:
         if spec.type == "joint_difference":
-            task: SecondaryTask = JointDifferenceTask(*spec.joints)
+            task: SecondaryTask = JointDifferenceTask(*spec.joints, slave.limits.continuous)
         elif spec.type in ("joint_reference", "joint_centering"):
             q_ref = getattr(spec, "q_ref", None)
             task = JointReferenceTask(
                 theta0 if q_ref is None else np.asarray(q_ref, float),
                 None if spec.weights is None else _vec(spec.weights, slave.nv),
+                slave.limits.continuous,
             )
         elif spec.type == "joint_limits":
             task = JointLimitTask(slave.limits)

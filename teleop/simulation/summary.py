@@ -18,10 +18,10 @@ TERM_WORKS = COLUMNS
 
 
 def _limit_excess(angles: np.ndarray, limits) -> float:
-    """Largest excursion [rad] of logged joint coordinates beyond the limits (0: none)."""
-    if limits is None or limits.lower.shape[0] != angles.shape[1]:
+    """Largest excursion [rad] of logged joint coordinates beyond their limits (0: none)."""
+    if limits is None:
         return 0.0
-    excess = np.maximum(angles - limits.upper, limits.lower - angles)
+    excess = np.maximum(angles - limits.angle_upper, limits.angle_lower - angles)
     return float(max(excess.max(), 0.0))
 
 

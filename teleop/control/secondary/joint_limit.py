@@ -20,9 +20,10 @@ class JointLimitTask(SecondaryTask):
     name = "joint_limits"
 
     def __init__(self, limits: JointLimits):
-        finite = np.isfinite(limits.lower) & np.isfinite(limits.upper)
+        lo, hi = limits.angle_lower, limits.angle_upper  # of the joint coordinates (nv,)
+        finite = np.isfinite(lo) & np.isfinite(hi)
         self.center = limits.center
-        span = np.where(finite, limits.upper - limits.lower, 1.0)
+        span = np.where(finite, hi - lo, 1.0)
         self.scale = np.where(finite, 1.0 / span, 0.0)
         self.n = max(int(finite.sum()), 1)
 
