@@ -45,14 +45,14 @@ def initial_configuration(
 
 
 def _angle_bounds(robot: Robot, margin: float) -> tuple[np.ndarray, np.ndarray]:
-    """Sampling bounds (nv,) [rad] in joint coordinates: the middle of each range."""
-    lim, model = robot.limits, robot.model
+    """Sampling bounds (nv,) [rad] in joint coordinates: the middle of each range.
+
+    +-pi/2 for a joint coordinate without finite limits (a continuous joint's angle).
+    """
+    lim = robot.limits
+    lower, upper = lim.angle_lower, lim.angle_upper
     lo, hi = np.full(robot.nv, -np.pi / 2), np.full(robot.nv, np.pi / 2)
-    for joint in model.joints[1:]:
-        if joint.idx_v < 0 or joint.nv != 1 or joint.nq != 1:
-            continue
-        lower, upper = lim.lower[joint.idx_q], lim.upper[joint.idx_q]
-        if np.isfinite(lower) and np.isfinite(upper):
-            span = upper - lower
-            lo[joint.idx_v], hi[joint.idx_v] = lower + margin * span, upper - margin * span
+    finite = np.isfinite(lower) & np.isfinite(upper)
+    span = upper[finite] - lower[finite]
+    lo[finite], hi[finite] = lower[finite] + margin * span, upper[finite] - margin * span
     return lo, hi
