@@ -35,6 +35,7 @@ def test_a_point_that_raises_is_a_result_with_its_cause_not_an_error(tmp_path, m
     failure = json.loads((target / FAILURE_FILE).read_text())
     assert failure["cause"] == outcome.failed and "broken" in failure["traceback"]
     assert PairConfig.load(target / "config.toml").data == _config().data
-    row = point_row(Point(1, "0001-def", {"null_space.gain": 2.0}, _config()), target)
+    point = Point(1, "0001-def", {"null_space.gain": 2.0}, _config())
+    row = point_row(point, {"null_space.gain": 2.0}, target)
     assert row["status"] == "failed" and row["cause"] == outcome.failed
     assert row["null_space.gain"] == 2.0 and math.isnan(row["coordination_error_rms_m"])

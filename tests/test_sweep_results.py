@@ -2,7 +2,10 @@
 
 import math
 
-from teleop.sweep.results import NUMBERS, axis_value, figures, status
+import pyarrow.parquet as pq
+
+from teleop.sweep.plan import Point
+from teleop.sweep.results import NUMBERS, axis_cells, column_cells, figures, status, write_table
 
 
 def _summary(**changes):
@@ -48,7 +51,33 @@ def test_status_separates_stable_unstable_diverged_and_failed():
     assert status(figures(_summary()) | {"failed": True}) == "failed"
 
 
-def test_axis_cells_show_equal_lists_as_their_number_and_others_as_json():
-    assert axis_value([150.0, 150.0]) == 150.0
-    assert axis_value([7.5, 5.0]) == "[7.5, 5.0]"
-    assert axis_value("tank") == "tank" and axis_value(10) == 10
+def test_an_axis_of_numbers_or_equal_entry_lists_is_a_column_of_numbers():
+    assert column_cells([[150.0, 150.0], [15, 15]]) == [150.0, 15.0]
+    assert column_cells([0, 10, 25.5]) == [0, 10, 25.5]
+    assert column_cells(["none", "tank"]) == ["none", "tank"]
+    assert column_cells([True, False]) == [True, False]
+
+
+def test_an_axis_that_mixes_equal_and_unequal_lists_is_json_text_for_every_value():
+    assert column_cells([[15.0, 15.0], [15.0, 150.0]]) == ["[15.0, 15.0]", "[15.0, 150.0]"]
+    assert column_cells([[7.5, 5.0]]) == ["[7.5, 5.0]"]
+    assert column_cells([True, 1.0]) == ["true", "1.0"]  # one type per column
+    assert column_cells([[{"type": "joint_limits"}], [[1, 1]]])[1] == "[[1, 1]]"
+
+
+def test_a_table_with_a_mixed_list_axis_is_written_with_one_type_per_column(tmp_path):
+    values = [[15.0, 15.0], [15.0, 150.0], [150.0, 150.0]]
+    points = [
+        Point(i, f"{i:04d}-0", {"walls.0.stiffness": v, "link.delay_ms": d}, None)
+        for i, (v, d) in enumerate(zip(values, [0, 10, 25.0], strict=True))
+    ]
+    cells = axis_cells(points)
+    write_table([{"point": p.id} | cells[p.id] for p in points], tmp_path)  # ArrowInvalid before
+    table = pq.read_table(tmp_path / "results.parquet")
+    assert table.column("walls.0.stiffness").to_pylist() == [
+        "[15.0, 15.0]",
+        "[15.0, 150.0]",
+        "[150.0, 150.0]",
+    ]
+    assert table.column("link.delay_ms").to_pylist() == [0.0, 10.0, 25.0]
+    assert (tmp_path / "results.csv").read_text().count("\n") == 4

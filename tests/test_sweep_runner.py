@@ -1,8 +1,10 @@
 """Sweeps on Dask: a LocalCluster, a scheduler and a worker started as processes, and the
 same four runs done one by one with ``teleop run --set``, give the same table; ``--resume``
-after an interrupted sweep runs only the missing points."""
+after an interrupted sweep runs only the missing points; an axis of mixed lists keeps its table;
+a point that raises in the warm-up is a result, not the end of the sweep."""
 
 import json
+import logging
 import math
 import os
 import signal
@@ -10,11 +12,13 @@ import socket
 import subprocess
 import sys
 import time
+from contextlib import contextmanager
 from pathlib import Path
 
 import pytest
 
 from teleop.cli.main import main
+from teleop.simulation.scenario import Scenario
 from teleop.sweep.results import NUMBERS, figures, read_table
 
 SPEC = """
@@ -164,3 +168,62 @@ def _finished(out: Path) -> set[str]:
     if not points.is_dir():
         return set()
     return {p.name for p in points.iterdir() if not p.name.startswith(".")}
+
+
+@pytest.fixture
+def in_process_dask(monkeypatch):
+    """Sweeps on one worker thread of this process (so that a monkeypatch reaches the points)."""
+    from distributed import Client
+
+    @contextmanager
+    def client(workers, scheduler, timeout_s=10.0):
+        options = {"n_workers": 1, "threads_per_worker": 1, "dashboard_address": None}
+        with Client(processes=False, silence_logs=logging.ERROR, **options) as local:
+            yield local
+
+    monkeypatch.setattr("teleop.sweep.runner.dask_client", client)
+
+
+TINY = 'base = "paper"\nduration_s = 0.02\nintegrator = "semi_implicit"\n[axes]\n'
+QUIET = ["--quiet", "--no-plots"]
+
+
+def test_an_axis_mixing_equal_and_unequal_lists_keeps_its_table_also_on_resume(
+    tmp_path, in_process_dask
+):
+    spec = tmp_path / "mixed.toml"
+    spec.write_text(TINY + '"walls.0.stiffness" = [[15.0, 15.0], [15.0, 150.0]]\n')
+    out = tmp_path / "mixed"
+    for resume in ([], ["--resume"]):
+        assert main(["sweep", str(spec), "--out", str(out), *QUIET, *resume]) == 0
+        rows = read_table(out)
+        assert [r["walls.0.stiffness"] for r in rows] == ["[15.0, 15.0]", "[15.0, 150.0]"]
+        assert [r["status"] for r in rows] == ["stable", "stable"]
+        assert (out / "results.csv").read_text().count("[15.0, 150.0]") == 1
+
+
+def test_a_point_that_raises_in_the_warm_up_fails_on_its_worker_and_the_sweep_goes_on(
+    tmp_path, capsys, monkeypatch, in_process_dask
+):
+    run = Scenario.run
+
+    def raising_for_gain_1(scenario, *args, **kwargs):
+        if scenario.config["null_space"]["gain"] == 1.0:
+            raise ValueError("operands could not be broadcast together")
+        return run(scenario, *args, **kwargs)
+
+    monkeypatch.setattr(Scenario, "run", raising_for_gain_1)
+    spec = tmp_path / "raising.toml"
+    spec.write_text(TINY + '"null_space.gain" = [1.0, 3.0]\n')
+    out = tmp_path / "raising"
+    assert main(["sweep", str(spec), "--out", str(out), *QUIET]) == 0  # a traceback before
+    assert "2 points run, 0 skipped (already finished), 1 failed" in capsys.readouterr().out
+    rows = read_table(out)
+    assert [r["status"] for r in rows] == ["failed", "stable"]
+    assert rows[0]["cause"] == "ValueError: operands could not be broadcast together"
+    failure = json.loads((out / "points" / rows[0]["point"] / "failure.json").read_text())
+    assert "raising_for_gain_1" in failure["traceback"]
+    # A failed point is a result: --resume keeps it and does not run it again.
+    assert main(["sweep", str(spec), "--out", str(out), *QUIET, "--resume"]) == 0
+    assert "0 points run, 2 skipped" in capsys.readouterr().out
+    assert [r["status"] for r in read_table(out)] == ["failed", "stable"]

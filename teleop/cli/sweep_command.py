@@ -7,8 +7,13 @@ import os
 import sys
 import time
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from teleop.errors import ConfigError
+
+if TYPE_CHECKING:
+    from teleop.sweep.plan import Point
+    from teleop.sweep.spec import SweepSpec
 
 EXIT_INTERRUPTED = 130
 
@@ -38,24 +43,12 @@ def sweep(args: argparse.Namespace) -> int:
     Exit codes: 0 done (failed or diverged points are results), 2 bad input (nothing
     written), 130 interrupted (every finished point is kept; ``--resume`` finishes it).
     """
-    from teleop.sweep.plan import plan
-    from teleop.sweep.runner import check_address, check_out, dask_client, run_sweep, warm_up
-    from teleop.sweep.spec import SweepSpec
+    from teleop.sweep.runner import dask_client, run_sweep, warm_up_any
 
-    spec = SweepSpec.load(args.spec)
-    if args.workers is not None and (args.workers < 1 or args.scheduler is not None):
-        raise ConfigError(
-            f"--workers {args.workers}: give a number of processes >= 1, and only without "
-            "--scheduler (the cluster has its own workers)"
-        )
-    if args.scheduler is not None:
-        check_address(args.scheduler)
-    out = Path(args.out or f"sweeps/{spec.name}-{time.strftime('%Y%m%d-%H%M%S')}").absolute()
-    check_out(out, args.resume)
-    points = plan(spec)
+    spec, out, points = _checked(args)
     print(f"teleop sweep {spec.name}: {len(points)} points checked; into {out}", flush=True)
     if args.scheduler is None:
-        warm_up(points[0])
+        warm_up_any(points)  # a point that raises here fails on its worker, with its cause
     workers = args.workers or os.cpu_count() or 1
     try:
         with dask_client(workers, args.scheduler) as client:
@@ -75,6 +68,35 @@ def sweep(args: argparse.Namespace) -> int:
     if not args.no_plots:
         _plot(out)
     return 0
+
+
+def _checked(args: argparse.Namespace) -> tuple[SweepSpec, Path, list[Point]]:
+    """The spec, the absolute ``--out`` and the points, all checked; nothing is written.
+
+    With ``--resume`` on a sweep folder, the folder's spec and points must be this sweep's.
+    """
+    from teleop.sweep.plan import plan
+    from teleop.sweep.resume import check_points, check_same_spec
+    from teleop.sweep.runner import check_address, check_out
+    from teleop.sweep.spec import SweepSpec
+
+    spec = SweepSpec.load(args.spec)
+    if args.workers is not None and (args.workers < 1 or args.scheduler is not None):
+        raise ConfigError(
+            f"--workers {args.workers}: give a number of processes >= 1, and only without "
+            "--scheduler (the cluster has its own workers)"
+        )
+    if args.scheduler is not None:
+        check_address(args.scheduler)
+    out = Path(args.out or f"sweeps/{spec.name}-{time.strftime('%Y%m%d-%H%M%S')}").absolute()
+    check_out(out, args.resume)
+    resuming = args.resume and out.is_dir() and any(out.iterdir())
+    if resuming:
+        check_same_spec(out, spec)
+    points = plan(spec)
+    if resuming:
+        check_points(out, points, spec.source)
+    return spec, out, points
 
 
 def sweep_plot(args: argparse.Namespace) -> int:

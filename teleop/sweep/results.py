@@ -1,10 +1,12 @@
 """The results table of a sweep: one row per point, from the point folders.
 
-Each row holds the point's id and status, its axis values (a list whose entries are all
-equal is shown as that number, e.g. ``walls.0.stiffness = [15, 15]`` as 15.0; any other list
-as JSON text), and the summary figures of its run (SI units in the column names; NaN where a
-figure does not exist, e.g. ``W_link_min_J`` without a link). The table goes to
-``results.parquet`` and ``results.csv``.
+Each row holds the point's id and status, its axis values (one cell type per axis, decided
+over all the sweep's points: numbers if every value of the axis is a number or a list of one
+repeated number, e.g. ``walls.0.stiffness = [15, 15]`` as 15.0; the values themselves if they
+are all strings (or all booleans); otherwise JSON text for every value of the axis, so that
+``[[15, 15], [15, 150]]`` is ``"[15, 15]"`` and ``"[15, 150]"``), and the summary figures of
+its run (SI units in the column names; NaN where a figure does not exist, e.g.
+``W_link_min_J`` without a link). The table goes to ``results.parquet`` and ``results.csv``.
 
 Status of a point:
 
@@ -112,9 +114,18 @@ def status(row: dict[str, Any]) -> str:
     return "stable"
 
 
-def point_row(point: Point, folder: Path, lost: str | None = None) -> dict[str, Any] | None:
-    """The row of a point from its folder (None: not run yet; ``lost``: its worker's error)."""
-    row: dict[str, Any] = {"point": point.id} | {k: axis_value(v) for k, v in point.values.items()}
+def point_row(
+    point: Point, cells: dict[str, Any], folder: Path, lost: str | None = None
+) -> dict[str, Any] | None:
+    """The row of a point from its folder (None: not run yet; ``lost``: its worker's error).
+
+    Args:
+        point: The point.
+        cells: Its axis cells (from :func:`axis_cells`).
+        folder: Its folder (``DIR/points/<id>``).
+        lost: The error of its Dask task, when its worker was lost.
+    """
+    row: dict[str, Any] = {"point": point.id} | cells
     if (folder / SUMMARY_FILE).is_file():
         row |= figures(read_summary(folder / SUMMARY_FILE)) | {"failed": False}
     elif (folder / FAILURE_FILE).is_file() or lost is not None:
@@ -141,13 +152,42 @@ def read_table(out: Path) -> list[dict[str, Any]]:
     return pq.read_table(out / PARQUET_FILE).to_pylist()
 
 
-def axis_value(value: Any) -> Any:
-    """A table cell for an axis value: lists of equal numbers as the number, others as JSON."""
-    if isinstance(value, list):
-        if value and all(isinstance(v, int | float) for v in value) and len(set(value)) == 1:
-            return float(value[0])
-        return json.dumps(value)
-    return value
+def axis_cells(points: list[Point]) -> dict[str, dict[str, Any]]:
+    """The axis cells of every point (point id -> key -> cell), one cell type per axis.
+
+    The type is decided over all the points, not the finished ones, so that a resumed sweep's
+    table has the same columns as the first one's (see the module docstring).
+    """
+    keys = list(dict.fromkeys(k for p in points for k in p.values))
+    columns = {k: column_cells([p.values[k] for p in points]) for k in keys}
+    return {p.id: {k: columns[k][i] for k in keys} for i, p in enumerate(points)}
+
+
+def column_cells(values: list[Any]) -> list[Any]:
+    """The cells of one axis's values, all of one type (numbers, strings or booleans, or JSON).
+
+    ``[[15, 15], [150, 150]]`` gives ``[15.0, 150.0]``; ``[[15, 15], [15, 150]]`` gives
+    ``["[15, 15]", "[15, 150]"]``; ``["none", "tank"]`` stays as it is.
+    """
+    numbers = [_number(v) for v in values]
+    if all(n is not None for n in numbers):
+        return numbers
+    if all(isinstance(v, str) for v in values) or all(isinstance(v, bool) for v in values):
+        return list(values)
+    return [json.dumps(v) for v in values]
+
+
+def _number(value: Any) -> int | float | None:
+    """A number as itself, a list of one repeated number as a float, anything else None."""
+    if _plain_number(value):
+        return value
+    if isinstance(value, list) and value and all(_plain_number(v) for v in value):
+        return float(value[0]) if len(set(value)) == 1 else None
+    return None
+
+
+def _plain_number(value: Any) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool)
 
 
 def _num(value: Any) -> float:

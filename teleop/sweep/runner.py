@@ -12,8 +12,9 @@ Each point is one Dask task (one process per worker, one thread each: the kernel
 GIL only between ticks, but a point is a serial loop). The workers load the compiled kernels
 from numba's on-disk cache (``teleop/jit/__pycache__``, or ``NUMBA_CACHE_DIR`` when set, which
 a LocalCluster's worker processes inherit): :func:`warm_up` compiles anything missing once, in
-this process, before the workers start. A point that raises, diverges or loses its worker is a
-row of the table, never the end of the sweep.
+this process, before the workers start (a point that raises there is left to fail on its
+worker). A point that raises, diverges or loses its worker is a row of the table, never the end
+of the sweep.
 """
 
 from __future__ import annotations
@@ -34,7 +35,7 @@ from teleop.simulation.scenario import Scenario
 from teleop.sweep.plan import Point
 from teleop.sweep.point_run import run_point
 from teleop.sweep.progress import SweepProgress
-from teleop.sweep.results import CSV_FILE, PARQUET_FILE, point_row, write_table
+from teleop.sweep.results import CSV_FILE, PARQUET_FILE, axis_cells, point_row, write_table
 from teleop.sweep.spec import SweepSpec
 
 SWEEP_FILE = "sweep.toml"
@@ -119,11 +120,27 @@ def dask_client(workers: int, scheduler: str | None, timeout_s: float = 10.0) ->
         yield client
 
 
-def warm_up(point: Point) -> None:
-    """Run two control ticks of ``point`` here, so the kernels it needs are in numba's cache."""
+def warm_up(point: Point) -> str | None:
+    """Run two control ticks of ``point`` here, so the kernels it needs are in numba's cache.
+
+    A point that raises does not stop the sweep: it fails again on its worker, where it is
+    recorded with its cause.
+
+    Returns:
+        None when the ticks ran, else the exception as ``"Type: message"``.
+    """
     config = point.config
     ticks = config.with_overrides(duration_s=2.0 / float(config["control_rate_hz"]))
-    Scenario.from_config(ticks).run()
+    try:
+        Scenario.from_config(ticks).run()
+    except Exception as err:  # noqa: BLE001 - a point that raises is a result of the sweep
+        return f"{type(err).__name__}: {err}"
+    return None
+
+
+def warm_up_any(points: list[Point], tries: int = 3) -> Point | None:
+    """Warm up on the first of ``points[:tries]`` that runs (None: all of them raised)."""
+    return next((p for p in points[:tries] if warm_up(p) is None), None)
 
 
 def run_sweep(
@@ -135,8 +152,9 @@ def run_sweep(
     propagates.
     """
     folder = out / POINTS_DIR
-    folder.mkdir(parents=True, exist_ok=True)
+    out.mkdir(parents=True, exist_ok=True)
     _write_spec(spec, out / SWEEP_FILE)
+    folder.mkdir(exist_ok=True)
     for stale in folder.glob(".*"):  # staging folders of a sweep that was stopped
         shutil.rmtree(stale, ignore_errors=True)
     todo = [p for p in points if not (folder / p.id).is_dir()]
@@ -146,7 +164,8 @@ def run_sweep(
         lost = _submit_all(client, todo, folder, logs, bar)
     finally:
         bar.close()
-        rows = [point_row(p, folder / p.id, lost.get(p.id)) for p in points]
+        cells = axis_cells(points)
+        rows = [point_row(p, cells[p.id], folder / p.id, lost.get(p.id)) for p in points]
         rows = [r for r in rows if r is not None]
         if rows:
             write_table(rows, out)
@@ -187,9 +206,6 @@ def _submit_all(client, todo: list[Point], folder: Path, logs: bool, bar) -> dic
 
 
 def _write_spec(spec: SweepSpec, path: Path) -> None:
-    raw = dict(spec.raw)
-    if isinstance(spec.base, str) and Path(spec.base).is_file():
-        raw["base"] = str(Path(spec.base).resolve())
     tmp = path.with_name(f".{path.name}.tmp")
-    tmp.write_text(tomli_w.dumps(raw))
+    tmp.write_text(tomli_w.dumps(spec.table()))
     tmp.replace(path)

@@ -151,10 +151,21 @@ class SweepSpec:
         rng = np.random.default_rng(self.seed)
         return [{a.key: a.draw(rng) for a in self.axes} for _ in range(self.samples)]
 
+    def table(self) -> dict:
+        """The spec as ``DIR/sweep.toml`` repeats it: its name, a file base as an absolute path."""
+        return dict(self.raw) | {"name": self.name, "base": resolved_base(self.base)}
+
     @property
     def keys(self) -> tuple[str, ...]:
         """The swept keys, in the spec's order."""
         return tuple(a.key for a in self.axes)
+
+
+def resolved_base(base: str | dict) -> str | dict:
+    """A base that is a file as its absolute path; a shipped name or a table as it is."""
+    if isinstance(base, str) and Path(base).is_file():
+        return str(Path(base).resolve())
+    return base
 
 
 def _flatten(table: Any, prefix: str = "", axes: bool = False):
