@@ -6,11 +6,11 @@ import mujoco
 import numpy as np
 import pytest
 
+from teleop.configs.objects_config import ObjectConfig
 from teleop.configs.pair_config import validate
 from teleop.environment.wall import Wall
 from teleop.errors import ConfigError
 from teleop.plants.objects import SceneObject, wall_box
-from teleop.plants.objects_config import ObjectConfig
 
 RADIUS = 0.01
 PAPER_WALL = Wall([((0.0, 0.0), (-1.0, 0.0)), ((0.0, -0.2), (0.0, 1.0))], 15.0, 5.0)

@@ -30,7 +30,7 @@ from teleop.configs.config_types import (
 )
 from teleop.configs.link_config import LinkConfig
 from teleop.configs.null_space_config import NullSpaceConfig
-from teleop.plants.objects_config import ObjectConfig
+from teleop.configs.objects_config import ObjectConfig
 
 Mode = Literal["paper", "consistent"]
 IntegratorName = Literal["rk4", "semi_implicit"]

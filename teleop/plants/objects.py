@@ -15,9 +15,9 @@ import mujoco
 import numpy as np
 import pinocchio as pin
 
+from teleop.configs.objects_config import ObjectConfig
 from teleop.environment.wall import Wall
 from teleop.errors import ConfigError
-from teleop.plants.objects_config import ObjectConfig
 
 _GEOM = {
     "box": mujoco.mjtGeom.mjGEOM_BOX,
