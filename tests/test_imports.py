@@ -4,8 +4,9 @@ An import cycle only shows when the cycle is entered at the right module: once a
 has completed the cycle's imports, every later import succeeds. So each module is imported
 first in a process of its own: one subprocess imports the third-party libraries teleop uses
 (learned from a second subprocess that imports all of teleop), then forks one child per
-module, before any teleop module is loaded, and the child imports that module alone. The
-fork keeps the numpy, Pinocchio, MuJoCo and numba imports out of each child's cost.
+module (two at a time), before any teleop module is loaded, and the child imports that
+module alone. The fork keeps the numpy, Pinocchio, MuJoCo and numba imports out of each
+child's cost (about 20 s for the ~180 modules on two cores).
 """
 
 from __future__ import annotations

@@ -138,6 +138,21 @@ def test_pushing_a_loose_box_moves_it_and_the_contact_torque_is_j_transpose_f(
     assert sum(plant.energy()) - energy0 == pytest.approx(works, rel=balance)
 
 
+def test_euler_step_works_are_h_tau_mean_velocity_with_the_contact_torque_it_feels(slave):
+    plant, tau, h = _box_in_the_way(slave, "semi_implicit"), np.array([0.3, 0.0, 0.0]), H
+    plant.step(0.0, tau, h)  # from now on the same torque is held: load() is the step's
+    touching = 0
+    for k in range(1, 400):
+        v0 = plant.v
+        load = plant.load(k * h, slave.task_kinematics(plant.q, v0))
+        step = plant.step(k * h, tau, h)
+        mean = 0.5 * (v0 + step.v)
+        assert step.W_control == pytest.approx(h * tau @ mean, rel=1e-13, abs=1e-18)
+        assert step.W_external == pytest.approx(h * load.tau @ mean, rel=1e-12, abs=1e-18)
+        touching += bool(np.any(load.tau))
+    assert touching >= 10
+
+
 def test_a_sphere_dropped_on_a_plane_comes_to_rest_on_it_with_weight_as_contact_force(panda):
     floor = SceneObject("plane", pos=(0.0, 0.0, 0.0))
     ball = SceneObject("sphere", size=(0.05,), pos=(1.5, 0.0, 0.3), mass_kg=0.2, name="ball")

@@ -9,8 +9,10 @@ import pytest
 
 from teleop.configs import PairConfig
 from teleop.environment import CompositeEnvironment, Wall
+from teleop.jit.semi_implicit_kernel import semi_implicit_works
 from teleop.plants.loads import EnvironmentLoad
 from teleop.plants.pinocchio_plant import RK4Plant, SemiImplicitPlant
+from teleop.plants.plant import ExternalLoad
 from teleop.simulation import Scenario, Simulator
 
 
@@ -85,3 +87,15 @@ def test_semi_implicit_plant_without_external_force_feels_none(two_scenarios):
     load = plant.load(0.0, a.slave.update(a.q2_0))
     assert load.f is None and np.all(load.tau == 0) and load.tau.shape == (3,)
     assert plant.step(0.0, np.ones(3), 1e-3).W_external == 0.0
+
+
+def test_semi_implicit_works_are_the_mean_velocity_rule_of_the_kernel(two_scenarios, rng):
+    a, _ = two_scenarios
+    tau, tau_ext, v0 = (rng.uniform(-0.3, 0.3, 3) for _ in range(3))
+    plant = SemiImplicitPlant(a.slave, lambda t, kin: ExternalLoad(tau_ext, None))
+    plant.reset(a.q2_0, v0)
+    step = plant.step(0.0, tau, 1e-3)
+    works = semi_implicit_works(v0, step.v, tau, tau_ext, 1e-3)  # the MuJoCo plant's
+    assert (step.W_control, step.W_external) == works
+    mean = 0.5 * (v0 + step.v)
+    np.testing.assert_allclose(works, [1e-3 * tau @ mean, 1e-3 * tau_ext @ mean], rtol=1e-14)

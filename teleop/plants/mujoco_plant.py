@@ -19,14 +19,17 @@ the load at the current state is the one under the last torque held.
 
 from __future__ import annotations
 
+from functools import partial
 from typing import NamedTuple
 
 import mujoco
 import numpy as np
 
+from teleop.jit.semi_implicit_kernel import semi_implicit_works
 from teleop.plants.mujoco_contacts import contact_force_on, contact_joint_torque
 from teleop.plants.mujoco_model import ArmModel, ArmOptions, build_arm
 from teleop.plants.plant import Energy, ExternalForce, ExternalLoad, Plant, PlantStep, StepStart
+from teleop.plants.rk4 import rk4_sums
 from teleop.robot.robot import Robot
 
 _VEL = int(mujoco.mjtStage.mjSTAGE_VEL)
@@ -142,29 +145,31 @@ class MujocoPlant(Plant):
         mujoco.mj_Euler(model, data)
         mujoco.mj_forward(model, data)
         v = self.v
-        mean = 0.5 * (first.v + v)
-        w_ext = h * float(first.tau_ext @ mean)
-        return PlantStep(self.q, v, h * float(tau @ mean), w_ext)
+        w_control, w_external = semi_implicit_works(first.v, v, tau, first.tau_ext, h)
+        return PlantStep(self.q, v, w_control, w_external)
 
     def _rk4_step(self, t: float, tau: np.ndarray, h: float) -> PlantStep:
         model, data, qpos, qvel = self.arm.model, self.data, self._qpos, self._qvel
         q0, v0 = qpos.copy(), qvel.copy()
-        stage = self._evaluate(t, tau, q0, v0, current=True)
-        w, qc = v0, np.empty_like(q0)
-        vel, acc, power = v0.copy(), stage.qacc, stage.power  # stage arrays are fresh
-        for c, weight in ((0.5, 2.0), (0.5, 2.0), (1.0, 1.0)):
-            qc[:] = q0
-            mujoco.mj_integratePos(model, qc, w, c * h)
-            w = v0 + c * h * stage.qacc
-            stage = self._evaluate(t + c * h, tau, qc, w, current=False)
-            vel += weight * w
-            acc += weight * stage.qacc
-            power += weight * stage.power
-        qpos[:] = q0
-        mujoco.mj_integratePos(model, qpos, vel / 6.0, h)
+        first = self._evaluate(t, tau, q0, v0, current=True)
+        rates = partial(self._rates, tau=tau)
+        sums = rk4_sums(rates, self._integrated, t, q0, v0, h, (first.qacc, first.power))
+        acc, power = sums.rates
+        qpos[:] = self._integrated(q0, sums.velocity / 6.0, h)
         qvel[:] = v0 + h * acc / 6.0
         mujoco.mj_forward(model, data)
         return PlantStep(self._q_of(qpos), self.v, h * power[0] / 6.0, h * power[1] / 6.0)
+
+    def _rates(self, t, qpos, qvel, tau) -> tuple[np.ndarray, np.ndarray]:
+        """RK4's rates at a stage: MuJoCo's qacc (model.nv,) and the powers (control, external)."""
+        stage = self._evaluate(t, tau, qpos, qvel, current=False)
+        return stage.qacc, stage.power
+
+    def _integrated(self, qpos: np.ndarray, vel: np.ndarray, dt: float) -> np.ndarray:
+        """MuJoCo's qpos (+) vel dt over the whole scene (a new array; qpos is kept)."""
+        out = qpos.copy()
+        mujoco.mj_integratePos(self.arm.model, out, vel, dt)
+        return out
 
     def _evaluate(self, t, tau, qpos, qvel, current: bool) -> _Stage:
         """Dynamics at (qpos, qvel) under tau and the external force at time t [s].
@@ -184,7 +189,7 @@ class MujocoPlant(Plant):
             self._qpos[:], self._qvel[:] = qpos, qvel
             mujoco.mj_forward(model, data)
         if data.ncon:
-            tau_ext = tau_ext + self.arm.A.T @ contact_joint_torque(model, data)[self._iv]
+            tau_ext = tau_ext + self._contact_torque()
         return _Stage(self._qacc.copy(), np.array([tau @ v, tau_ext @ v]), tau_ext, v)
 
     # ------------------------------------------------------------ what it feels
@@ -194,12 +199,20 @@ class MujocoPlant(Plant):
         The contact part is the one under the last torque held; ``f`` is the net contact
         force on the arm [N], on the task's position axes.
         """
-        model, data, arm = self.arm.model, self.data, self.arm
-        tau = arm.A.T @ contact_joint_torque(model, data)[arm.dofs]
-        force = contact_force_on(model, data, self._arm_geoms)[self.robot.task.position_rows]
+        tau = self._contact_torque()
+        force = contact_force_on(self.arm.model, self.data, self._arm_geoms)
+        force = force[self.robot.task.position_rows]
         if self.external is not None:
             tau = tau + self.external(t, kin).tau
         return ExternalLoad(tau, force)
+
+    def _contact_torque(self) -> np.ndarray:
+        """The contacts' joint torque on the arm, A^T J_c^T f_c (nv,) [N m], at data's state.
+
+        From the last forward pass (``mujoco_contacts.contact_joint_torque``), mapped to the
+        controller's coordinates so that the power is MuJoCo's.
+        """
+        return self.arm.A.T @ contact_joint_torque(self.arm.model, self.data)[self._iv]
 
     def energy(self, state=None) -> Energy:
         """The arm's kinetic and potential energy [J] from MuJoCo's (``mjENBL_ENERGY``).

@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+from functools import partial
+
 import numpy as np
 
 from teleop.jit.semi_implicit_kernel import semi_implicit_velocity
 from teleop.plants.plant import ExternalForce, Plant, PlantStep, StepStart
+from teleop.plants.rk4 import rk4_sums
 from teleop.robot.robot import Robot
 
 
@@ -53,9 +56,10 @@ class PinocchioPlant(Plant):
 class RK4Plant(PinocchioPlant):
     """Classical RK4 on (q, v, W), the external force evaluated at every stage.
 
-    Stage c starts from q integrated along the previous stage's velocity. Four dynamics and
-    contact passes per step (three when the step starts at a control tick, whose dynamics
-    serve the first stage). The energy balance closes to about 1e-7 of the total work.
+    The stage loop is :func:`~teleop.plants.rk4.rk4_sums`: stage c starts from q integrated
+    along the previous stage's velocity. Four dynamics and contact passes per step (three
+    when the step starts at a control tick, whose dynamics serve the first stage). The energy
+    balance closes to about 1e-7 of the total work.
     """
 
     name = "rk4"
@@ -63,20 +67,14 @@ class RK4Plant(PinocchioPlant):
     def step(self, t, tau, h, start: StepStart | None = None) -> PlantStep:
         """See :meth:`Plant.step`."""
         robot, q, v = self.model, self.q, self.v
+        rates = partial(self._rates, tau=tau)
         if start is None:
-            a, p_control, p_external = self._rates(t, q, v, tau)
+            first = rates(t, q, v)
         else:
             tau_ext = start.load.tau
-            a, p_control, p_external = start.state.acceleration(tau + tau_ext), tau @ v, tau_ext @ v
-        w = v  # velocity of the latest stage
-        sums = [v, a, p_control, p_external]  # RK4 weighted sums (weights 1, 2, 2, 1)
-        for c, weight in ((0.5, 2.0), (0.5, 2.0), (1.0, 1.0)):
-            qc = robot.integrate(q, w, c * h)
-            w = v + c * h * a
-            a, p_control, p_external = self._rates(t + c * h, qc, w, tau)
-            stage = (w, a, p_control, p_external)
-            sums = [acc + weight * x for acc, x in zip(sums, stage, strict=True)]
-        vel, acc, p_control, p_external = (x / 6.0 for x in sums)
+            first = (start.state.acceleration(tau + tau_ext), tau @ v, tau_ext @ v)
+        sums = rk4_sums(rates, robot.integrate, t, q, v, h, first)
+        vel, acc, p_control, p_external = (x / 6.0 for x in (sums.velocity, *sums.rates))
         return self._moved(robot.integrate(q, vel, h), v + h * acc, h * p_control, h * p_external)
 
     def _rates(self, t, q, v, tau):
