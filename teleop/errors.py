@@ -33,6 +33,10 @@ class ConfigError(TeleopError):
     """A pair config with an unknown key, a bad value or a missing entry."""
 
 
+class WriteError(TeleopError):
+    """A run's outputs could not be written in whole; the message names where they are kept."""
+
+
 def listing(names: Iterable[str], limit: int = 40) -> str:
     """Format valid alternatives for an error message: ``'a', 'b', 'c'``.
 

@@ -113,3 +113,18 @@ def test_a_force_run_stopped_while_writing_leaves_one_whole_run(tmp_path, monkey
             assert now != old and "stop signal came while the run was written" in err
         assert code == 130, err
         assert "Traceback" not in err
+
+
+def test_while_the_outputs_are_written_a_second_stop_signal_is_only_recorded():
+    from teleop.cli.stop_request import StopRequest
+
+    with StopRequest() as stop:
+        os.kill(os.getpid(), signal.SIGINT)
+        assert stop() and stop.signal == signal.SIGINT
+        stop.hold()
+        os.kill(os.getpid(), signal.SIGTERM)  # would raise KeyboardInterrupt before hold()
+        os.kill(os.getpid(), signal.SIGINT)
+        assert stop.signal == signal.SIGINT
+    with pytest.raises(KeyboardInterrupt), StopRequest():
+        os.kill(os.getpid(), signal.SIGINT)
+        os.kill(os.getpid(), signal.SIGINT)

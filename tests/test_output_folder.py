@@ -133,3 +133,77 @@ def test_set_overrides_reach_the_written_config(teleop, tmp_path):
     run = load_run(tmp_path / "o")
     assert run.config["shape"]["kp"] == [8.0, 5.0]
     assert json.loads((tmp_path / "o" / "summary.json").read_text())["interrupted"] is False
+
+
+def _staged(target, fresh=False):
+    from teleop.cli.output_folder import OutputFolder
+
+    folder = OutputFolder(target, False, fresh)
+    staging = folder.stage()
+    (staging / "summary.json").write_text("{}\n")
+    return folder, staging
+
+
+def test_a_run_that_took_the_out_folder_meanwhile_is_kept_and_so_is_this_one(tmp_path):
+    from teleop.errors import WriteError
+
+    target = tmp_path / "run"
+    folder, staging = _staged(target)
+    target.mkdir()
+    (target / "log.csv").write_text("the other run\n")
+    with pytest.raises(WriteError, match="filled by another run while this one ran; this run is"):
+        folder.commit(staging)
+    assert (target / "log.csv").read_text() == "the other run\n"
+    assert (staging / "summary.json").exists()
+
+
+def test_a_run_without_out_goes_to_the_next_free_name_if_its_own_was_taken(tmp_path):
+    target = tmp_path / "paper-20261215-070000"
+    folder, staging = _staged(target, fresh=True)
+    target.mkdir()
+    (target / "log.csv").write_text("the other run\n")
+    assert folder.commit(staging) == tmp_path / "paper-20261215-070000-1"
+    assert (target / "log.csv").exists() and (target.parent / f"{target.name}-1").is_dir()
+
+
+def test_a_failed_move_keeps_the_staged_run_and_puts_the_earlier_one_back(tmp_path, monkeypatch):
+    import os
+
+    from teleop.cli.output_folder import OutputFolder
+    from teleop.errors import WriteError
+
+    target = tmp_path / "run"
+    target.mkdir()
+    (target / "log.csv").write_text("earlier\n")
+    folder = OutputFolder(target, True)
+    staging = folder.stage()
+    rename = os.rename
+
+    def failing(src, dst):
+        if str(src) == str(staging):
+            raise OSError(28, "No space left on device")
+        rename(src, dst)
+
+    monkeypatch.setattr(os, "rename", failing)
+    with pytest.raises(WriteError, match=f"No space left on device; it is kept in '{staging}'"):
+        folder.commit(staging)
+    assert staging.is_dir() and (target / "log.csv").read_text() == "earlier\n"
+    assert [p.name for p in tmp_path.iterdir() if ".old-" in p.name] == []
+
+
+def test_a_write_failure_keeps_what_was_written_and_exits_5(teleop, tmp_path, monkeypatch):
+    from pathlib import Path
+
+    write_text = Path.write_text
+
+    def full_disk(path, text, *args, **kwargs):
+        if path.name == "summary.json":
+            raise OSError(28, "No space left on device")
+        return write_text(path, text, *args, **kwargs)
+
+    monkeypatch.setattr(Path, "write_text", full_disk)
+    code, err = teleop("run", "paper", *SHORT, "--out", "run")
+    assert code == 5 and "No space left on device" in err and "Traceback" not in err
+    kept = [p for p in tmp_path.iterdir() if p.name.startswith(".run.partial-")]
+    assert len(kept) == 1 and (kept[0] / "log.csv").exists() and not (tmp_path / "run").exists()
+    assert str(kept[0]) in err  # the line says where it is kept

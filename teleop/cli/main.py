@@ -7,9 +7,10 @@ import signal
 import sys
 from collections.abc import Sequence
 
-from teleop.errors import TeleopError
+from teleop.errors import TeleopError, WriteError
 
 EXIT_BAD_INPUT = 2
+EXIT_WRITE_FAILED = 5  # the outputs could not be written in whole (kept where it says)
 EXIT_INTERRUPTED = 130
 
 
@@ -58,11 +59,18 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the CLI; a :class:`TeleopError` becomes one line on stderr and exit code 2."""
+    """Run the CLI; a :class:`TeleopError` becomes one line on stderr and exit code 2.
+
+    A :class:`~teleop.errors.WriteError` (outputs not written in whole; the line says where
+    they are kept) exits with 5.
+    """
     args = build_parser().parse_args(argv)
     signal.signal(signal.SIGTERM, _terminate)  # so that viewers and files are closed
     try:
         return int(args.handler(args) or 0)
+    except WriteError as err:
+        print(f"teleop {args.command}: error: {err}", file=sys.stderr)
+        return EXIT_WRITE_FAILED
     except TeleopError as err:
         print(f"teleop {args.command}: error: {err}", file=sys.stderr)
         return EXIT_BAD_INPUT

@@ -2,20 +2,24 @@
 
 A run is written into a staging folder next to its target and renamed into place at the
 end (an earlier run is renamed away first and deleted after), with SIGINT and SIGTERM held
-during the renames: a folder holds one complete run or none, never a mix of two.
+during the renames: a folder holds one complete run or none, never a mix of two. When the
+outputs cannot be written or moved (a full disk, a folder made read-only, another run that
+took the target meanwhile), the staging folder is kept and the :class:`WriteError` names it.
 """
 
 from __future__ import annotations
 
+import contextlib
 import os
 import shutil
 import signal
 import tempfile
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-from teleop.errors import ConfigError, listing
+from teleop.errors import ConfigError, WriteError, listing
 
 #: What a run folder holds (``layout.json``: the log's column layout).
 RUN_ENTRIES = ("log.csv", "layout.json", "summary.json", "config.toml", "plots")
@@ -29,10 +33,13 @@ class OutputFolder:
     Attributes:
         target: The run folder.
         replace: Whether an earlier run there is replaced (``--force``).
+        fresh: The target is a new name chosen here (no ``--out``): if another run takes
+            it meanwhile, the run goes to the next free name.
     """
 
     target: Path
     replace: bool
+    fresh: bool = False
 
     @classmethod
     def check(
@@ -53,7 +60,7 @@ class OutputFolder:
         if out is None:
             path = _new_run_path(name)
             _check_ancestors(path, str(path))
-            return cls(path, False)
+            return cls(path, False, fresh=True)
         if not out.strip():
             raise ConfigError("--out is empty; give a folder name, e.g. --out runs/mine")
         target = Path(os.path.abspath(Path(out).expanduser()))
@@ -98,26 +105,70 @@ class OutputFolder:
                 "choose another --out"
             ) from None
 
+    def write(self, fill: Callable[[Path], object]) -> tuple[Path, object]:
+        """Stage, ``fill(staging)``, move the staged run into place: (target, what fill gave).
+
+        A :class:`WriteError` (from ``fill`` or the move) keeps the staging folder, which it
+        names; anything else (an interrupt, a bad input found late) removes it.
+        """
+        staging = self.stage()
+        try:
+            value = fill(staging)
+            return self.commit(staging), value
+        except WriteError:
+            raise
+        except BaseException:
+            discard(staging)
+            raise
+
     def commit(self, staging: Path) -> Path:
-        """Move the staged run into place (replacing an earlier one); return the target."""
-        old = None
+        """Move the staged run into place (replacing an earlier one); return where it is.
+
+        Raises:
+            WriteError: the move failed, or another run took the target meanwhile without
+                ``replace``; the staged run stays in ``staging``.
+        """
+        target = self.target
+        if not self.replace and target.is_dir() and any(target.iterdir()):
+            if not self.fresh:
+                raise WriteError(
+                    f"{str(target)!r} was filled by another run while this one ran; this run "
+                    f"is kept in {str(staging)!r} (move it where you want it)"
+                )
+            target = _free(target)
         previous = signal.pthread_sigmask(signal.SIG_BLOCK, _SIGNALS)
         try:
-            if self.target.exists():
-                prefix = f".{self.target.name}.old-"
-                old = Path(tempfile.mkdtemp(prefix=prefix, dir=self.target.parent))
-                os.rename(self.target, old)  # onto an empty folder: replaces it
-            os.rename(staging, self.target)
-        except OSError as err:
-            raise ConfigError(
-                f"cannot move the run into {str(self.target)!r}: {err.strerror}; it is kept "
-                f"in {str(staging)!r}" + ("" if old is None else f", the earlier run in {old}")
-            ) from None
+            old = _swap_in(staging, target)
         finally:
             signal.pthread_sigmask(signal.SIG_SETMASK, previous)
         if old is not None:
             shutil.rmtree(old, ignore_errors=True)
-        return self.target
+        return target
+
+
+def _swap_in(staging: Path, target: Path) -> Path | None:
+    """Rename staging to target, an earlier target renamed away first; return where it went.
+
+    On a failure the earlier run is put back where it was, and the error names the staged
+    run's folder (it is kept).
+    """
+    old = None
+    try:
+        if target.exists():
+            old = Path(tempfile.mkdtemp(prefix=f".{target.name}.old-", dir=target.parent))
+            os.rename(target, old)  # onto an empty folder: replaces it
+        os.rename(staging, target)
+        return old
+    except OSError as err:
+        if old is not None and not target.exists():
+            with contextlib.suppress(OSError):
+                os.rename(old, target)  # the earlier run back in place
+        if old is not None and old.exists() and not any(old.iterdir()):
+            old.rmdir()
+        raise WriteError(
+            f"cannot move the run into {str(target)!r}: {err.strerror}; it is kept in "
+            f"{str(staging)!r}"
+        ) from None
 
 
 def discard(staging: Path | None) -> None:
@@ -144,13 +195,16 @@ def _umask() -> int:
 
 
 def _new_run_path(name: str) -> Path:
-    stamp = time.strftime("%Y%m%d-%H%M%S")
-    path = Path("runs") / f"{name}-{stamp}"
-    k = 1
-    while path.exists():
-        path = Path("runs") / f"{name}-{stamp}-{k}"
+    return _free(Path("runs") / f"{name}-{time.strftime('%Y%m%d-%H%M%S')}")
+
+
+def _free(path: Path) -> Path:
+    """``path``, or the first of ``path-1``, ``path-2``, ... that does not exist."""
+    k, free = 1, path
+    while free.exists():
+        free = path.with_name(f"{path.name}-{k}")
         k += 1
-    return path
+    return free
 
 
 def _same(a: Path, b: Path) -> bool:

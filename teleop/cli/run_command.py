@@ -15,7 +15,7 @@ from teleop.cli.stop_request import StopRequest
 from teleop.configs.config_model import IntegratorName, Mode, PlantName
 from teleop.configs.overrides import parse_assignment
 from teleop.configs.pair_config import PairConfig
-from teleop.errors import ConfigError
+from teleop.errors import ConfigError, WriteError
 from teleop.simulation.run_folder import CONFIG_FILE, SUMMARY_FILE
 from teleop.simulation.scenario import Scenario
 from teleop.simulation.simulator import RunResult, terminal_progress
@@ -153,15 +153,21 @@ def run(args: argparse.Namespace) -> int:
     config_file = Path(args.config) if args.config and Path(args.config).is_file() else None
     folder = OutputFolder.check(args.out, config["name"], config_file, args.force)
     scenario = Scenario.from_config(config)
-    staging = folder.stage()
-    try:
-        with StopRequest() as stop:
-            result = _simulate(scenario, args, stop)
-            summary = _write(scenario, result, staging, args.no_plots or result.interrupted)
-            out = folder.commit(staging)
-            staging = None
-    finally:
-        discard(staging)
+    with StopRequest() as stop:
+
+        def fill(staging: Path) -> tuple[RunResult, dict]:
+            try:
+                result = _simulate(scenario, args, stop)
+            except OSError as err:  # the log streams to a temporary file: a full disk
+                discard(staging)
+                raise WriteError(
+                    f"the run's log could not be written while it ran ({err.strerror}); "
+                    "nothing could be kept: free some disk space and run again"
+                ) from None
+            stop.hold()  # a second Ctrl-C must not lose what is being written
+            return result, _write(scenario, result, staging, args.no_plots or result.interrupted)
+
+        out, (result, summary) = folder.write(fill)
     print(headline(summary, out))
     return _report(result, out, stop())
 
@@ -198,7 +204,9 @@ def write_run(
         if plots:
             write_plots(result.log, folder / "plots")
     except OSError as err:
-        raise ConfigError(f"cannot write the run into {str(folder)!r}: {err.strerror}") from None
+        raise WriteError(
+            f"cannot write the run ({err.strerror}); what was written is kept in {str(folder)!r}"
+        ) from None
     return summary
 
 

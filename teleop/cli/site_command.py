@@ -13,7 +13,7 @@ import sys
 from pathlib import Path
 
 from teleop.cli import run_command
-from teleop.cli.output_folder import OutputFolder, discard
+from teleop.cli.output_folder import OutputFolder
 from teleop.cli.run_command import add_set_option, config_from_args, write_run
 from teleop.cli.site_link_flags import net_params, watchdog_params
 from teleop.cli.stop_request import StopRequest
@@ -228,13 +228,7 @@ def _run_site(
 
 def _write_site_run(folder: OutputFolder, record: SiteRecord, outcome: SiteRun) -> Path:
     """Write the site's run folder (staged, then moved into place); return where it is."""
-    staging = folder.stage()
-    try:
-        write_run(record, outcome.result, staging, plots=False)
-        out = folder.commit(staging)
-        staging = None
-    finally:
-        discard(staging)
+    out, _ = folder.write(lambda staging: write_run(record, outcome.result, staging, plots=False))
     return out
 
 

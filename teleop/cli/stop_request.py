@@ -12,7 +12,9 @@ class StopRequest:
 
     Inside the ``with`` block the first SIGINT or SIGTERM only records the request (the
     run stops at its next tick and what it computed is written); a second one raises
-    :class:`KeyboardInterrupt` at once. The previous handlers are restored on exit.
+    :class:`KeyboardInterrupt` at once, until :meth:`hold`: from then on (the outputs are
+    being written) every signal is only recorded. The previous handlers are restored on
+    exit.
 
     Attributes:
         signal: The first signal received (None: none yet).
@@ -21,6 +23,11 @@ class StopRequest:
     def __init__(self):
         self.signal: int | None = None
         self._previous: dict[int, object] = {}
+        self._held = False
+
+    def hold(self) -> None:
+        """From now on a signal only records a stop: what was computed is being written."""
+        self._held = True
 
     def __call__(self) -> bool:
         """Whether a stop was requested."""
@@ -36,6 +43,6 @@ class StopRequest:
             signal.signal(signum, handler)
 
     def _handle(self, signum, frame) -> None:
-        if self.signal is not None:
+        if self.signal is not None and not self._held:
             raise KeyboardInterrupt
-        self.signal = signum
+        self.signal = self.signal or signum
