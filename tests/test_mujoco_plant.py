@@ -153,6 +153,19 @@ def test_euler_step_works_are_h_tau_mean_velocity_with_the_contact_torque_it_fee
     assert touching >= 10
 
 
+def test_an_arm_touches_an_object_with_the_larger_friction_its_own_default_1(slave):
+    box = SceneObject("box", size=(0.06,) * 3, pos=(0.36, 0.046, 0.0), friction=(0.5, 0.002, 0.0))
+    plant = MujocoPlant(slave, ArmOptions(objects=(box,)))
+    plant.reset(np.zeros(3), np.array([0.1, 0.0, 0.0]))  # swinging towards the box
+    for k in range(300):
+        plant.step(k * H, np.array([0.3, 0.0, 0.0]), H)
+        if plant.data.ncon:
+            break
+    assert plant.data.ncon, "the tip never reached the box"
+    # per coefficient the larger of the two geoms': the tip sphere keeps (1, 0.005, 0.0001)
+    np.testing.assert_array_equal(plant.data.contact.friction[:, :3], [[1.0, 1.0, 0.005]])
+
+
 def test_a_sphere_dropped_on_a_plane_comes_to_rest_on_it_with_weight_as_contact_force(panda):
     floor = SceneObject("plane", pos=(0.0, 0.0, 0.0))
     ball = SceneObject("sphere", size=(0.05,), pos=(1.5, 0.0, 0.3), mass_kg=0.2, name="ball")
