@@ -16,7 +16,7 @@ import traceback
 from pathlib import Path
 from typing import NamedTuple
 
-from teleop.cli.output_folder import OutputFolder, discard
+from teleop.cli.output_folder import OutputFolder
 from teleop.cli.run_command import write_run
 from teleop.configs.pair_config import PairConfig
 from teleop.simulation.run_folder import CONFIG_FILE
@@ -51,23 +51,20 @@ def run_point(data: dict, source: str, target: str, logs: bool = False) -> Point
         logs: Write ``log.csv`` (and ``layout.json``) too.
     """
     start = time.perf_counter()
-    folder = OutputFolder(Path(target), replace=True)
-    staging = folder.stage()
-    failed = diverged = None
-    try:
+
+    def fill(staging: Path) -> tuple[str | None, str | None]:
         config = PairConfig.from_dict(data, source)
         try:
             scenario = Scenario.from_config(config)
             result = scenario.run()
             write_run(scenario, result, staging, plots=False, log=logs)
-            diverged = None if result.diverged is None else result.diverged.cause
+            return None, None if result.diverged is None else result.diverged.cause
         except Exception as err:  # noqa: BLE001 - a point that raises is a result of the sweep
             failed = f"{type(err).__name__}: {err}"
             _write_failure(staging, config, failed, traceback.format_exc())
-        folder.commit(staging)
-        staging = None
-    finally:
-        discard(staging)
+            return failed, None
+
+    _, (failed, diverged) = OutputFolder(Path(target), replace=True).write(fill)
     return PointOutcome(Path(target).name, failed, diverged, time.perf_counter() - start)
 
 
