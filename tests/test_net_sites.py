@@ -204,6 +204,13 @@ def test_a_site_whose_peer_never_comes_stops_after_the_connect_timeout(tmp_path,
         (["site", "slave", "paper"], "--listen"),
         (["site", "slave", "paper", "--listen", "0", "--delay-ms", "1", "2", "3"], "--delay-ms"),
         (["site", "slave", "paper", "--listen", "0", "--watchdog-ms", "0"], "--watchdog-ms"),
+        (["site", "slave", "paper", "--listen", "70000"], "--listen 70000: not a UDP port"),
+        (["site", "slave", "paper", "--listen", "-1"], "--listen -1: not a UDP port"),
+        (["site", "slave", "paper", "--listen", "0", "--seed", "-1"], "--seed -1: must be >= 0"),
+        (["site", "slave", "paper", "--listen", "0", "--delay-ms", "-5"], "--delay-ms -5: must"),
+        (["site", "slave", "paper", "--listen", "0", "--delay-ms", "5", "-1"], "--delay-ms 5 -1"),
+        (["site", "slave", "paper", "--listen", "0", "--jitter-ms", "nan"], "--jitter-ms nan"),
+        (["site", "slave", "paper", "--listen", "0", "--loss", "1.5"], "--loss 1.5: must be <"),
     ],
 )
 def test_bad_site_flags_are_one_line_and_exit_2(argv, needle, capsys, tmp_path):
@@ -269,3 +276,28 @@ def test_a_master_started_before_its_slave_waits_for_it(tmp_path):
                 p.kill()
     s = summary(tmp_path / "master")
     assert s["loop"]["ticks"] == 2001 and s["watchdog"]["ticks"]["connecting"] == 0
+
+
+def test_a_link_flag_refuses_what_the_link_table_refuses(capsys, tmp_path):
+    argv = ["site", "slave", "paper", "--listen", "0", "--out", str(tmp_path / "x")]
+    assert main([*argv, "--set", "link.seed=-1"]) == 2
+    assert "link.seed must be >= 0" in capsys.readouterr().err
+    assert main([*argv, "--seed", "-1"]) == 2
+    assert "--seed -1: must be >= 0" in capsys.readouterr().err
+    assert not (tmp_path / "x").exists()
+
+
+def test_a_site_interrupted_while_waiting_for_its_peer_exits_130_with_one_line(tmp_path):
+    args = ["slave", "paper", "--listen", str(free_port()), "--connect-timeout", "60"]
+    site = SiteProcess([*args, "--out", str(tmp_path / "x")], tmp_path)
+    try:
+        site.wait_for("waiting for the peer")
+        time.sleep(1.0)  # inside the wait for the peer (its stop request is installed)
+        os.kill(site.pid, signal.SIGINT)
+        status = site.finish(30.0)
+    finally:
+        site.kill()
+    err = site.stderr.strip().splitlines()
+    assert status == 130, site.stderr
+    assert err == ["teleop site slave: interrupted while waiting for the peer; nothing was run"]
+    assert not (tmp_path / "x").exists()

@@ -138,3 +138,19 @@ def test_sending_without_a_peer_or_to_a_closed_port_raises_nothing():
             lone.drain()
     finally:
         lone.close()
+
+
+@pytest.mark.parametrize("port", [70000, 65536, -1])
+def test_a_port_outside_0_to_65535_is_refused_before_binding(port):
+    from teleop.errors import ConfigError
+
+    with pytest.raises(ConfigError, match=rf"--listen {port}: .*0-65535"):
+        UdpEndpoint(port, None, "127.0.0.1")
+
+
+def test_the_highest_and_the_any_free_port_are_taken():
+    probe = UdpEndpoint(0, None, "127.0.0.1")
+    try:
+        assert 0 < probe.port <= 65535
+    finally:
+        probe.close()

@@ -10,6 +10,9 @@ from __future__ import annotations
 
 import argparse
 
+from pydantic import ValidationError
+
+from teleop.configs.link_config import LinkConfig
 from teleop.errors import ConfigError
 from teleop.link.simulated_channel import ChannelParams
 from teleop.net.build import NetParams
@@ -35,7 +38,7 @@ def net_params(args: argparse.Namespace, table=None, control_rate_hz: float = 10
         ChannelParams(1e-3 * delay[i], 1e-3 * jitter[i], kind, loss[i], enter, leave)
         for i in (0, 1)
     ]
-    seed = _scalar(args.seed, table, "seed", 0)
+    seed = _scalar(_checked(args.seed, "seed"), table, "seed", 0)
     passivity = _scalar(args.passivity, table, "passivity", "none")
     return NetParams(params[0], params[1], seed, passivity, watchdog_params(args), rate)
 
@@ -63,8 +66,8 @@ def _directions(flag: list[float] | None, table, key: str) -> tuple[float, float
     """(master->slave, slave->master) from a flag's one or two values, or the table, or 0."""
     if flag is not None:
         if len(flag) not in (1, 2):
-            name = "--" + key.replace("_", "-")
-            raise ConfigError(f"{name} takes one value or two (master->slave slave->master)")
+            raise ConfigError(f"{_flag(key)} takes one value or two (master->slave slave->master)")
+        _checked(flag[0] if len(flag) == 1 else list(flag), key)
         return flag[0], flag[-1]
     if table is None:
         return 0.0, 0.0
@@ -76,3 +79,47 @@ def _scalar(flag, table, key: str, default):
     if flag is not None:
         return flag
     return default if table is None else getattr(table, key)
+
+
+#: What each checked flag gives, in the flag's units (for its error line).
+_MEANING = {
+    "delay_ms": "a one-way delay in ms",
+    "jitter_ms": "a delay standard deviation in ms",
+    "loss": "a loss probability in [0, 1)",
+    "seed": "an integer seed >= 0",
+}
+_BOUNDS = {"ge": ">=", "gt": ">", "le": "<=", "lt": "<"}  # pydantic's bound names
+
+
+def _flag(key: str) -> str:
+    return "--" + key.replace("_", "-")
+
+
+def _checked(value, key: str):
+    """``value`` if the ``[link]`` table would take it for ``key``, else a one-line error.
+
+    The check is the table's own (:class:`~teleop.configs.link_config.LinkConfig`), so a
+    flag and ``--set link.KEY=...`` refuse the same values; the line names the flag and its
+    value as given (ms for the delays).
+    """
+    if value is None:
+        return None
+    try:
+        LinkConfig.model_validate({key: value})
+    except ValidationError as err:
+        e = max(err.errors(include_url=False), key=lambda e: len(e["loc"]))
+        shown = " ".join(f"{v:g}" for v in value) if isinstance(value, list) else f"{value:g}"
+        index = e["loc"][-1]
+        which = f"value {index + 1} " if isinstance(index, int) else ""
+        need = f"{which}{_need(e)}; give {_MEANING[key]}"
+        raise ConfigError(f"{_flag(key)} {shown}: {need}") from None
+    return value
+
+
+def _need(error: dict) -> str:
+    """What a pydantic error asks for: ``must be >= 0``, ``must be a finite number``."""
+    ctx = error.get("ctx") or {}
+    for key, op in _BOUNDS.items():
+        if key in ctx:
+            return f"must be {op} {ctx[key]:g}"
+    return error["msg"].removeprefix("Input ").replace("should", "must", 1)

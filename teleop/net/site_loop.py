@@ -142,10 +142,8 @@ class SiteLoop(ABC):
         gc.collect()
         gc.freeze()  # what exists now is never scanned again: shorter collections in the loop
         if not self._connect(stop):
-            why = "stopped" if stop() else "never answered"
-            timeout = self.watchdog.params.connect_timeout_s
-            msg = f"the peer {why} within {timeout:g} s (connect timeout); nothing was run"
-            return SiteRun(None, self.summary(EXIT_PEER_LOST, msg), EXIT_PEER_LOST, msg)
+            status, msg = self._unconnected(stop)
+            return SiteRun(None, self.summary(status, msg), status, msg)
         ticks = int(round(duration_s / self.dt))
         status, message, diverged = EXIT_DONE, None, None
         wall = time.perf_counter()
@@ -179,6 +177,16 @@ class SiteLoop(ABC):
         if stop():
             return EXIT_INTERRUPTED, f"interrupted at t = {t:.3f} s"
         return EXIT_DONE, None
+
+    def _unconnected(self, stop) -> tuple[int, str]:
+        """(exit status, message) when tick 0 never came: a stop (130) or no peer (4)."""
+        if stop():
+            return EXIT_INTERRUPTED, "interrupted while waiting for the peer; nothing was run"
+        timeout = self.watchdog.params.connect_timeout_s
+        return (
+            EXIT_PEER_LOST,
+            f"the peer never answered within {timeout:g} s (connect timeout); nothing was run",
+        )
 
     def _connect(self, stop) -> bool:
         """Poll until a packet of the peer arrives (or the connect timeout, or a stop)."""

@@ -29,6 +29,20 @@ RCVBUF = 1 << 20  # socket receive buffer asked for [bytes] (the kernel may cap 
 _SEQ_WINDOW = 4096  # sequence numbers remembered to tell a duplicate from a reordered one
 
 
+MAX_PORT = 65535  # highest UDP port number
+
+
+def _checked_port(listen_port) -> int:
+    """The port to bind, or a :class:`ConfigError` naming ``--listen`` (valid 0-65535)."""
+    if isinstance(listen_port, bool) or not isinstance(listen_port, int | np.integer):
+        raise ConfigError(f"--listen {listen_port!r}: give a UDP port number 0-{MAX_PORT}")
+    if not 0 <= listen_port <= MAX_PORT:
+        raise ConfigError(
+            f"--listen {listen_port}: not a UDP port; give a port 0-{MAX_PORT} (0: any free port)"
+        )
+    return int(listen_port)
+
+
 class UdpEndpoint:
     """One site's UDP socket.
 
@@ -42,9 +56,10 @@ class UdpEndpoint:
     def __init__(
         self, listen_port: int = 0, peer: tuple[str, int] | None = None, host: str = "0.0.0.0"
     ):
+        port = _checked_port(listen_port)
         self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         try:
-            self.sock.bind((host, int(listen_port)))
+            self.sock.bind((host, port))
         except OSError as err:
             self.sock.close()
             raise ConfigError(
