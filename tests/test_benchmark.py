@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 
 import numpy as np
+import pytest
 
 from teleop.benchmark.control_step_bench import bench_pair, paper_pair
 
@@ -84,3 +85,23 @@ def test_the_bare_split_gives_the_torques_of_the_split_over_a_lossless_delayed_l
             np.testing.assert_array_equal(getattr(a, name), getattr(b, name))
         moved += bool(np.any(a.tau1 != 0.0))
     assert moved > 200  # the force came back and the master moved with it
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--steps", "0", "--sim-seconds", "0.1"], "--steps 0: give a number of control steps"),
+        (["--profile", "paper", "--steps", "-5"], "--steps -5"),
+        (["--link", "--steps", "0"], "--steps 0"),
+        (["--sim-seconds", "0"], "--sim-seconds 0: give a simulated time > 0"),
+        (["--sim-seconds", "nan"], "--sim-seconds nan"),
+        (["--mujoco", "--sim-seconds", "-1"], "--sim-seconds -1"),
+        (["--sim-seconds", "1e6"], "--sim-seconds 1e+06: give a simulated time > 0 and <= 3600"),
+    ],
+)
+def test_bad_bench_flags_are_one_line_naming_the_flag(args, message, capsys, tmp_path, monkeypatch):
+    from cli_helpers import assert_refused
+
+    monkeypatch.chdir(tmp_path)
+    err = assert_refused(["bench", *args], capsys, tmp_path, message)
+    assert "duration_s" not in err and "paper.toml" not in err

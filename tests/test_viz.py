@@ -247,6 +247,32 @@ def test_replay_html_into_a_missing_folder_is_refused(short_run, tmp_path, capsy
     assert not target.exists()
 
 
+def test_replay_html_into_a_folder_is_refused_and_writes_nothing(short_run, tmp_path, capsys):
+    from cli_helpers import assert_refused
+
+    err = assert_refused(["replay", short_run, "--html", tmp_path], capsys, tmp_path, "--html")
+    assert "is a folder" in err and "give a file name" in err
+
+
+def test_write_html_into_a_folder_is_a_config_error(short_run, tmp_path):
+    from teleop.errors import ConfigError
+
+    scenario, log = load_run(short_run)
+    with pytest.raises(ConfigError, match="is a folder"):
+        write_html(scenario, log, tmp_path, fps=5.0)
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("speed", ["nan", "inf", "0", "-2"])
+def test_replay_refuses_a_speed_that_is_not_a_finite_positive_number(
+    short_run, tmp_path, capsys, speed
+):
+    from cli_helpers import assert_refused
+
+    err = assert_refused(["replay", short_run, "--speed", speed], capsys, tmp_path, "--speed")
+    assert "give a finite speed factor > 0" in err
+
+
 def test_write_html_returns_the_page(short_run, tmp_path):
     scenario, log = load_run(short_run)
     path = write_html(scenario, log, tmp_path / "a.html", fps=5.0)

@@ -4,6 +4,10 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
+
+from teleop.configs.config_types import MAX_DURATION_S
+from teleop.errors import ConfigError
 
 
 def add_parser(sub) -> None:
@@ -45,6 +49,7 @@ def add_parser(sub) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the benchmark and print it."""
+    _check(args)
     if args.mujoco:
         from teleop.plants.mujoco_bench import mujoco_benchmark, mujoco_table
 
@@ -72,6 +77,17 @@ def run(args: argparse.Namespace) -> int:
     figures = run_benchmark(steps=args.steps, sim_seconds=args.sim_seconds)
     print(json.dumps(figures, indent=2) if args.json else table(figures))
     return 0
+
+
+def _check(args: argparse.Namespace) -> None:
+    """Refuse a step count below 1 or a simulated time outside (0, MAX_DURATION_S] [s]."""
+    if args.steps < 1:
+        raise ConfigError(f"--steps {args.steps}: give a number of control steps >= 1")
+    seconds = args.sim_seconds
+    if not (math.isfinite(seconds) and 0 < seconds <= MAX_DURATION_S):
+        raise ConfigError(
+            f"--sim-seconds {seconds:g}: give a simulated time > 0 and <= {MAX_DURATION_S:g} s"
+        )
 
 
 def table(figures: dict) -> str:

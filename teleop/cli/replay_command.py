@@ -33,15 +33,13 @@ def add_parser(sub) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Load the run; write it as HTML, or print the viewer's URL and play it."""
-    from teleop.viz.replay import load_run
+    from teleop.viz.replay import check_speed, load_run
 
-    if args.html is not None and not Path(args.html).resolve().parent.is_dir():
-        print(
-            f"teleop replay: --html {args.html!r}: its folder does not exist; "
-            "give a file in an existing folder",
-            file=sys.stderr,
-        )
+    problem = None if args.html is None else html_problem(Path(args.html))
+    if problem is not None:
+        print(f"teleop replay: --html {args.html!r}: {problem}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    check_speed(args.speed)
     scenario, log = load_run(args.run_dir)
     if args.html is not None:
         from teleop.viz.animation import write_html
@@ -51,6 +49,15 @@ def run(args: argparse.Namespace) -> int:
         print(f"wrote {path} ({size_mb:.1f} MB): open it in a browser, no server needed")
         return 0
     return _play(scenario, log, args)
+
+
+def html_problem(path: Path) -> str | None:
+    """Why the HTML animation cannot be written at ``path`` (with the way out), or None."""
+    if path.is_dir():
+        return "is a folder; give a file name (e.g. run.html)"
+    if not path.resolve().parent.is_dir():
+        return "its folder does not exist; give a file in an existing folder"
+    return None
 
 
 def _play(scenario, log, args: argparse.Namespace) -> int:

@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 from meshcat.animation import Animation
 
+from teleop.errors import ConfigError
 from teleop.simulation.run_log import RunLog
 from teleop.simulation.scenario import Scenario
 from teleop.viz.object_nodes import logged_poses
@@ -68,8 +69,14 @@ def animated_scene(scenario: Scenario, log: RunLog, fps: float = ANIMATION_FPS) 
 
 
 def write_html(scenario: Scenario, log: RunLog, path: str | Path, fps: float = ANIMATION_FPS):
-    """Write the run as one self-contained HTML page at ``path``; return the path."""
+    """Write the run as one self-contained HTML page at ``path``; return the path.
+
+    Raises:
+        ConfigError: ``path`` is a folder (nothing is written).
+    """
     path = Path(path)
+    if path.is_dir():
+        raise ConfigError(f"HTML file {str(path)!r} is a folder; give a file name (e.g. run.html)")
     path.write_text(animated_scene(scenario, log, fps).static_html(), encoding="utf-8")
     return path
 

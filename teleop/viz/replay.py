@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -126,6 +127,12 @@ def load_run(run_dir: str | Path) -> tuple[Scenario, RunLog]:
     return Scenario.from_config(run.config), run.log
 
 
+def check_speed(speed: float) -> None:
+    """Refuse a replay speed factor that is not a finite number > 0 (``--speed``)."""
+    if not (math.isfinite(speed) and speed > 0):
+        raise ConfigError(f"--speed {speed:g}: give a finite speed factor > 0 (2: twice real time)")
+
+
 def replay(
     scene: TeleopScene,
     log: RunLog,
@@ -135,8 +142,7 @@ def replay(
     stop: Callable[[], bool] | None = None,
 ) -> int:
     """Play a log back at ``speed`` times real time; return the number of frames shown."""
-    if speed <= 0:
-        raise ConfigError(f"replay speed must be positive, got {speed}")
+    check_speed(speed)
     t = log.column("t")
     frames = 0
     while True:
