@@ -56,6 +56,12 @@ def test_random_points_stay_inside_their_ranges_and_repeat_with_the_seed():
         ({"axes": {}}, "no [axes]"),
         ({"axes": {"x": [1]}, "samples": 0}, "positive integer"),
         ({"axes": {"x": [1]}, "plot": {"colour": "red"}}, "[plot] takes"),
+        ({"axes": {"x": {"min": 1.0, "max": math.inf}}, "samples": 2}, "finite numbers a <= b"),
+        ({"axes": {"x": {"min": -math.inf, "max": 1.0}}, "samples": 2}, "finite numbers a <= b"),
+        ({"axes": {"x": [1]}, "seed": -1}, "seed must be an integer >= 0, got -1"),
+        ({"axes": {"x": [1]}, "seed": True}, "seed must be an integer >= 0, got True"),
+        ({"axes": {"x": [1]}, "name": "../../evil"}, "name '../../evil' must be a plain file"),
+        ({"axes": {"x": [1]}, "name": "a/b"}, 'give e.g. name = "my_sweep"'),
     ],
 )
 def test_a_bad_spec_is_one_line_naming_the_axis_and_the_way_out(raw, words):

@@ -81,8 +81,7 @@ class OutputFolder:
                 f"--out {out!r} holds files that are not a teleop run ({listing(foreign, 3)}); "
                 "choose a new or empty folder"
             )
-        if not os.access(target, os.W_OK | os.X_OK):
-            raise ConfigError(f"--out {out!r} is read-only; choose another --out")
+        check_writable(target, out)
         if entries and not force:
             own = config_file is not None and _same(config_file.parent, target)
             why = "holds the config file you run from" if own else "holds an earlier run"
@@ -175,6 +174,30 @@ def discard(staging: Path | None) -> None:
     """Remove a staging folder that will not be committed."""
     if staging is not None:
         shutil.rmtree(staging, ignore_errors=True)
+
+
+def check_writable(target: Path, out: str) -> None:
+    """``target`` is a folder, or can be made as one, that this user may write into.
+
+    The folder itself when it exists, else its nearest existing ancestor (which must be a
+    folder). Nothing is written here.
+
+    Args:
+        target: The absolute folder.
+        out: The ``--out`` argument as given (for the message).
+
+    Raises:
+        ConfigError: a file on the way, or a read-only folder.
+    """
+    if target.exists() and not target.is_dir():
+        raise ConfigError(f"--out {out!r} is a file, not a folder; choose another --out")
+    _check_ancestors(target, out)
+    folder = next(p for p in (target, *target.parents) if p.exists())
+    if not os.access(folder, os.W_OK | os.X_OK):
+        where = (
+            "is read-only" if folder == target else f"cannot be made: {str(folder)!r} is read-only"
+        )
+        raise ConfigError(f"--out {out!r} {where}; choose another --out")
 
 
 def _check_ancestors(target: Path, out: str) -> None:

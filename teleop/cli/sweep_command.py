@@ -9,7 +9,7 @@ import time
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from teleop.errors import ConfigError
+from teleop.errors import ConfigError, WriteError
 
 if TYPE_CHECKING:
     from teleop.sweep.plan import Point
@@ -41,7 +41,9 @@ def sweep(args: argparse.Namespace) -> int:
     """Check everything, run the points, write the table and the maps.
 
     Exit codes: 0 done (failed or diverged points are results), 2 bad input (nothing
-    written), 130 interrupted (every finished point is kept; ``--resume`` finishes it).
+    written), 5 the table or the maps could not be written (the finished points are kept;
+    ``--resume`` rebuilds the table), 130 interrupted (every finished point is kept;
+    ``--resume`` finishes it).
     """
     from teleop.sweep.runner import dask_client, run_sweep, warm_up_any
 
@@ -75,12 +77,14 @@ def _checked(args: argparse.Namespace) -> tuple[SweepSpec, Path, list[Point]]:
 
     With ``--resume`` on a sweep folder, the folder's spec and points must be this sweep's.
     """
+    from teleop.sweep.maps import check_plot
     from teleop.sweep.plan import plan
     from teleop.sweep.resume import check_points, check_same_spec
     from teleop.sweep.runner import check_address, check_out
     from teleop.sweep.spec import SweepSpec
 
     spec = SweepSpec.load(args.spec)
+    check_plot(spec)
     if args.workers is not None and (args.workers < 1 or args.scheduler is not None):
         raise ConfigError(
             f"--workers {args.workers}: give a number of processes >= 1, and only without "
@@ -88,8 +92,10 @@ def _checked(args: argparse.Namespace) -> tuple[SweepSpec, Path, list[Point]]:
         )
     if args.scheduler is not None:
         check_address(args.scheduler)
+    if args.out is not None and not args.out.strip():
+        raise ConfigError("--out is empty; give a folder name, e.g. --out sweeps/mine")
     out = Path(args.out or f"sweeps/{spec.name}-{time.strftime('%Y%m%d-%H%M%S')}").absolute()
-    check_out(out, args.resume)
+    check_out(out, args.resume, args.out)
     resuming = args.resume and out.is_dir() and any(out.iterdir())
     if resuming:
         check_same_spec(out, spec)
@@ -108,5 +114,12 @@ def sweep_plot(args: argparse.Namespace) -> int:
 def _plot(out: Path) -> None:
     from teleop.sweep.maps import write_maps
 
-    for png in write_maps(out):
+    try:
+        pngs = write_maps(out)
+    except OSError as err:
+        raise WriteError(
+            f"cannot draw the maps into {str(out / 'plots')!r}: {err.strerror or err}; "
+            f"the results are kept in {str(out)!r} and 'teleop sweep-plot {out}' draws them"
+        ) from None
+    for png in pngs:
         print(f"  {png}")

@@ -19,8 +19,8 @@ from matplotlib.colors import ListedColormap
 from matplotlib.figure import Figure
 from matplotlib.patches import Patch
 
-from teleop.errors import ConfigError
-from teleop.sweep.results import PARQUET_FILE, STATUSES, read_table
+from teleop.errors import ConfigError, listing
+from teleop.sweep.results import NUMBERS, PARQUET_FILE, STATUSES, read_table
 from teleop.sweep.runner import SWEEP_FILE
 from teleop.sweep.spec import SweepSpec
 
@@ -53,6 +53,24 @@ def write_maps(out: Path) -> list[Path]:
     fig.suptitle(f"{spec.name}: {metric} against {x}", fontsize=9)
     paths.append(_save(fig, folder / "curves.png"))
     return paths
+
+
+def check_plot(spec: SweepSpec) -> None:
+    """The spec's ``[plot]`` names its axes (``x``, ``y``, ``by``) and a figure (``metric``).
+
+    Checked before anything runs; nothing is written.
+
+    Raises:
+        ConfigError: one line naming the spec, the key, the value and the valid names.
+    """
+    for key, value in spec.plot.items():
+        valid = NUMBERS if key == "metric" else spec.keys
+        if value not in valid:
+            what = "a figure of the results" if key == "metric" else "an axis of the sweep"
+            raise ConfigError(
+                f"sweep spec {spec.source!r}: [plot] {key} = {value!r} is not {what}; "
+                f"give one of {listing(valid)}"
+            )
 
 
 def _read(out: Path) -> tuple[SweepSpec, list[dict]]:

@@ -21,6 +21,7 @@ Status of a point:
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 from pathlib import Path
@@ -142,8 +143,12 @@ def write_table(rows: list[dict[str, Any]], out: Path) -> pa.Table:
     table = pa.Table.from_pylist(rows)
     for name, write in ((PARQUET_FILE, pq.write_table), (CSV_FILE, pa_csv.write_csv)):
         tmp = out / f".{name}.tmp"
-        write(table, str(tmp))
-        tmp.replace(out / name)
+        try:
+            write(table, str(tmp))
+            tmp.replace(out / name)
+        finally:  # a failed or stopped write leaves no temp file (it would bar --resume)
+            with contextlib.suppress(OSError):
+                tmp.unlink(missing_ok=True)
     return table
 
 

@@ -30,7 +30,8 @@ from pathlib import Path
 
 import tomli_w
 
-from teleop.errors import ConfigError, listing
+from teleop.cli.output_folder import check_writable
+from teleop.errors import ConfigError, WriteError, listing
 from teleop.simulation.scenario import Scenario
 from teleop.sweep.plan import Point
 from teleop.sweep.point_run import run_point
@@ -66,10 +67,17 @@ class SweepReport:
     rows: list[dict]
 
 
-def check_out(out: Path, resume: bool) -> None:
-    """``DIR`` is new, empty, or (with ``resume``) an earlier sweep; nothing is written here."""
-    if out.exists() and not out.is_dir():
-        raise ConfigError(f"--out {str(out)!r} is a file, not a folder; choose another --out")
+def check_out(out: Path, resume: bool, given: str | None = None) -> None:
+    """``DIR`` is new, empty, or (with ``resume``) an earlier sweep, and writable.
+
+    Nothing is written here.
+
+    Args:
+        out: The absolute sweep folder.
+        resume: ``--resume`` was given.
+        given: ``--out`` as given (None: the default folder; messages show ``out``).
+    """
+    check_writable(out, given or str(out))
     entries = sorted(p.name for p in out.iterdir()) if out.is_dir() else []
     foreign = [e for e in entries if e not in ENTRIES]
     if foreign:
@@ -82,6 +90,8 @@ def check_out(out: Path, resume: bool) -> None:
             f"--out {str(out)!r} holds an earlier sweep; pass --resume to finish it "
             "(finished points are kept) or choose another --out"
         )
+    if (out / POINTS_DIR).is_dir():
+        check_writable(out / POINTS_DIR, given or str(out))
 
 
 def check_address(address: str) -> None:
@@ -150,11 +160,13 @@ def run_sweep(
 
     A KeyboardInterrupt cancels what is left, writes the table of the finished points and
     propagates.
+
+    Raises:
+        WriteError: the folder or the table could not be written (the finished points are
+            kept in ``DIR/points``; ``--resume`` rebuilds the table).
     """
     folder = out / POINTS_DIR
-    out.mkdir(parents=True, exist_ok=True)
-    _write_spec(spec, out / SWEEP_FILE)
-    folder.mkdir(exist_ok=True)
+    _prepare(spec, out, folder)
     for stale in folder.glob(".*"):  # staging folders of a sweep that was stopped
         shutil.rmtree(stale, ignore_errors=True)
     todo = [p for p in points if not (folder / p.id).is_dir()]
@@ -168,7 +180,7 @@ def run_sweep(
         rows = [point_row(p, cells[p.id], folder / p.id, lost.get(p.id)) for p in points]
         rows = [r for r in rows if r is not None]
         if rows:
-            write_table(rows, out)
+            _write_results(rows, spec, out)
     return SweepReport(
         ran=len(todo),
         skipped=len(points) - len(todo),
@@ -205,7 +217,35 @@ def _submit_all(client, todo: list[Point], folder: Path, logs: bool, bar) -> dic
     return lost
 
 
+def _prepare(spec: SweepSpec, out: Path, folder: Path) -> None:
+    """Make ``DIR`` and ``DIR/points`` and write ``DIR/sweep.toml`` (before any point runs)."""
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        _write_spec(spec, out / SWEEP_FILE)
+        folder.mkdir(exist_ok=True)
+    except OSError as err:
+        raise WriteError(
+            f"cannot write the sweep into {str(out)!r}: {err.strerror or err}; no point ran; "
+            "choose another --out"
+        ) from None
+
+
+def _write_results(rows: list[dict], spec: SweepSpec, out: Path) -> None:
+    """Write the table; on a failure say where the finished points are and how to rebuild it."""
+    try:
+        write_table(rows, out)
+    except OSError as err:
+        raise WriteError(
+            f"cannot write the results table into {str(out)!r}: {err.strerror or err}; the "
+            f"finished points are kept in {str(out / POINTS_DIR)!r} and 'teleop sweep "
+            f"{spec.source} --out {out} --resume' rebuilds the table"
+        ) from None
+
+
 def _write_spec(spec: SweepSpec, path: Path) -> None:
     tmp = path.with_name(f".{path.name}.tmp")
-    tmp.write_text(tomli_w.dumps(spec.table()))
-    tmp.replace(path)
+    try:
+        tmp.write_text(tomli_w.dumps(spec.table()))
+        tmp.replace(path)
+    finally:
+        tmp.unlink(missing_ok=True)

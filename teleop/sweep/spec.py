@@ -19,6 +19,7 @@ its values.
 from __future__ import annotations
 
 import itertools
+import math
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -26,6 +27,7 @@ from typing import Any
 
 import numpy as np
 
+from teleop.configs.config_types import plain_name
 from teleop.errors import ConfigError, listing
 
 #: The keys of a spec that are not config overrides.
@@ -120,10 +122,10 @@ class SweepSpec:
         if not axes:
             raise ConfigError(f'{where}: no [axes]; give e.g. "link.delay_ms" = [0, 10, 50]')
         samples, seed = raw.get("samples"), raw.get("seed", 0)
-        if samples is not None and (not isinstance(samples, int) or samples < 1):
+        if samples is not None and (not _integer(samples) or samples < 1):
             raise ConfigError(f"{where}: samples must be a positive integer, got {samples!r}")
-        if not isinstance(seed, int):
-            raise ConfigError(f"{where}: seed must be an integer, got {seed!r}")
+        if not _integer(seed) or seed < 0:
+            raise ConfigError(f"{where}: seed must be an integer >= 0, got {seed!r}; e.g. seed = 0")
         if samples is None and any(a.values is None for a in axes):
             ranged = next(a.key for a in axes if a.values is None)
             raise ConfigError(
@@ -132,7 +134,7 @@ class SweepSpec:
             )
         fixed = {k: v for k, v in raw.items() if k not in RESERVED}
         return cls(
-            name=str(raw.get("name", default_name)),
+            name=_name(raw.get("name", default_name), where),
             base=base,
             overrides=dict(_flatten(fixed)),
             axes=axes,
@@ -189,10 +191,11 @@ def _axis(key: str, value: Any, where: str) -> Axis:
         unknown = sorted(set(value) - {"min", "max", "log"})
         low, high, log = value.get("min"), value.get("max"), value.get("log", False)
         numbers = all(isinstance(x, int | float) and not isinstance(x, bool) for x in (low, high))
-        if unknown or not numbers or not low <= high or not isinstance(log, bool):
+        finite = numbers and math.isfinite(low) and math.isfinite(high)
+        if unknown or not finite or not low <= high or not isinstance(log, bool):
             raise ConfigError(
                 f"{where}: axis {key!r} = {value!r} is not a range; give {{min = a, max = b}} "
-                "with a <= b (and log = true or false)"
+                "with finite numbers a <= b (and log = true or false)"
             )
         if log and low <= 0:
             raise ConfigError(f"{where}: axis {key!r}: a log range needs min > 0, got {low!r}")
@@ -200,6 +203,18 @@ def _axis(key: str, value: Any, where: str) -> Axis:
     raise ConfigError(
         f"{where}: axis {key!r} = {value!r}: give a list of values or a range {{min, max}}"
     )
+
+
+def _integer(value: Any) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool)
+
+
+def _name(name: Any, where: str) -> str:
+    """The sweep's name: a plain file name (it names a folder under ``sweeps/``)."""
+    try:
+        return plain_name(name) if isinstance(name, str) else plain_name("")
+    except ValueError as err:  # the config model's check, as for a run's name
+        raise ConfigError(f'{where}: name {name!r} {err}; give e.g. name = "my_sweep"') from None
 
 
 def _plot(table: Any, where: str) -> dict[str, str]:
