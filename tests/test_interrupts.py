@@ -128,3 +128,18 @@ def test_while_the_outputs_are_written_a_second_stop_signal_is_only_recorded():
     with pytest.raises(KeyboardInterrupt), StopRequest():
         os.kill(os.getpid(), signal.SIGINT)
         os.kill(os.getpid(), signal.SIGINT)
+
+
+@pytest.mark.parametrize("after_s", [0.2, 0.5, 0.8, 1.1])
+def test_a_stop_signal_while_starting_up_stops_with_130_and_no_traceback(tmp_path, after_s):
+    proc = start(tmp_path, "paper", "--duration", "60", "--no-plots", "--out", "run")
+    try:
+        time.sleep(after_s)  # imports, the config, the URDF (a library that swallows signals)
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=TIMEOUT_S)
+    finally:
+        proc.kill()
+    assert proc.returncode == 130, err
+    assert "Traceback" not in err and err.strip().endswith(("interrupted", "log so far is in run"))
+    run = tmp_path / "run"
+    assert not run.exists() or (run / "summary.json").exists()  # nothing, or a whole run

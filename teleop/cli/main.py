@@ -7,6 +7,7 @@ import signal
 import sys
 from collections.abc import Sequence
 
+from teleop.cli.stop_request import forget_early_interrupts, interrupt_early
 from teleop.errors import TeleopError, WriteError
 
 EXIT_BAD_INPUT = 2
@@ -62,25 +63,34 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run the CLI; a :class:`TeleopError` becomes one line on stderr and exit code 2.
 
     A :class:`~teleop.errors.WriteError` (outputs not written in whole; the line says where
-    they are kept) exits with 5.
+    they are kept) exits with 5, SIGINT or SIGTERM with 130 (also while starting up: the
+    signal is remembered, :func:`~teleop.cli.stop_request.interrupt_early`). The previous
+    signal handlers are restored on the way out.
     """
-    args = build_parser().parse_args(argv)
-    signal.signal(signal.SIGTERM, _terminate)  # so that viewers and files are closed
+    previous = {s: signal.signal(s, interrupt_early) for s in (signal.SIGINT, signal.SIGTERM)}
+    forget_early_interrupts()
     try:
+        return _run(argv)
+    finally:
+        for signum, handler in previous.items():
+            signal.signal(signum, handler)
+
+
+def _run(argv: Sequence[str] | None) -> int:
+    command = "teleop"
+    try:
+        args = build_parser().parse_args(argv)
+        command = f"teleop {args.command}"
         return int(args.handler(args) or 0)
     except WriteError as err:
-        print(f"teleop {args.command}: error: {err}", file=sys.stderr)
+        print(f"{command}: error: {err}", file=sys.stderr)
         return EXIT_WRITE_FAILED
     except TeleopError as err:
-        print(f"teleop {args.command}: error: {err}", file=sys.stderr)
+        print(f"{command}: error: {err}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:
-        print(f"teleop {args.command}: interrupted", file=sys.stderr)
+        print(f"{command}: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
-
-
-def _terminate(signum, frame) -> None:
-    raise KeyboardInterrupt
 
 
 if __name__ == "__main__":

@@ -5,6 +5,23 @@ from __future__ import annotations
 import signal
 
 _SIGNALS = (signal.SIGINT, signal.SIGTERM)
+_EARLY: list[int] = []  # a stop signal that came before any StopRequest (while starting up)
+
+
+def interrupt_early(signum, frame) -> None:
+    """The command line's handler until a :class:`StopRequest` takes over.
+
+    Raises :class:`KeyboardInterrupt`, and remembers the signal: a library that catches
+    every exception while it is imported (trimesh does) cannot make it lost, since the next
+    :class:`StopRequest` raises it again.
+    """
+    _EARLY.append(signum)
+    raise KeyboardInterrupt
+
+
+def forget_early_interrupts() -> None:
+    """A new command: no stop signal seen yet."""
+    _EARLY.clear()
 
 
 class StopRequest:
@@ -34,6 +51,8 @@ class StopRequest:
         return self.signal is not None
 
     def __enter__(self) -> StopRequest:
+        if _EARLY:  # a stop asked for while starting up, swallowed on the way: stop here
+            raise KeyboardInterrupt
         for signum in _SIGNALS:
             self._previous[signum] = signal.signal(signum, self._handle)
         return self
