@@ -147,7 +147,8 @@ def run(args: argparse.Namespace) -> int:
     """Check the output folder, build the scenario, run it, write the outputs atomically.
 
     Exit codes: 0 done, 2 bad input (nothing written), 3 diverged (the log up to there is
-    kept), 130 interrupted by SIGINT or SIGTERM (the log so far is kept).
+    kept), 5 outputs not written in whole (the staged folder kept and named), 130
+    interrupted by SIGINT or SIGTERM (the log so far is kept).
     """
     config = config_from_args(args)
     config_file = Path(args.config) if args.config and Path(args.config).is_file() else None

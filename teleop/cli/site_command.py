@@ -2,7 +2,8 @@
 
 See docs/network.md: the packet layout, the watchdog, running the two sites on two machines.
 Exit statuses: 0 done, 2 bad input (nothing written), 3 diverged, 4 peer lost (never came:
-nothing written; lost for the peer timeout: the log so far is written), 130 interrupted.
+nothing written; lost for the peer timeout: the log so far is written), 5 outputs not written
+in whole (the staged folder kept), 130 interrupted.
 """
 
 from __future__ import annotations
