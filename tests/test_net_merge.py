@@ -99,3 +99,18 @@ def test_merge_refuses_folders_of_the_wrong_site_in_one_line(tmp_path, capsys):
     assert len(err) == 1 and "MASTER_DIR then SLAVE_DIR" in err[0]
     assert main(["merge", str(tmp_path / "nope"), str(tmp_path / "b"), "--out", out]) == 2
     assert "missing or damaged" in capsys.readouterr().err and not (tmp_path / "m").exists()
+
+
+def test_merge_never_writes_over_one_of_the_site_folders_it_reads(tmp_path, capsys):
+    from teleop.configs import PairConfig
+
+    for name, site in (("a", "master"), ("b", "slave")):
+        (tmp_path / name).mkdir()
+        (tmp_path / name / "summary.json").write_text(json.dumps({"site": site}))
+        (tmp_path / name / "config.toml").write_text(PairConfig.load("paper").to_toml())
+    before = sorted(p.name for p in (tmp_path / "a").iterdir())
+    for out in ("a", "b"):
+        args = [str(tmp_path / "a"), str(tmp_path / "b"), "--out", str(tmp_path / out)]
+        assert main(["merge", *args, "--force"]) == 2
+        assert "is one of the site folders it merges" in capsys.readouterr().err
+    assert sorted(p.name for p in (tmp_path / "a").iterdir()) == before

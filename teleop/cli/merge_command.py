@@ -11,7 +11,7 @@ import json
 from pathlib import Path
 
 from teleop.cli.headline import headline
-from teleop.cli.output_folder import OutputFolder, discard
+from teleop.cli.output_folder import OutputFolder
 from teleop.cli.run_command import write_run
 from teleop.configs.link_config import LinkConfig
 from teleop.configs.pair_config import PairConfig
@@ -84,6 +84,11 @@ def run(args: argparse.Namespace) -> int:
     """Read both site folders, join them, write the merged run folder."""
     master, slave = _site_summary(args.master_dir, "master"), _site_summary(args.slave_dir, "slave")
     config = PairConfig.load(str(Path(args.master_dir) / CONFIG_FILE))
+    for site in (args.master_dir, args.slave_dir):
+        if args.out is not None and Path(args.out).resolve() == Path(site).resolve():
+            raise ConfigError(
+                f"--out {args.out!r} is one of the site folders it merges; choose another --out"
+            )
     folder = OutputFolder.check(args.out, config["name"], None, args.force)
     scenario = Scenario.from_config(config)
     mlog, slog = RunLog.read(args.master_dir), RunLog.read(args.slave_dir)
@@ -91,15 +96,10 @@ def run(args: argparse.Namespace) -> int:
     log = merge_logs(scenario, mlog.view(), slog.view(), theta)
     if log.rows == 0:
         raise ConfigError(f"{args.master_dir!r} and {args.slave_dir!r} share no time span")
-    staging = folder.stage()
-    try:
-        result = RunResult(log, None, float(mlog.column("t_wall")[-1]))
-        summary = write_run(
-            MergedRecord(scenario, master, slave, theta), result, staging, plots=not args.no_plots
-        )
-        out = folder.commit(staging)
-        staging = None
-    finally:
-        discard(staging)
+    result = RunResult(log, None, float(mlog.column("t_wall")[-1]))
+    record = MergedRecord(scenario, master, slave, theta)
+    out, summary = folder.write(
+        lambda staging: write_run(record, result, staging, plots=not args.no_plots)
+    )
     print(headline(summary, out))
     return 0
