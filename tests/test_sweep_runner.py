@@ -227,3 +227,28 @@ def test_a_point_that_raises_in_the_warm_up_fails_on_its_worker_and_the_sweep_go
     assert main(["sweep", str(spec), "--out", str(out), *QUIET, "--resume"]) == 0
     assert "0 points run, 2 skipped" in capsys.readouterr().out
     assert [r["status"] for r in read_table(out)] == ["failed", "stable"]
+
+
+def test_a_table_that_cannot_be_written_keeps_the_points_and_resume_rebuilds_it(
+    tmp_path, capsys, monkeypatch, in_process_dask
+):
+    import pyarrow.parquet as pq
+
+    def read_only(table, where, *args, **kwargs):  # as root a chmod restricts nothing
+        raise PermissionError(13, "Permission denied", where)
+
+    spec = tmp_path / "ro.toml"
+    spec.write_text(TINY + '"null_space.gain" = [1.0, 3.0]\n')
+    out = tmp_path / "ro"
+    with monkeypatch.context() as patch:
+        patch.setattr(pq, "write_table", read_only)
+        assert main(["sweep", str(spec), "--out", str(out), *QUIET]) == 5
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "Traceback" not in err, err
+    assert f"cannot write the results table into {str(out)!r}: Permission denied" in err
+    assert f"kept in {str(out / 'points')!r}" in err and "--resume' rebuilds the table" in err
+    assert sorted(p.name for p in out.iterdir()) == ["points", "sweep.toml"]  # no temp files
+    assert len(_finished(out)) == 2
+    assert main(["sweep", str(spec), "--out", str(out), *QUIET, "--resume"]) == 0
+    assert "0 points run, 2 skipped" in capsys.readouterr().out
+    assert [r["status"] for r in read_table(out)] == ["stable", "stable"]
