@@ -14,7 +14,7 @@ def headline(summary: dict, out: Path) -> str:
     written = sorted(p.name + "/" * p.is_dir() for p in Path(out).iterdir()) if out else []
     return "\n".join(
         [
-            f"mode {summary['mode']}, {summary['duration_s']:.1f} s simulated{state} in "
+            f"mode {summary['mode']}, {summary['duration_s']:.3g} s simulated{state} in "
             f"{summary['wall_clock_s']:.1f} s (x{summary['real_time_factor'] or 0:.2f} real time)",
             f"coordination error: max {1e3 * e['max']:.2f} mm, after settling {settled} mm, "
             f"final {1e3 * e['final']:.3f} mm",
