@@ -23,8 +23,8 @@ def _oscillator(t, q, v):
 
 def _step(rates, t, q, v, h):
     sums = rk4_sums(rates, _euclidean, t, q, v, h, rates(t, q, v))
-    acc, *others = (x / 6.0 for x in sums.rates)
-    return _euclidean(q, sums.velocity / 6.0, h), v + h * acc, [h * x for x in others]
+    q1 = _euclidean(q, sums.velocity / 6.0, h)
+    return q1, v + h * sums.acceleration / 6.0, h * sums.power / 6.0
 
 
 @pytest.mark.parametrize("h", [1e-3, 0.05, 0.4])
@@ -35,7 +35,7 @@ def test_a_linear_system_steps_by_the_fourth_order_taylor_polynomial_of_exp_hA(h
     hA = h * A
     poly = sum(np.linalg.matrix_power(hA, k) / math.factorial(k) for k in range(5))
     q, v = np.array([0.3, -0.2]), np.array([0.5, 1.1])
-    q1, v1, (work,) = _step(_oscillator, 0.2, q, v, h)
+    q1, v1, work = _step(_oscillator, 0.2, q, v, h)
     for i in range(2):
         expected = poly @ np.array([q[i], v[i], 0.0, 1.0])
         np.testing.assert_allclose([q1[i], v1[i]], expected[:2], rtol=1e-13, atol=1e-15)
@@ -46,7 +46,7 @@ def test_a_linear_system_steps_by_the_fourth_order_taylor_polynomial_of_exp_hA(h
 def test_the_stages_sit_at_t_t_half_t_half_and_t_plus_h_like_simpsons_rule():
     # qdd = f(t) alone: RK4's velocity is Simpson's rule, h (f(t) + 4 f(t + h/2) + f(t + h))/6
     def rates(t, q, v):
-        return (np.array([math.cos(3.0 * t)]),)
+        return np.array([math.cos(3.0 * t)]), 0.0
 
     t, h = 0.4, 0.1
     _, v1, _ = _step(rates, t, np.zeros(1), np.zeros(1), h)
@@ -57,7 +57,7 @@ def test_the_stages_sit_at_t_t_half_t_half_and_t_plus_h_like_simpsons_rule():
 def test_the_local_error_falls_as_the_fifth_power_of_the_step():
     # qdd = -q from (1, 0): exact q(h) = cos h, v(h) = -sin h
     def rates(t, q, v):
-        return (-q,)
+        return -q, 0.0
 
     errors = []
     for h in (0.2, 0.1):
@@ -74,7 +74,8 @@ def test_the_configuration_is_moved_by_the_integrate_callable_only():
         return q + v * dt
 
     q, v, h = np.array([1.0]), np.array([2.0]), 0.1
-    rk4_sums(lambda t, qs, vs: (np.array([-1.0]),), integrate, 0.0, q, v, h, (np.array([-1.0]),))
+    a = np.array([-1.0])
+    rk4_sums(lambda t, qs, vs: (a, 0.0), integrate, 0.0, q, v, h, (a, 0.0))
     # stage c integrates from q along the previous stage's velocity: v, then v + c h a
     assert [dt for _, _, dt in calls] == [0.05, 0.05, 0.1]
     np.testing.assert_allclose([w[0] for _, w, _ in calls], [2.0, 1.95, 1.95])

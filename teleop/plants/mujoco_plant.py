@@ -154,10 +154,10 @@ class MujocoPlant(Plant):
         first = self._evaluate(t, tau, q0, v0, current=True)
         rates = partial(self._rates, tau=tau)
         sums = rk4_sums(rates, self._integrated, t, q0, v0, h, (first.qacc, first.power))
-        acc, power = sums.rates
         qpos[:] = self._integrated(q0, sums.velocity / 6.0, h)
-        qvel[:] = v0 + h * acc / 6.0
+        qvel[:] = v0 + h * sums.acceleration / 6.0
         mujoco.mj_forward(model, data)
+        power = sums.power
         return PlantStep(self._q_of(qpos), self.v, h * power[0] / 6.0, h * power[1] / 6.0)
 
     def _rates(self, t, qpos, qvel, tau) -> tuple[np.ndarray, np.ndarray]:

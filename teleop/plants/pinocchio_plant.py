@@ -72,15 +72,16 @@ class RK4Plant(PinocchioPlant):
             first = rates(t, q, v)
         else:
             tau_ext = start.load.tau
-            first = (start.state.acceleration(tau + tau_ext), tau @ v, tau_ext @ v)
+            first = (start.state.acceleration(tau + tau_ext), np.array([tau @ v, tau_ext @ v]))
         sums = rk4_sums(rates, robot.integrate, t, q, v, h, first)
-        vel, acc, p_control, p_external = (x / 6.0 for x in (sums.velocity, *sums.rates))
-        return self._moved(robot.integrate(q, vel, h), v + h * acc, h * p_control, h * p_external)
+        vel, acc, power = sums.velocity / 6.0, sums.acceleration / 6.0, sums.power / 6.0
+        q1, v1 = robot.integrate(q, vel, h), v + h * acc
+        return self._moved(q1, v1, h * power[0], h * power[1])
 
     def _rates(self, t, q, v, tau):
-        """Acceleration [rad/s^2] and the powers of control and external torque [W]."""
+        """Acceleration [rad/s^2] and the powers (control, external torque) [W]."""
         tau_ext = self.external_torque(t, q, v)
-        return self.model.forward_dynamics(q, v, tau + tau_ext), tau @ v, tau_ext @ v
+        return self.model.forward_dynamics(q, v, tau + tau_ext), np.array([tau @ v, tau_ext @ v])
 
 
 class SemiImplicitPlant(PinocchioPlant):

@@ -13,9 +13,9 @@ step is
 
     q+ = q (+) h (w_1 + 2 w_2 + 2 w_3 + w_4)/6,   v+ = v + h (a_1 + 2 a_2 + 2 a_3 + a_4)/6,
 
-every other rate (a power, so that its work is integrated as a further state) weighted the
-same way. This module returns the weighted sums; the plant finishes the step, so that each
-plant keeps its own order of the last products.
+the powers (so that their works are integrated as a further state) weighted the same way.
+This module returns the weighted sums; the plant finishes the step, so that each plant keeps
+its own order of the last products (bit for bit the runs of before).
 """
 
 from __future__ import annotations
@@ -28,9 +28,9 @@ import numpy as np
 #: Stages 2-4: (c, weight), the stage's time t + c h and its weight in the sums.
 STAGES = ((0.5, 2.0), (0.5, 2.0), (1.0, 1.0))
 
-#: The rates at (t [s], q, v): the acceleration [rad/s^2] first, then any further rates
-#: (e.g. powers [W]) as floats or arrays.
-Rates = Callable[[float, np.ndarray, np.ndarray], tuple[Any, ...]]
+#: The rates at (t [s], q, v): the acceleration [rad/s^2] and the powers [W] (a float or an
+#: array: anything with + and a product by a float), integrated as a further state.
+Rates = Callable[[float, np.ndarray, np.ndarray], tuple[np.ndarray, Any]]
 #: The configuration reached from q along the velocity v [rad/s] in dt [s].
 Integrate = Callable[[np.ndarray, np.ndarray, float], np.ndarray]
 
@@ -40,12 +40,13 @@ class RK4Sums(NamedTuple):
 
     Attributes:
         velocity: w_1 + 2 w_2 + 2 w_3 + w_4, the stage velocities' sum [rad/s].
-        rates: The same sums of the rates, in the order ``rates`` returns them (the
-            acceleration [rad/s^2] first).
+        acceleration: The same sum of the accelerations [rad/s^2].
+        power: The same sum of the powers [W].
     """
 
     velocity: np.ndarray
-    rates: tuple[Any, ...]
+    acceleration: np.ndarray
+    power: Any
 
 
 def rk4_sums(
@@ -55,7 +56,7 @@ def rk4_sums(
     q: np.ndarray,
     v: np.ndarray,
     h: float,
-    first: tuple[Any, ...],
+    first: tuple[np.ndarray, Any],
 ) -> RK4Sums:
     """The RK4 stage loop of one step of h [s] from (q [rad], v [rad/s]) at t [s].
 
@@ -69,13 +70,15 @@ def rk4_sums(
         first: ``rates(t, q, v)``, stage 1 (given, so a plant can reuse what it computed).
 
     Returns:
-        The weighted sums of the stages' velocities and rates.
+        The weighted sums of the stages' velocities, accelerations and powers.
     """
-    rate, w = first, v
-    sums = (v, *first)
+    a, power = first
+    w, vel_sum, acc_sum, power_sum = v, v, a, power
     for c, weight in STAGES:
         qc = integrate(q, w, c * h)
-        w = v + c * h * rate[0]
-        rate = rates(t + c * h, qc, w)
-        sums = tuple(acc + weight * x for acc, x in zip(sums, (w, *rate), strict=True))
-    return RK4Sums(sums[0], sums[1:])
+        w = v + c * h * a
+        a, power = rates(t + c * h, qc, w)
+        vel_sum = vel_sum + weight * w
+        acc_sum = acc_sum + weight * a
+        power_sum = power_sum + weight * power
+    return RK4Sums(vel_sum, acc_sum, power_sum)
