@@ -140,22 +140,32 @@ def test_a_sweep_on_a_scheduler_and_a_worker_in_other_processes_gives_the_same_t
     _same(read_table(local), read_table(out))
 
 
-def test_resume_after_an_interrupted_sweep_runs_only_the_missing_points(tmp_path, capsys):
+def test_a_ctrl_c_to_the_process_group_is_one_line_and_resume_runs_only_the_missing_points(
+    tmp_path, capsys
+):
     spec = _write_spec(tmp_path, duration=2.0)
     out = tmp_path / "stopped"
     command = [sys.executable, "-m", "teleop", "sweep", str(spec), "--out", str(out)]
-    sweep = subprocess.Popen([*command, "--workers", "1", "--quiet", "--no-plots"])
-    try:
-        deadline = time.monotonic() + 120
-        while not _finished(out):
-            assert sweep.poll() is None and time.monotonic() < deadline, "no point finished"
-            time.sleep(0.05)
-        os.kill(sweep.pid, signal.SIGINT)
-        code = sweep.wait(timeout=60)
-    finally:
-        _stop(sweep)
+    with open(tmp_path / "stderr.txt", "w") as stderr:
+        sweep = subprocess.Popen(
+            [*command, "--workers", "1", "--quiet", "--no-plots"],
+            stderr=stderr,
+            start_new_session=True,  # its own process group, as a terminal's foreground job
+        )
+        try:
+            deadline = time.monotonic() + 120
+            while not _finished(out):
+                assert sweep.poll() is None and time.monotonic() < deadline, "no point finished"
+                time.sleep(0.05)
+            os.killpg(sweep.pid, signal.SIGINT)  # Ctrl-C: the sweep and its worker processes
+            code = sweep.wait(timeout=60)
+        finally:
+            _stop(sweep)
     done = _finished(out)
     assert code == 130 and 1 <= len(done) < 4, (code, sorted(done))
+    err = (tmp_path / "stderr.txt").read_text()  # the workers ignore SIGINT: no tracebacks
+    assert "Traceback" not in err and "KeyboardInterrupt" not in err, err
+    assert err.count("\n") == 1 and "interrupted; the finished points are kept" in err, err
     assert main(["sweep", str(spec), "--out", str(out), "--resume", "--quiet"]) == 0
     report = next(x for x in capsys.readouterr().out.splitlines() if "points run" in x)
     assert f"{4 - len(done)} points run, {len(done)} skipped" in report

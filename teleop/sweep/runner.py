@@ -108,6 +108,8 @@ def dask_client(workers: int, scheduler: str | None, timeout_s: float = 10.0) ->
     """A ``distributed.Client`` on ``scheduler``, or on a LocalCluster of ``workers`` processes."""
     from distributed import Client, LocalCluster
 
+    from teleop.sweep.worker_signals import IgnoreSigint
+
     if scheduler is not None:
         try:
             client = Client(scheduler, timeout=timeout_s)
@@ -125,6 +127,7 @@ def dask_client(workers: int, scheduler: str | None, timeout_s: float = 10.0) ->
         processes=True,
         dashboard_address=None,
         silence_logs=logging.ERROR,
+        plugins=(IgnoreSigint(),),  # a worker argument: also on a worker the nanny restarts
     )
     with cluster, Client(cluster) as client:
         yield client
