@@ -64,3 +64,22 @@ def test_a_plot_table_naming_no_column_is_one_line(tmp_path):
     folder = _sweep(tmp_path / "bad", raw, [_row("stable", f=1.0)])
     with pytest.raises(ConfigError, match="names 'no_such_figure', which is no column"):
         write_maps(folder)
+
+
+def test_maps_that_cannot_be_written_are_one_line_exit_5_naming_the_folder(
+    tmp_path, capsys, monkeypatch
+):
+    from matplotlib.figure import Figure
+
+    from teleop.cli.main import main
+
+    def read_only(self, path, *args, **kwargs):  # as root a chmod restricts nothing
+        raise PermissionError(13, "Permission denied", str(path))
+
+    folder = _grid(tmp_path)
+    monkeypatch.setattr(Figure, "savefig", read_only)
+    assert main(["sweep-plot", str(folder)]) == 5
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "Traceback" not in err, err
+    assert f"cannot draw the maps into {str(folder / 'plots')!r}: Permission denied" in err
+    assert f"'teleop sweep-plot {folder}' draws them" in err

@@ -14,7 +14,10 @@ from numba's on-disk cache (``teleop/jit/__pycache__``, or ``NUMBA_CACHE_DIR`` w
 a LocalCluster's worker processes inherit): :func:`warm_up` compiles anything missing once, in
 this process, before the workers start (a point that raises there is left to fail on its
 worker). A point that raises, diverges or loses its worker is a row of the table, never the end
-of the sweep.
+of the sweep. ``DIR`` is checked before anything runs (:func:`check_out`); a table that cannot
+be written is a :class:`~teleop.errors.WriteError` (the finished points stay in ``DIR/points``;
+``--resume`` rebuilds the table). A LocalCluster's workers ignore SIGINT
+(:mod:`teleop.sweep.worker_signals`): a Ctrl-C stops this process alone.
 """
 
 from __future__ import annotations
