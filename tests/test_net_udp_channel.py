@@ -148,7 +148,7 @@ def test_a_port_outside_0_to_65535_is_refused_before_binding(port):
         UdpEndpoint(port, None, "127.0.0.1")
 
 
-def test_the_highest_and_the_any_free_port_are_taken():
+def test_port_0_still_binds_any_free_port():
     probe = UdpEndpoint(0, None, "127.0.0.1")
     try:
         assert 0 < probe.port <= 65535
