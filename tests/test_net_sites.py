@@ -96,6 +96,8 @@ def test_a_delayed_lossy_real_link_stays_passive_with_wall_contact(tmp_path, pas
         passivity,
         "--seed",
         "3",
+        "--watchdog-ms",
+        "500",  # a stall of a loaded machine must not turn the run into a hold and re-latch
     ]
     with site_pair(tmp_path, "paper", duration, extra) as (master, slave, _):
         assert master.finish(duration + 90) == 0, master.stderr
