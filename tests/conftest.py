@@ -100,3 +100,20 @@ class PinnedRuns:
 def pinned_runs() -> PinnedRuns:
     """Shared by the pinned-figures test, the paper-run and the pair tests (one run each)."""
     return PinnedRuns()
+
+
+@pytest.fixture
+def in_process_dask(monkeypatch):
+    """Sweeps on one worker thread of this process (fast, and a monkeypatch reaches the points)."""
+    import logging
+    from contextlib import contextmanager
+
+    from distributed import Client
+
+    @contextmanager
+    def client(workers, scheduler, timeout_s=10.0):
+        options = {"n_workers": 1, "threads_per_worker": 1, "dashboard_address": None}
+        with Client(processes=False, silence_logs=logging.ERROR, **options) as local:
+            yield local
+
+    monkeypatch.setattr("teleop.sweep.runner.dask_client", client)

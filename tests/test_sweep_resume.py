@@ -3,8 +3,6 @@ its spec or with points of other configs is refused in one line (exit 2, nothing
 same spec written differently is the same sweep."""
 
 import hashlib
-import logging
-from contextlib import contextmanager
 from pathlib import Path
 
 import pytest
@@ -26,20 +24,6 @@ integrator="semi_implicit"
 "null_space.gain"=[ 1.0 , 3.0 ]
 """
 QUIET = ["--quiet", "--no-plots"]
-
-
-@pytest.fixture
-def in_process_dask(monkeypatch):
-    """Sweeps on one worker thread of this process (fast; no cluster processes to start)."""
-    from distributed import Client
-
-    @contextmanager
-    def client(workers, scheduler, timeout_s=10.0):
-        options = {"n_workers": 1, "threads_per_worker": 1, "dashboard_address": None}
-        with Client(processes=False, silence_logs=logging.ERROR, **options) as local:
-            yield local
-
-    monkeypatch.setattr("teleop.sweep.runner.dask_client", client)
 
 
 @pytest.fixture

@@ -4,7 +4,6 @@ after an interrupted sweep runs only the missing points; an axis of mixed lists 
 a point that raises in the warm-up is a result, not the end of the sweep."""
 
 import json
-import logging
 import math
 import os
 import signal
@@ -12,7 +11,6 @@ import socket
 import subprocess
 import sys
 import time
-from contextlib import contextmanager
 from pathlib import Path
 
 import pytest
@@ -178,20 +176,6 @@ def _finished(out: Path) -> set[str]:
     if not points.is_dir():
         return set()
     return {p.name for p in points.iterdir() if not p.name.startswith(".")}
-
-
-@pytest.fixture
-def in_process_dask(monkeypatch):
-    """Sweeps on one worker thread of this process (so that a monkeypatch reaches the points)."""
-    from distributed import Client
-
-    @contextmanager
-    def client(workers, scheduler, timeout_s=10.0):
-        options = {"n_workers": 1, "threads_per_worker": 1, "dashboard_address": None}
-        with Client(processes=False, silence_logs=logging.ERROR, **options) as local:
-            yield local
-
-    monkeypatch.setattr("teleop.sweep.runner.dask_client", client)
 
 
 TINY = 'base = "paper"\nduration_s = 0.02\nintegrator = "semi_implicit"\n[axes]\n'
