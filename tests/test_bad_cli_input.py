@@ -193,7 +193,7 @@ def test_operator_csv_problems_are_refused(teleop, tmp_path):
         (["--duration", "-1"], "duration_s must be > 0, got -1.0"),
         (["--duration", "nan"], "duration_s must be a finite number, got nan"),
         (["--duration", "1e6"], "duration_s must be <= 3600"),
-        (["--control-rate", "0"], "control_rate_hz must be > 0"),
+        (["--control-rate", "0"], "control_rate_hz must be > 0, got 0.0 (in the changes to"),
         (["--control-rate", "inf"], "control_rate_hz must be a finite number"),
         (["--physics-rate", "1500"], "whole multiple of the control rate"),
         (["--mode", "inverse"], "argument --mode: invalid choice: 'inverse'"),

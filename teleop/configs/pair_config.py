@@ -82,7 +82,9 @@ class PairConfig:
             ConfigError: an unknown key (listing the valid ones) or a bad value.
         """
         merged = {k: v for k, v in {**(changes or {}), **top}.items() if v is not None}
-        return PairConfig.from_dict(with_changes(self.data, merged), self.source)
+        changed = with_changes(self.data, merged)
+        where = f"the changes to {self.source}" if merged else self.source  # (this one is valid)
+        return PairConfig(validate(changed, where).model_dump(), self.source)
 
     def __getitem__(self, key: str) -> Any:
         return self.data[key]
