@@ -1,4 +1,4 @@
-"""The sweep's progress bar: points done, failed and remaining, with an ETA.
+"""The sweep's progress bar: points done, failed, diverged and remaining, with an ETA.
 
 tqdm draws it when it is installed; otherwise one line on stderr is rewritten in place (on
 a terminal) or printed every tenth of the sweep (in a log).
@@ -21,19 +21,20 @@ class SweepProgress:
 
     def __init__(self, total: int, label: str = "sweep", enabled: bool = True):
         self.total, self.label, self.enabled = total, label, enabled
-        self.done = self.failed = 0
+        self.done = self.failed = self.diverged = 0
         self.start = time.perf_counter()
         self._bar = _tqdm(total, label) if enabled else None
         self._shown = -1
 
-    def update(self, failed: bool) -> None:
-        """Count one finished point (``failed``: it raised, diverged or its worker was lost)."""
+    def update(self, failed: bool, diverged: bool = False) -> None:
+        """Count one finished point (``failed``: it raised or its worker was lost)."""
         self.done += 1
         self.failed += int(failed)
+        self.diverged += int(diverged)
         if not self.enabled:
             return
         if self._bar is not None:
-            self._bar.set_postfix(failed=self.failed, refresh=False)
+            self._bar.set_postfix(failed=self.failed, diverged=self.diverged, refresh=False)
             self._bar.update(1)
             return
         tty = sys.stderr.isatty()
@@ -44,13 +45,13 @@ class SweepProgress:
             print(("\r" if tty else "") + self.line(), end=end, file=sys.stderr, flush=True)
 
     def line(self) -> str:
-        """``sweep: 12/36 done, 1 failed, 24 left, ETA 0:01:05``."""
+        """``sweep: 12/36 done, 1 failed, 2 diverged, 24 left, ETA 0:01:05``."""
         left = self.total - self.done
         elapsed = time.perf_counter() - self.start
         eta = elapsed / self.done * left if self.done else float("nan")
         return (
-            f"{self.label}: {self.done}/{self.total} done, {self.failed} failed, {left} left, "
-            f"ETA {_clock(eta)}"
+            f"{self.label}: {self.done}/{self.total} done, {self.failed} failed, "
+            f"{self.diverged} diverged, {left} left, ETA {_clock(eta)}"
         )
 
     def close(self) -> None:

@@ -212,7 +212,7 @@ def _submit_all(client, todo: list[Point], folder: Path, logs: bool, bar) -> dic
         for future in as_completed(futures):
             if future.status == "finished":
                 outcome = future.result()
-                bar.update(outcome.failed is not None or outcome.diverged is not None)
+                bar.update(outcome.failed is not None, outcome.diverged is not None)
             else:
                 err = future.exception()
                 lost[futures[future]] = f"{type(err).__name__}: {err}"
