@@ -13,9 +13,19 @@ _LAZY = {"JointLimits", "Robot", "RobotState", "TaskSpace"}
 
 
 def __getattr__(name: str):
-    """``teleop.Robot`` and the other classes of :mod:`teleop.robot`, imported on first use."""
-    if name in _LAZY:
-        import teleop.robot
+    """``teleop.Robot`` (the classes of :mod:`teleop.robot`) and ``teleop.<subpackage>``."""
+    import importlib
 
-        return getattr(teleop.robot, name)
+    if name in _LAZY:
+        return getattr(importlib.import_module("teleop.robot"), name)
+    if not name.startswith("_"):
+        try:
+            return importlib.import_module(f"teleop.{name}")
+        except ModuleNotFoundError as err:
+            if err.name != f"teleop.{name}":
+                raise
     raise AttributeError(f"module 'teleop' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | _LAZY)

@@ -206,3 +206,12 @@ def test_a_block_of_packet_fates_is_the_gilbert_elliott_chain_stepped_packet_by_
         np.testing.assert_array_equal(delays, expected)
         assert bad_end == bad
         assert 0.1 < np.mean(delays == LOST) < 0.5  # both kinds of loss occur
+
+
+def test_an_unpaced_packet_goes_out_at_once_and_leaves_the_packet_rate_alone():
+    ch = SimulatedChannel(ChannelParams(rate_hz=250.0), np.random.default_rng(0))
+    for k in range(3):
+        assert ch.send(0.0, Packet(k, 0.0, np.zeros(1)), paced=False)  # hellos while waiting
+    assert ch.send(0.0, Packet(3, 0.0, np.zeros(1)))  # the run's first packet: slot 0 is free
+    assert not ch.send(0.001, Packet(4, 0.001, np.zeros(1)))
+    assert ch.stats().sent == 4

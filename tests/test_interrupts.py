@@ -140,6 +140,19 @@ def test_a_stop_signal_while_starting_up_stops_with_130_and_no_traceback(tmp_pat
     finally:
         proc.kill()
     assert proc.returncode == 130, err
-    assert "Traceback" not in err and err.strip().endswith(("interrupted", "log so far is in run"))
+    assert "Traceback" not in err and "interrupted" in err.strip().splitlines()[-1]
     run = tmp_path / "run"
     assert not run.exists() or (run / "summary.json").exists()  # nothing, or a whole run
+
+
+def test_an_interrupted_command_in_process_leaves_no_stop_behind(monkeypatch, tmp_path):
+    from teleop.cli import run_command
+    from teleop.cli.stop_request import StopRequest, interrupt_early
+
+    def interrupted(config):
+        interrupt_early(signal.SIGINT, None)  # as the signal would, while the scenario builds
+
+    monkeypatch.setattr(run_command.Scenario, "from_config", staticmethod(interrupted))
+    assert main(["run", "paper", "--duration", "0.05", "--out", str(tmp_path / "r")]) == 130
+    with StopRequest() as stop:  # a later command in the same process is not stopped
+        assert not stop()

@@ -132,6 +132,9 @@ def test_the_sites_send_at_the_tables_packet_rate_and_apply_its_burst_loss(tmp_p
         assert packets["wire_lost"] <= 2  # loopback: a packet skipped by the rate is no loss
         # bursts of 2 packets on average, 9 % of them (enter / (enter + leave)) on average
         assert 0.02 * rate * duration < packets["impairment_lost"] < 0.2 * rate * duration
+    assert _merge(tmp_path, "--no-plots") == 0
+    link = summary(tmp_path / "merged")["link"]
+    assert link["burst_loss"] == {"enter": 0.05, "leave": 0.5} and link.get("rate_hz", rate) == rate
 
 
 def test_the_slave_holds_when_the_master_is_killed_and_stops_with_its_log(tmp_path):

@@ -207,3 +207,11 @@ def test_a_write_failure_keeps_what_was_written_and_exits_5(teleop, tmp_path, mo
     kept = [p for p in tmp_path.iterdir() if p.name.startswith(".run.partial-")]
     assert len(kept) == 1 and (kept[0] / "log.csv").exists() and not (tmp_path / "run").exists()
     assert str(kept[0]) in err  # the line says where it is kept
+
+
+def test_an_out_that_is_a_link_to_a_folder_gets_the_run_in_that_folder(teleop, tmp_path):
+    (tmp_path / "real").mkdir()
+    (tmp_path / "link").symlink_to(tmp_path / "real")
+    code, err = teleop("run", "paper", *SHORT, "--out", "link")
+    assert code == 0, err
+    assert (tmp_path / "real" / "summary.json").exists() and (tmp_path / "link").is_symlink()

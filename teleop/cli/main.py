@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import signal
 import sys
+import threading
 from collections.abc import Sequence
 
 from teleop.cli.stop_request import forget_early_interrupts, interrupt_early
@@ -67,11 +68,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     signal is remembered, :func:`~teleop.cli.stop_request.interrupt_early`). The previous
     signal handlers are restored on the way out.
     """
-    previous = {s: signal.signal(s, interrupt_early) for s in (signal.SIGINT, signal.SIGTERM)}
+    main_thread = threading.current_thread() is threading.main_thread()
+    signals = (signal.SIGINT, signal.SIGTERM) if main_thread else ()  # (only it may set them)
+    previous = {s: signal.signal(s, interrupt_early) for s in signals}
     forget_early_interrupts()
     try:
         return _run(argv)
     finally:
+        forget_early_interrupts()
         for signum, handler in previous.items():
             signal.signal(signum, handler)
 

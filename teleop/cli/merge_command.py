@@ -67,6 +67,8 @@ class MergedRecord:
             jitter_ms=net["jitter_ms"],
             jitter=net["jitter"],
             loss=net["loss"],
+            burst_loss=net.get("burst_loss"),  # (site folders of before they were applied: none)
+            rate_hz=net.get("rate_hz"),
             passivity=net["passivity"],
         )
         pm, ps = master["packets"], slave["packets"]

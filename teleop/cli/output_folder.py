@@ -63,7 +63,7 @@ class OutputFolder:
             return cls(path, False, fresh=True)
         if not out.strip():
             raise ConfigError("--out is empty; give a folder name, e.g. --out runs/mine")
-        target = Path(os.path.abspath(Path(out).expanduser()))
+        target = Path(out).expanduser().resolve()  # a link: the folder it names
         if Path.cwd() == target or target in Path.cwd().parents:
             raise ConfigError(
                 f"--out {out!r} is the current folder or holds it; give a new folder, "

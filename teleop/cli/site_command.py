@@ -228,8 +228,15 @@ def _run_site(
 
 
 def _write_site_run(folder: OutputFolder, record: SiteRecord, outcome: SiteRun) -> Path:
-    """Write the site's run folder (staged, then moved into place); return where it is."""
-    out, _ = folder.write(lambda staging: write_run(record, outcome.result, staging, plots=False))
+    """Write the site's run folder (staged, then moved into place); return where it is.
+
+    A stop signal while it is written is only noted: what the site ran is kept.
+    """
+    with StopRequest() as stop:
+        stop.hold()
+        out, _ = folder.write(
+            lambda staging: write_run(record, outcome.result, staging, plots=False)
+        )
     return out
 
 

@@ -61,10 +61,14 @@ class Channel(ABC):
             return True
         return math.floor(t * self.rate_hz + 1e-6) >= self._next_slot
 
-    def send(self, t: float, packet: Packet) -> bool:
-        """Offer a packet at the sender's time t [s]; whether it went out (see :meth:`ready`)."""
+    def send(self, t: float, packet: Packet, paced: bool = True) -> bool:
+        """Offer a packet at the sender's time t [s]; whether it went out (see :meth:`ready`).
+
+        ``paced=False``: out at once, outside the packet rate's slots (a site's hello while it
+        waits for its peer).
+        """
         rate = self.rate_hz
-        if rate is not None:
+        if rate is not None and paced:
             slot = math.floor(t * rate + 1e-6)
             if slot < self._next_slot:
                 return False

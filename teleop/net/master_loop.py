@@ -71,8 +71,8 @@ class MasterLoop(SiteLoop):
         self._next_hello = time.perf_counter() + HELLO_S
         zeros = np.zeros(self.robot.nv)
         hello = Packet(self._seq, HELLO_STAMP, StateMessage(self._start, zeros, False, 0.0))
-        self.outgoing.send(0.0, hello)
-        self._seq += 1
+        if self.outgoing.send(0.0, hello, paced=False):  # a packet rate paces the run only
+            self._seq += 1
 
     def tick(self, k: int, t: float, log: RunLog) -> str | None:
         """Sense and send, receive, apply J1^T f1 (+ g1), log, advance the plant."""
