@@ -91,9 +91,9 @@ def test_log_without_a_layout_is_refused_in_one_line(layout, tmp_path):
     "damage, message",
     [
         (lambda text: text.splitlines()[0] + "\n", "holds no rows"),
-        (lambda text: text[: len(text) - 30], "damaged near line|rows of"),
+        (lambda text: text[: len(text) - 30], "damaged in lines|rows of"),
         (lambda text: text.replace("q1_0", "qq", 1), "header does not match"),
-        (lambda text: text + "1,2,3\n", "damaged near line|rows of"),
+        (lambda text: text + "1,2,3\n", "damaged in lines|rows of"),
     ],
     ids=["header-only", "truncated", "renamed-column", "short-row"],
 )
@@ -103,7 +103,7 @@ def test_damaged_log_is_refused_in_one_line(layout, tmp_path, damage, message):
     csv.write_text(damage(csv.read_text()))
     with pytest.raises(TeleopError, match=message) as error:
         RunLog.read(tmp_path)
-    assert "\n" not in str(error.value)
+    assert "\n" not in str(error.value) and "usecols" not in str(error.value)
 
 
 def test_layout_of_another_format_is_refused(layout, tmp_path):

@@ -62,6 +62,8 @@ def test_random_points_stay_inside_their_ranges_and_repeat_with_the_seed():
         ({"axes": {"x": [1]}, "seed": True}, "seed must be an integer >= 0, got True"),
         ({"axes": {"x": [1]}, "name": "../../evil"}, "name '../../evil' must be a plain file"),
         ({"axes": {"x": [1]}, "name": "a/b"}, 'give e.g. name = "my_sweep"'),
+        ({"axes": {"x": [1.0, 2.0]}, "samples": 1_000_000}, "1000000 points is more than 100000"),
+        ({"axes": {"x": list(range(400)), "y": list(range(400))}}, "160000 points is more than"),
     ],
 )
 def test_a_bad_spec_is_one_line_naming_the_axis_and_the_way_out(raw, words):

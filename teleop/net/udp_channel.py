@@ -63,8 +63,9 @@ class UdpEndpoint:
         except OSError as err:
             self.sock.close()
             raise ConfigError(
-                f"--listen {listen_port}: cannot bind UDP port ({err.strerror}); "
-                "give a free port or 0"
+                f"--host {host} --listen {listen_port}: cannot bind a UDP socket there "
+                f"({err.strerror or err}); give an address of this machine (0.0.0.0: all) and "
+                "a free port (0: any)"
             ) from None
         self.sock.setblocking(False)
         self.sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, RCVBUF)

@@ -197,9 +197,10 @@ class RunLog:
 def _parse(lines: list[str], width: int, path: Path, first_line: int) -> np.ndarray:
     try:
         block = np.loadtxt(lines, delimiter=",", ndmin=2)
-    except ValueError as e:
+    except ValueError:
         raise TeleopError(
-            f"{str(path)!r} is damaged near line {first_line}: {str(e).splitlines()[0]}"
+            f"{str(path)!r} is damaged in lines {first_line}-{first_line + len(lines) - 1} "
+            f"(a row that is not {width} numbers): the run is damaged; run it again"
         ) from None
     if block.shape[1] != width:
         raise TeleopError(

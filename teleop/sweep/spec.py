@@ -32,6 +32,7 @@ from teleop.errors import ConfigError, listing
 
 #: The keys of a spec that are not config overrides.
 RESERVED = ("name", "base", "axes", "samples", "seed", "plot")
+MAX_POINTS = 100_000  # points of one sweep at most (each one a run folder)
 PLOT_KEYS = ("x", "y", "by", "metric")
 SHIPPED = Path(__file__).resolve().parent.parent / "configs" / "sweeps"
 
@@ -131,6 +132,12 @@ class SweepSpec:
             raise ConfigError(
                 f"{where}: axis {ranged!r} is a range {{min, max}}: give samples = N "
                 "(random points) or a list of values (a grid)"
+            )
+        count = samples if samples is not None else math.prod(len(a.values) for a in axes)
+        if count > MAX_POINTS:
+            raise ConfigError(
+                f"{where}: {count} points is more than {MAX_POINTS}; split the sweep, or "
+                "give fewer samples or grid values"
             )
         fixed = {k: v for k, v in raw.items() if k not in RESERVED}
         return cls(
