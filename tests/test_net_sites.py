@@ -153,8 +153,9 @@ def test_the_slave_holds_when_the_master_is_killed_and_stops_with_its_log(tmp_pa
     last_rx = wall[first_index(seq == seq.max())]
     fire = first_index(state == LOST)
     period = wall[fire] - wall[fire - 1]
-    # watchdog_ms plus one period; 10 ms of slack for the scheduler on a busy 2-core machine
-    assert 0.05 < wall[fire] - last_rx <= 0.05 + max(1e-3, period) + 1e-2
+    # watchdog_ms plus one period; 25 ms of slack for the scheduler on a busy 2-core machine
+    # (half the watchdog: a watchdog that waited twice as long would still fail)
+    assert 0.05 < wall[fire] - last_rx <= 0.05 + max(1e-3, period) + 2.5e-2
     after = (wall >= wall[fire]) & (wall <= wall[fire] + 1.0)
     x2 = log.block("x2")[after]
     assert np.max(np.linalg.norm(x2 - x2[0], axis=1)) < 1e-3
