@@ -246,3 +246,21 @@ def test_a_table_that_cannot_be_written_keeps_the_points_and_resume_rebuilds_it(
     assert main(["sweep", str(spec), "--out", str(out), *QUIET, "--resume"]) == 0
     assert "0 points run, 2 skipped" in capsys.readouterr().out
     assert [r["status"] for r in read_table(out)] == ["stable", "stable"]
+
+
+def test_the_warm_up_runs_one_point_of_each_kind_of_run(monkeypatch):
+    from teleop.configs import PairConfig
+    from teleop.sweep import runner
+    from teleop.sweep.plan import Point
+
+    base = PairConfig.load("paper_delayed")
+    points = [
+        Point(k, f"p{k}", {}, base.with_overrides({"link.passivity": layer, "shape.kp": [k, k]}))
+        for k, layer in enumerate(["none", "tdpa", "tdpa", "tank", "none", "tank"])
+    ]
+    warmed = []
+    monkeypatch.setattr(runner, "warm_up", lambda p: warmed.append(p.index) or None)
+    assert [p.index for p in runner.warm_up_any(points)] == [0, 1, 3] == warmed
+    warmed.clear()
+    monkeypatch.setattr(runner, "warm_up", lambda p: warmed.append(p.index) or "Error: x")
+    assert runner.warm_up_any(points, tries=2) == [] and warmed == [0, 4, 1, 2, 3, 5]

@@ -154,9 +154,27 @@ def warm_up(point: Point) -> str | None:
     return None
 
 
-def warm_up_any(points: list[Point], tries: int = 3) -> Point | None:
-    """Warm up on the first of ``points[:tries]`` that runs (None: all of them raised)."""
-    return next((p for p in points[:tries] if warm_up(p) is None), None)
+def warm_up_any(points: list[Point], tries: int = 3) -> list[Point]:
+    """Warm up on one point of each kind of run in the sweep; return those that ran.
+
+    A kind is what picks the compiled kernels (:func:`_kind`: the plant, the integrator, the
+    mode, the link's passivity layer and controller site), so that no worker compiles a
+    kernel the others need too. Of each kind the first of its first ``tries`` points that runs
+    is taken (none if all of them raised).
+    """
+    kinds: dict[tuple, list[Point]] = {}
+    for p in points:
+        kinds.setdefault(_kind(p), []).append(p)
+    runs = (next((p for p in same[:tries] if warm_up(p) is None), None) for same in kinds.values())
+    return [p for p in runs if p is not None]
+
+
+def _kind(point: Point) -> tuple:
+    """The config keys that pick a run's compiled kernels."""
+    c = point.config.data
+    link = c.get("link") or {}
+    return (c.get("plant"), c.get("integrator"), c.get("mode"), bool(link),
+            link.get("passivity"), link.get("controller_site"))  # fmt: skip
 
 
 def run_sweep(
