@@ -8,7 +8,12 @@ import sys
 import threading
 from collections.abc import Sequence
 
-from teleop.cli.stop_request import forget_early_interrupts, interrupt_early
+from teleop.cli.stop_request import (
+    forget_early_interrupts,
+    interrupt_early,
+    interrupted_early,
+    note_early,
+)
 from teleop.errors import TeleopError, WriteError
 
 EXIT_BAD_INPUT = 2
@@ -64,26 +69,35 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run the CLI; a :class:`TeleopError` becomes one line on stderr and exit code 2.
 
     A :class:`~teleop.errors.WriteError` (outputs not written in whole; the line says where
-    they are kept) exits with 5, SIGINT or SIGTERM with 130 (also while starting up: the
-    signal is remembered, :func:`~teleop.cli.stop_request.interrupt_early`). The previous
-    signal handlers are restored on the way out.
+    they are kept) exits with 5, SIGINT or SIGTERM with 130. While the command modules load,
+    a signal is only noted (:func:`~teleop.cli.stop_request.note_early`) and ends the command
+    once they are in; after that it interrupts, and is remembered for the next
+    :class:`~teleop.cli.stop_request.StopRequest`
+    (:func:`~teleop.cli.stop_request.interrupt_early`). The previous signal handlers are
+    restored on the way out.
     """
     main_thread = threading.current_thread() is threading.main_thread()
     signals = (signal.SIGINT, signal.SIGTERM) if main_thread else ()  # (only it may set them)
-    previous = {s: signal.signal(s, interrupt_early) for s in signals}
+    previous = {s: signal.signal(s, note_early) for s in signals}  # while the modules load
     forget_early_interrupts()
     try:
-        return _run(argv)
+        parser = build_parser()
+        for s in signals:
+            signal.signal(s, interrupt_early)
+        if interrupted_early():
+            print("teleop: interrupted", file=sys.stderr)
+            return EXIT_INTERRUPTED
+        return _run(parser, argv)
     finally:
         forget_early_interrupts()
         for signum, handler in previous.items():
             signal.signal(signum, handler)
 
 
-def _run(argv: Sequence[str] | None) -> int:
+def _run(parser: argparse.ArgumentParser, argv: Sequence[str] | None) -> int:
     command = "teleop"
     try:
-        args = build_parser().parse_args(argv)
+        args = parser.parse_args(argv)
         command = f"teleop {args.command}"
         return int(args.handler(args) or 0)
     except WriteError as err:

@@ -19,6 +19,20 @@ def interrupt_early(signum, frame) -> None:
     raise KeyboardInterrupt
 
 
+def note_early(signum, frame) -> None:
+    """The command line's handler while it imports its modules: only remember the signal.
+
+    An exception raised into the import of a compiled library (numba, Pinocchio) can leave
+    the interpreter broken (seen: a segmentation fault); the command stops once they are in.
+    """
+    _EARLY.append(signum)
+
+
+def interrupted_early() -> bool:
+    """Whether a stop signal has come since :func:`forget_early_interrupts`."""
+    return bool(_EARLY)
+
+
 def forget_early_interrupts() -> None:
     """A new command: no stop signal seen yet."""
     _EARLY.clear()
