@@ -156,3 +156,48 @@ def test_an_interrupted_command_in_process_leaves_no_stop_behind(monkeypatch, tm
     assert main(["run", "paper", "--duration", "0.05", "--out", str(tmp_path / "r")]) == 130
     with StopRequest() as stop:  # a later command in the same process is not stopped
         assert not stop()
+
+
+def test_a_stop_signal_inside_an_import_is_only_noted_and_stops_at_the_next_stop_request(
+    tmp_path, monkeypatch
+):
+    from teleop.cli.stop_request import StopRequest, forget_early_interrupts, interrupt_early
+
+    (tmp_path / "swallowing_module.py").write_text(
+        "import os, signal\n"
+        "try:  # as trimesh does around its optional imports\n"
+        "    os.kill(os.getpid(), signal.SIGINT)\n"
+        "    CAUGHT = None\n"
+        "except BaseException as err:\n"
+        "    CAUGHT = err\n"
+    )
+    monkeypatch.syspath_prepend(str(tmp_path))
+    previous = signal.signal(signal.SIGINT, interrupt_early)
+    try:
+        forget_early_interrupts()
+        import swallowing_module
+
+        assert swallowing_module.CAUGHT is None  # nothing was raised into the import
+        with pytest.raises(KeyboardInterrupt), StopRequest():
+            pass
+        with pytest.raises(KeyboardInterrupt):  # outside an import it raises at once
+            os.kill(os.getpid(), signal.SIGINT)
+    finally:
+        signal.signal(signal.SIGINT, previous)
+        forget_early_interrupts()
+        sys.modules.pop("swallowing_module", None)
+
+
+def test_a_command_that_finishes_after_a_signal_noted_in_an_import_exits_with_130(
+    monkeypatch, capsys
+):
+    from teleop.cli import list_command
+    from teleop.cli.stop_request import note_early
+
+    def listed(args):
+        note_early(signal.SIGINT, None)  # as interrupt_early does inside an import
+        return 0
+
+    monkeypatch.setattr(list_command, "run", listed)
+    assert main(["list"]) == 130
+    assert capsys.readouterr().err.strip() == "teleop list: interrupted"

@@ -6,6 +6,7 @@ import argparse
 import json
 import math
 
+from teleop.cli.stop_request import stop_if_requested
 from teleop.configs.config_types import MAX_DURATION_S
 from teleop.errors import ConfigError
 
@@ -53,6 +54,7 @@ def run(args: argparse.Namespace) -> int:
     if args.mujoco:
         from teleop.plants.mujoco_bench import mujoco_benchmark, mujoco_table
 
+        stop_if_requested()
         figures = mujoco_benchmark(paper_seconds=args.sim_seconds)
         print(json.dumps(figures, indent=2) if args.json else mujoco_table(figures))
         return 0
@@ -60,17 +62,20 @@ def run(args: argparse.Namespace) -> int:
         from teleop.benchmark.control_step_bench import paper_pair
         from teleop.benchmark.link_bench import link_costs, link_table
 
+        stop_if_requested()
         costs = link_costs(paper_pair(), min(args.steps, 5000))
         print(json.dumps(costs, indent=2) if args.json else link_table(costs))
         return 0
     if args.memory:
         from teleop.benchmark.memory_bench import memory_figures, memory_table
 
+        stop_if_requested()
         figures = memory_figures()
         print(json.dumps(figures, indent=2) if args.json else memory_table(figures))
         return 0
     from teleop.benchmark import profile_step, run_benchmark
 
+    stop_if_requested()  # a signal that came while the modules were imported
     if args.profile is not None:
         print(profile_step(args.profile, steps=min(args.steps, 5000)))
         return 0

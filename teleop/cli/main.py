@@ -13,6 +13,7 @@ from teleop.cli.stop_request import (
     interrupt_early,
     interrupted_early,
     note_early,
+    stop_if_requested,
 )
 from teleop.errors import TeleopError, WriteError
 
@@ -71,10 +72,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     A :class:`~teleop.errors.WriteError` (outputs not written in whole; the line says where
     they are kept) exits with 5, SIGINT or SIGTERM with 130. While the command modules load,
     a signal is only noted (:func:`~teleop.cli.stop_request.note_early`) and ends the command
-    once they are in; after that it interrupts, and is remembered for the next
-    :class:`~teleop.cli.stop_request.StopRequest`
-    (:func:`~teleop.cli.stop_request.interrupt_early`). The previous signal handlers are
-    restored on the way out.
+    once they are in; after that it interrupts, except inside an import, where it is only
+    noted, and is remembered for the next :class:`~teleop.cli.stop_request.StopRequest`
+    (:func:`~teleop.cli.stop_request.interrupt_early`); a command that ends normally after
+    a noted signal exits with 130. The previous signal handlers are restored on the way out.
     """
     main_thread = threading.current_thread() is threading.main_thread()
     signals = (signal.SIGINT, signal.SIGTERM) if main_thread else ()  # (only it may set them)
@@ -99,7 +100,10 @@ def _run(parser: argparse.ArgumentParser, argv: Sequence[str] | None) -> int:
     try:
         args = parser.parse_args(argv)
         command = f"teleop {args.command}"
-        return int(args.handler(args) or 0)
+        code = int(args.handler(args) or 0)
+        if code == 0:
+            stop_if_requested()  # a signal noted while a module was imported: say so
+        return code
     except WriteError as err:
         print(f"{command}: error: {err}", file=sys.stderr)
         return EXIT_WRITE_FAILED

@@ -8,6 +8,8 @@ import time
 import webbrowser
 from pathlib import Path
 
+from teleop.cli.stop_request import stop_if_requested
+
 EXIT_BAD_INPUT = 2
 
 
@@ -69,11 +71,13 @@ def _play(scenario, log, args: argparse.Namespace) -> int:
     if args.open:
         webbrowser.open(scene.url)
     try:
+        stop_if_requested()  # a signal that came while the modules were imported
         frames = replay(scene, log, speed=args.speed, loop=args.loop)
         print(f"replayed {frames} frames of {log.column('t')[-1]:.2f} s", flush=True)
         if args.hold:
             print("holding the viewer open; Ctrl-C to quit", flush=True)
             while True:
+                stop_if_requested()
                 time.sleep(1.0)
     finally:
         scene.close()

@@ -11,12 +11,35 @@ _EARLY: list[int] = []  # a stop signal that came before any StopRequest (while 
 def interrupt_early(signum, frame) -> None:
     """The command line's handler until a :class:`StopRequest` takes over.
 
-    Raises :class:`KeyboardInterrupt`, and remembers the signal: a library that catches
-    every exception while it is imported (trimesh does) cannot make it lost, since the next
-    :class:`StopRequest` raises it again.
+    Remembers the signal, and raises :class:`KeyboardInterrupt` unless the interrupted code
+    is importing a module (:func:`importing`): the next :class:`StopRequest` (or the
+    command's next :func:`stop_if_requested`) raises it then.
     """
     _EARLY.append(signum)
-    raise KeyboardInterrupt
+    if not importing(frame):
+        raise KeyboardInterrupt
+
+
+def importing(frame) -> bool:
+    """Whether ``frame`` runs inside an import (an importlib frame is on its stack).
+
+    An exception raised into an import is not safe: trimesh catches every exception while
+    it is imported and later fails on what it kept (a TypeError traceback); one raised
+    through Boost.Python's module code leaves CPython's unhandled-KeyboardInterrupt flag
+    set, so the process dies by SIGINT (exit -2) after it returned 130; one raised into
+    numba's import once crashed the interpreter (SIGSEGV).
+    """
+    while frame is not None:
+        if frame.f_code.co_filename.startswith("<frozen importlib"):
+            return True
+        frame = frame.f_back
+    return False
+
+
+def stop_if_requested() -> None:
+    """Raise :class:`KeyboardInterrupt` if a stop signal came while modules were imported."""
+    if _EARLY:
+        raise KeyboardInterrupt
 
 
 def note_early(signum, frame) -> None:
@@ -65,8 +88,7 @@ class StopRequest:
         return self.signal is not None
 
     def __enter__(self) -> StopRequest:
-        if _EARLY:  # a stop asked for while starting up, swallowed on the way: stop here
-            raise KeyboardInterrupt
+        stop_if_requested()  # a stop asked for while starting up, not raised then: stop here
         for signum in _SIGNALS:
             self._previous[signum] = signal.signal(signum, self._handle)
         return self
@@ -76,6 +98,6 @@ class StopRequest:
             signal.signal(signum, handler)
 
     def _handle(self, signum, frame) -> None:
-        if self.signal is not None and not self._held:
+        if self.signal is not None and not self._held and not importing(frame):
             raise KeyboardInterrupt
         self.signal = self.signal or signum

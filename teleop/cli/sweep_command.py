@@ -9,6 +9,7 @@ import time
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from teleop.cli.stop_request import stop_if_requested
 from teleop.errors import ConfigError, WriteError
 
 if TYPE_CHECKING:
@@ -53,6 +54,7 @@ def sweep(args: argparse.Namespace) -> int:
         warm_up_any(points)  # a point that raises here fails on its worker, with its cause
     workers = args.workers or os.cpu_count() or 1
     try:
+        stop_if_requested()  # a signal that came while the modules were imported
         with dask_client(workers, args.scheduler) as client:
             report = run_sweep(spec, points, out, client, logs=args.logs, progress=not args.quiet)
     except KeyboardInterrupt:
