@@ -114,3 +114,34 @@ def test_merge_never_writes_over_one_of_the_site_folders_it_reads(tmp_path, caps
         assert main(["merge", *args, "--force"]) == 2
         assert "is one of the site folders it merges" in capsys.readouterr().err
     assert sorted(p.name for p in (tmp_path / "a").iterdir()) == before
+
+
+def _box_path(t):
+    """A loose box's logged pose along the slave's wall time: a slide and a yaw (7 entries)."""
+    half = 0.5 * t  # half the yaw angle [rad]
+    return np.column_stack((0.39 + 0.1 * t, 0 * t, 0.45 + 0 * t, np.cos(half), 0 * t, 0 * t,
+                            np.sin(half)))  # fmt: skip
+
+
+def test_the_merged_run_carries_the_slaves_object_poses_as_teleop_run_logs_them():
+    scenario = Scenario.from_config(PairConfig.load("panda_box"))
+    m, s = scenario.master, scenario.slave
+    k = np.arange(1000)
+    t, theta = k * DT, 0.0037
+    master = _view(master_layout(m.nv, 3, 3), len(k), {"t": t, "t_wall": t})
+    fill = {"t": t, "t_wall": t, "pose_box": _box_path(t)}
+    slave = _view(slave_layout(s.nv, 3, 3, ("box",)), len(k), fill)
+    log = merge_logs(scenario, master, slave, theta).view()
+    poses = [g for g in log.layout.groups if g.name.startswith("pose_")]
+    run = [g for g in scenario.simulator.log_layout().groups if g.name.startswith("pose_")]
+    assert poses == run and log.layout.groups[-1] == run[-1]  # teleop run's columns, last
+    # the slave's row at master wall time w is its row at w + theta; the slide is linear
+    tm = log.column("t")
+    assert np.max(np.abs(log.block("pose_box")[:, :3] - _box_path(tm + theta)[:, :3])) < 1e-12
+    q = log.block("pose_box")[:, 3:]  # a chord of a 1 ms yaw: |q| within (0.5e-3)^2 of 1
+    assert np.max(np.abs(np.linalg.norm(q, axis=1) - 1.0)) < 1e-6
+    # a slave folder written before the slave site logged its objects merges without them
+    old = _view(slave_layout(s.nv, 3, 3), len(k), {"t": t, "t_wall": t})
+    plain = merge_logs(scenario, master, old, theta).view()
+    assert not [g for g in plain.layout.groups if g.name.startswith("pose_")]
+    assert plain.layout.width == log.layout.width - 7

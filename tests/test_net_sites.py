@@ -307,3 +307,29 @@ def test_a_site_interrupted_while_waiting_for_its_peer_exits_130_with_one_line(t
     assert status == 130, site.stderr
     assert err == ["teleop site slave: interrupted while waiting for the peer; nothing was run"]
     assert not (tmp_path / "x").exists()
+
+
+def test_a_mujoco_slave_site_logs_its_objects_and_the_merged_run_replays_them(tmp_path):
+    import umsgpack
+
+    from teleop.viz.replay import load_run, scene_for, show_row
+    from teleop.viz.scene import static_viewer
+
+    duration = 1.0  # the box rests on the table: the hand holds its start for 1 s
+    with site_pair(tmp_path, "panda_box", duration, ["--watchdog-ms", "500"]) as (master, slave, _):
+        assert master.finish(duration + 90) == 0, master.stderr
+        assert slave.finish(30) == 0, slave.stderr
+    pose = site_log(tmp_path / "slave").block("pose_box")
+    assert np.allclose(pose[0], [0.39, 0.0, 0.45, 1.0, 0.0, 0.0, 0.0])  # as configured
+    assert np.all(np.abs(pose[:, 2] - 0.45) < 1e-3)  # on the table top (z = 0.42 m)
+    assert _merge(tmp_path, "--no-plots") == 0
+    scenario, log = load_run(tmp_path / "merged")
+    merged = log.view().block("pose_box")
+    assert np.allclose(np.linalg.norm(merged[:, 3:], axis=1), 1.0)
+    assert np.all(np.abs(merged[:, 2] - 0.45) < 1e-3)
+    scene = scene_for(scenario, viewer=static_viewer())
+    show_row(scene, log, log.rows - 1)  # as teleop replay draws a frame
+    sent = [umsgpack.unpackb(c) for c in scene.viewer.window.commands()]
+    box = [d for d in sent if d["type"] == "set_transform" and d["path"] == "/meshcat/objects/box"]
+    moved = np.array(box[-1]["matrix"], dtype=float).reshape(4, 4).T  # column-major
+    assert np.allclose(moved[:3, 3], merged[-1, :3])

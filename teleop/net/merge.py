@@ -11,7 +11,9 @@ one-way delays (quantised to the receiving tick). With equal smallest delays bot
 symmetric network, as NTP assumes) theta = (d_ms - d_sm) / 2. The slave's rows are put on
 the master's wall clock (t_wall - theta) and interpolated linearly at the master's ticks,
 over the time both logs cover. The result has the log layout of ``teleop run`` plus the
-link's columns; its ``t`` is the master's tick time.
+link's columns; its ``t`` is the master's tick time. The loose objects' poses the slave site
+logged (``pose_<name>``, a MuJoCo plant's) end the row, as in ``teleop run``; their quaternions
+are interpolated per entry, which is off the unit sphere by O((omega dt)^2) (readers normalise).
 """
 
 from __future__ import annotations
@@ -19,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 
 from teleop.link.simulated_channel import ChannelParams, simulated_link
-from teleop.simulation.log_layout import Group, LogLayout, log_layout
+from teleop.simulation.log_layout import Group, LogLayout, log_layout, object_pose_groups
 from teleop.simulation.run_log import LogView, RunLog
 from teleop.simulation.scenario import Scenario
 from teleop.sites.build import build_split
@@ -45,14 +47,28 @@ def _min_age(receiver: LogView, sender: LogView, dt: float) -> float:
     return float(np.min(receiver.column("t_wall")[valid][inside] - sent))
 
 
-def merged_layout(scenario: Scenario) -> LogLayout:
-    """The run's layout and the split run's link columns (as ``teleop run`` with a link)."""
+def merged_layout(scenario: Scenario, objects: tuple = ()) -> LogLayout:
+    """The run's layout, the split run's link columns and the objects' poses (as ``teleop run``).
+
+    ``objects``: the pose groups (:func:`object_pose_groups`) the merged run carries.
+    """
     m, s = scenario.master, scenario.slave
     base = log_layout(m.nv, s.nv, m.task_dim, len(m.task.position_rows))
     no_link = simulated_link(ChannelParams(), ChannelParams())
     split = build_split(scenario.controller, None, no_link)
-    extra = tuple(Group(*g) for g in split.log_groups())
+    extra = tuple(Group(*g) for g in (*split.log_groups(), *objects))
     return LogLayout(base.groups + extra, base.position_dim)
+
+
+def logged_objects(scenario: Scenario, slave: LogView) -> tuple:
+    """The pose groups of the config's loose objects that the slave site's log holds.
+
+    In the config's order; none for a slave site without loose objects or one of a folder
+    written before the slave site logged them (its merged run then has no poses).
+    """
+    groups = object_pose_groups(getattr(scenario.simulator.slave_plant, "loose_objects", ()))
+    held = {g.name for g in slave.layout.groups}
+    return tuple(g for g in groups if g[0] in held)
 
 
 def merge_logs(scenario: Scenario, master: LogView, slave: LogView, theta: float) -> RunLog:
@@ -66,6 +82,7 @@ def merge_logs(scenario: Scenario, master: LogView, slave: LogView, theta: float
     """
     at = _Instants(master, slave, theta)
     scale = scenario.controller.mapping.scale
+    objects = logged_objects(scenario, slave)
     parts = (
         at.t[:, None],
         *_arm_blocks(at),
@@ -74,8 +91,9 @@ def merge_logs(scenario: Scenario, master: LogView, slave: LogView, theta: float
         _link_books(at),
         at.master("f1_k"),
         at.slave("xE_delayed"),
+        *(at.slave(name) for name, _, _ in objects),
     )
-    log = RunLog(merged_layout(scenario))
+    log = RunLog(merged_layout(scenario, objects))
     for row in np.hstack(parts):
         log.append(row)
     log.flush()

@@ -8,12 +8,16 @@ merge`` joins the two into a run's log (:mod:`teleop.net.merge`). Both layouts s
 f1_held . xdot1_used dt), ``E_pc``, ``H`` (the site's passivity dissipation and tank level
 [J]), ``rx_seq`` and ``rx_stamp`` (sequence number and sender's stamp of the newest packet,
 -1 and nan before the first), ``link_state`` (0 connecting, 1 up, 2 degraded, 3 lost) and
-``gain`` (the watchdog's feedback gain).
+``gain`` (the watchdog's feedback gain). A slave site on a MuJoCo plant with loose objects
+logs their poses after them, as ``teleop run`` does (``pose_<name>``,
+:func:`~teleop.simulation.log_layout.object_pose_groups`).
 """
 
 from __future__ import annotations
 
-from teleop.simulation.log_layout import Group, LogLayout
+from collections.abc import Sequence
+
+from teleop.simulation.log_layout import Group, LogLayout, object_pose_groups
 
 _LINK = [
     ("W_port", "J"),
@@ -26,10 +30,11 @@ _LINK = [
 ]
 
 
-def _layout(vectors, scalars, k: int) -> LogLayout:
+def _layout(vectors, scalars, k: int, extra=()) -> LogLayout:
     groups = [Group("t", 1, "s", scalar=True), Group("t_wall", 1, "s", scalar=True)]
     groups += [Group(name, size, unit) for name, size, unit in vectors]
     groups += [Group(name, 1, unit, scalar=True) for name, unit in scalars + _LINK]
+    groups += [Group(name, size, unit) for name, size, unit in extra]
     return LogLayout(tuple(groups), k)
 
 
@@ -58,8 +63,11 @@ def master_layout(n1: int, m: int, k: int) -> LogLayout:
     return _layout(vectors, scalars, k)
 
 
-def slave_layout(n2: int, m: int, k: int) -> LogLayout:
-    """The slave site's columns: its arm, the environment, the master it saw."""
+def slave_layout(n2: int, m: int, k: int, objects: Sequence[str] = ()) -> LogLayout:
+    """The slave site's columns: its arm, the environment, the master it saw, the objects.
+
+    ``objects``: the names of the plant's loose objects, whose poses end the row.
+    """
     task = "m, rad" if m > k else "m"
     vectors = [
         ("q2", n2, "rad"),
@@ -80,4 +88,4 @@ def slave_layout(n2: int, m: int, k: int) -> LogLayout:
         ("W_ctrl", "J"),
         ("W_env", "J"),
     ]
-    return _layout(vectors, scalars, k)
+    return _layout(vectors, scalars, k, object_pose_groups(objects))

@@ -5,7 +5,8 @@ watchdog reports the link ``lost`` the slave site is given the newest state pack
 clutch flag set: the controller holds the slave where it is with its task PD (the clutch
 hold) and sends f1 = 0; when packets come back the clutch releases and the controller
 re-latches the mapping, so the slave does not jump to where the master went meanwhile
-(docs/network.md).
+(docs/network.md). On a MuJoCo plant with loose objects each row ends with their poses at the
+tick, as in ``teleop run`` (``pose_<name>``, docs/mujoco.md).
 """
 
 from __future__ import annotations
@@ -33,6 +34,8 @@ class SlaveLoop(SiteLoop):
         self.site, self.robot = site, site.controller.slave
         sim = scenario.simulator
         self.plant = sim.slave_plant
+        #: Names of the plant's loose objects (a MuJoCo plant's; none on a Pinocchio plant).
+        self.objects = tuple(getattr(self.plant, "loose_objects", ()))
         self.q, self.v = scenario.q2_0.copy(), np.zeros(self.robot.nv)
         self.plant.reset(self.q, self.v)
         master = site.controller.master
@@ -56,7 +59,7 @@ class SlaveLoop(SiteLoop):
     def layout(self) -> LogLayout:
         """The slave site's columns."""
         r = self.robot
-        return slave_layout(r.nv, r.task_dim, self.k)
+        return slave_layout(r.nv, r.task_dim, self.k, self.objects)
 
     def connect_step(self) -> None:
         """Nothing to send before the master is heard from."""
@@ -102,6 +105,7 @@ class SlaveLoop(SiteLoop):
             o.xE,
             x1,
             scalars,
+            *((self.plant.object_poses(),) if self.objects else ()),
         )
         cause, work = self.advance(t, s2, load, o.tau2, e.kinetic)
         self.W_env += work

@@ -17,6 +17,7 @@ rotation vector log R [rad]; ``f_e`` has k entries.
 from __future__ import annotations
 
 import json
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
@@ -25,6 +26,8 @@ from teleop.errors import TeleopError
 
 LAYOUT_FILE = "layout.json"
 FORMAT, VERSION = "teleop-log", 1
+#: Prefix of a loose object's pose group (:func:`object_pose_groups`).
+POSE_PREFIX = "pose_"
 
 
 @dataclass(frozen=True)
@@ -180,3 +183,14 @@ def log_layout(
     groups += [Group(name, 1, unit, scalar=True) for name, unit in scalars]
     groups += [Group(*group) for group in extra_groups]
     return LogLayout(tuple(groups), k)
+
+
+def object_pose_groups(names: Sequence[str]) -> tuple[tuple[str, int, str], ...]:
+    """The pose groups of loose objects, (name, size, unit) for ``extra_groups``.
+
+    One group ``pose_<name>`` of 7 columns per object, in ``names`` order (a MuJoCo plant's
+    ``loose_objects``, whose ``object_poses()`` is the row): its position [m] in the slave's
+    base frame, then its (w, x, y, z) unit quaternion (``docs/mujoco.md``). Written once for
+    ``teleop run`` and the slave site of ``teleop site``.
+    """
+    return tuple((f"{POSE_PREFIX}{name}", 7, "m, 1") for name in names)

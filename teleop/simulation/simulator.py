@@ -26,7 +26,7 @@ from teleop.plants.loads import EnvironmentLoad, HandLoad
 from teleop.plants.pinocchio_plant import INTEGRATORS
 from teleop.plants.plant import ExternalLoad, Plant, StepStart
 from teleop.robot.robot import Robot
-from teleop.simulation.log_layout import log_layout
+from teleop.simulation.log_layout import log_layout, object_pose_groups
 from teleop.simulation.run_log import RunLog
 from teleop.simulation.run_result import Divergence, RunResult
 from teleop.sites.split_loop import SplitLoop
@@ -129,7 +129,7 @@ class Simulator:
         m, s = self.master, self.slave
         energy = self.controller.energy_columns()  # works by term, null-space tank
         link = self.controller.log_groups() if self._split else ()
-        poses = tuple((f"pose_{name}", 7, "m, 1") for name in self._loose)
+        poses = object_pose_groups(self._loose)
         k = len(m.task.position_rows)
         return log_layout(m.nv, s.nv, m.task_dim, k, energy, (*link, *poses))
 
