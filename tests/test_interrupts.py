@@ -130,10 +130,26 @@ def test_while_the_outputs_are_written_a_second_stop_signal_is_only_recorded():
         os.kill(os.getpid(), signal.SIGINT)
 
 
-@pytest.mark.parametrize("after_s", [0.2, 0.5, 0.8, 1.1])
+def catches_sigterm(pid: int) -> bool:
+    """Whether the process has a SIGTERM handler (``teleop.cli.main`` sets one at once)."""
+    try:
+        status = Path(f"/proc/{pid}/status").read_text()
+    except FileNotFoundError:  # it has ended (wait_for says how)
+        return False
+    caught = int(next(line for line in status.splitlines() if line.startswith("SigCgt:"))[7:], 16)
+    return bool(caught >> (signal.SIGTERM - 1) & 1)
+
+
+@pytest.mark.parametrize("after_s", [0.0, 0.2, 0.5, 0.8, 1.1])
 def test_a_stop_signal_while_starting_up_stops_with_130_and_no_traceback(tmp_path, after_s):
+    """Signals from main() on (before it, Python's own start-up answers them with a traceback).
+
+    after_s [s] counts from the moment the command line set its handlers, so a slow machine
+    shifts the whole start-up, not the phase the signal lands in.
+    """
     proc = start(tmp_path, "paper", "--duration", "60", "--no-plots", "--out", "run")
     try:
+        wait_for(lambda: catches_sigterm(proc.pid), proc, poll_s=0.002)
         time.sleep(after_s)  # imports, the config, the URDF (a library that swallows signals)
         proc.send_signal(signal.SIGINT)
         _, err = proc.communicate(timeout=TIMEOUT_S)
@@ -201,3 +217,12 @@ def test_a_command_that_finishes_after_a_signal_noted_in_an_import_exits_with_13
     monkeypatch.setattr(list_command, "run", listed)
     assert main(["list"]) == 130
     assert capsys.readouterr().err.strip() == "teleop list: interrupted"
+
+
+def test_a_stop_signal_inside_numba_or_an_import_is_not_raised_there():
+    from teleop.cli.stop_request import unsafe_to_raise
+
+    namespace = {"__name__": "numba.core.dispatcher", "sys": sys}
+    exec("def current():\n    return sys._getframe()", namespace)
+    assert unsafe_to_raise(namespace["current"]())
+    assert not unsafe_to_raise(sys._getframe())

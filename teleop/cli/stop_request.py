@@ -11,26 +11,33 @@ _EARLY: list[int] = []  # a stop signal that came before any StopRequest (while 
 def interrupt_early(signum, frame) -> None:
     """The command line's handler until a :class:`StopRequest` takes over.
 
-    Remembers the signal, and raises :class:`KeyboardInterrupt` unless the interrupted code
-    is importing a module (:func:`importing`): the next :class:`StopRequest` (or the
-    command's next :func:`stop_if_requested`) raises it then.
+    Remembers the signal, and raises :class:`KeyboardInterrupt` unless that is not safe
+    where the signal came (:func:`unsafe_to_raise`): then the next :class:`StopRequest`
+    (or the command's next :func:`stop_if_requested`) raises it.
     """
     _EARLY.append(signum)
-    if not importing(frame):
+    if not unsafe_to_raise(frame):
         raise KeyboardInterrupt
 
 
-def importing(frame) -> bool:
-    """Whether ``frame`` runs inside an import (an importlib frame is on its stack).
+_UNSAFE_MODULES = ("numba", "llvmlite")  # compilers whose objects break half-built
 
-    An exception raised into an import is not safe: trimesh catches every exception while
-    it is imported and later fails on what it kept (a TypeError traceback); one raised
-    through Boost.Python's module code leaves CPython's unhandled-KeyboardInterrupt flag
-    set, so the process dies by SIGINT (exit -2) after it returned 130; one raised into
-    numba's import once crashed the interpreter (SIGSEGV).
+
+def unsafe_to_raise(frame) -> bool:
+    """Whether ``frame`` runs inside an import or inside numba's or llvmlite's own code.
+
+    An exception raised there is not safe: trimesh catches every exception while it is
+    imported and later fails on what it kept (a TypeError traceback); one raised through
+    Boost.Python's module code leaves CPython's unhandled-KeyboardInterrupt flag set, so
+    the process dies by SIGINT (exit -2) after it returned 130; one raised into llvmlite
+    leaves a half-built object whose finaliser prints a traceback; one raised into numba's
+    import once crashed the interpreter (SIGSEGV).
     """
     while frame is not None:
-        if frame.f_code.co_filename.startswith("<frozen importlib"):
+        module = frame.f_globals.get("__name__") or ""
+        if frame.f_code.co_filename.startswith("<frozen importlib") or (
+            module.partition(".")[0] in _UNSAFE_MODULES
+        ):
             return True
         frame = frame.f_back
     return False
@@ -98,6 +105,6 @@ class StopRequest:
             signal.signal(signum, handler)
 
     def _handle(self, signum, frame) -> None:
-        if self.signal is not None and not self._held and not importing(frame):
+        if self.signal is not None and not self._held and not unsafe_to_raise(frame):
             raise KeyboardInterrupt
         self.signal = self.signal or signum
