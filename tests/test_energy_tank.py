@@ -126,15 +126,15 @@ def test_update_books_the_work_of_the_held_torque():
     assert tank.level == pytest.approx(0.51) and tank.stored_J == pytest.approx(0.01)
 
 
-def test_inbox_rejects_duplicates_old_and_invalid_packets():
+def test_inbox_rejects_duplicates_and_invalid_packets_and_credits_a_late_one_once():
     tank = EnergyTank(TankParams(initial_J=0.0))
     inbox = TankInbox(tank)
     assert inbox.accept(3, 0.01)
     assert not inbox.accept(3, 0.01)  # the held newest packet, read again
-    assert not inbox.accept(2, 0.05)  # an old one, late
+    assert inbox.accept(2, 0.005) and not inbox.accept(2, 0.005)  # a late one, once
     assert not inbox.accept(4, -1.0) and not inbox.accept(5, float("nan"))
     assert inbox.accept(6, 0.02)
-    assert tank.level == pytest.approx(0.03) and inbox.rejected == 4
+    assert tank.level == pytest.approx(0.035) and inbox.rejected == 4
 
 
 ENERGY = PacketLayout(5, (("energy", 1),))

@@ -18,9 +18,10 @@ The gate is the largest s in [0, 1] with s a + s^2 b <= B, B >= 0 the tank's bud
 solves b s^2 + a s = B. Only the energy-injecting part of the torque is gated.
 
 A tank's books are a float64 array ``[H, stored, drawn, sent, received, overflow, last_seq,
-rejected]`` ([J], then its inbox's last credited packet and its count of rejected ones), its
-parameters ``[initial, low, band, max, desired, transfer_fraction, drain_time]`` ([J], [s]):
-the formulas of :class:`~teleop.passivity.energy_tank.EnergyTank` and
+rejected, credited (WINDOW)]`` ([J], then its inbox's newest credited packet, its count of
+rejected ones and, in each slot seq mod WINDOW, seq + 1 of the newest packet credited there, 0
+for none), its parameters ``[initial, low, band, max, desired, transfer_fraction,
+drain_time]`` ([J], [s]): the formulas of :class:`~teleop.passivity.energy_tank.EnergyTank` and
 :class:`~teleop.passivity.energy_tank.TankInbox` are written here once, and a link tank's
 tick (credit the packet, book the sample, gate the torque) is one call.
 """
@@ -36,8 +37,10 @@ from teleop.jit.joint_step import joint_step
 from teleop.jit.port_torque import port_torque
 from teleop.jit.small_matrix import cholesky
 
-LEVEL, STORED, DRAWN, SENT, RECEIVED, OVERFLOW, LAST_SEQ, REJECTED = range(8)
-BOOKS = 8
+LEVEL, STORED, DRAWN, SENT, RECEIVED, OVERFLOW, LAST_SEQ, REJECTED, CREDITED = range(9)
+WINDOW = 1024  # packets the inbox tells apart: a packet is credited unless it, or a packet a
+# multiple of WINDOW sequence numbers newer, was (1.024 s of reordering at 1 kHz)
+BOOKS = CREDITED + WINDOW
 INITIAL, LOW, BAND, MAX, DESIRED, FRACTION, DRAIN = range(7)
 
 
@@ -143,10 +146,20 @@ def _add(books: np.ndarray, prm: np.ndarray, energy: float) -> None:
 
 @njit_inline
 def _accept(books: np.ndarray, prm: np.ndarray, seq: float, energy: float) -> bool:
-    if seq <= books[LAST_SEQ] or not (math.isfinite(energy) and energy >= 0):
+    """Credit packet seq's energy once, whenever it arrives (late, after newer ones, too).
+
+    The slot seq mod WINDOW holds seq + 1 of the newest packet credited in it, and a slot only
+    grows: a packet credited before (a duplicate, or the newest packet read again at the next
+    tick) finds its own or a newer seq there and is rejected, and so is one so late that a
+    packet WINDOW sequence numbers newer took its slot (its energy is lost, which is safe).
+    """
+    ok = seq >= 0 and seq < 2.0**53 and math.isfinite(energy) and energy >= 0
+    slot = CREDITED + (int(seq) % WINDOW if ok else 0)
+    if not ok or books[slot] >= seq + 1.0:
         books[REJECTED] += 1
         return False
-    books[LAST_SEQ] = seq
+    books[slot] = seq + 1.0
+    books[LAST_SEQ] = max(books[LAST_SEQ], seq)
     books[LEVEL] += energy
     books[RECEIVED] += energy
     _spill(books, prm)
@@ -170,7 +183,7 @@ def add_energy(books: np.ndarray, prm: np.ndarray, energy: float) -> None:
 
 @njit
 def accept_packet(books: np.ndarray, prm: np.ndarray, seq: float, energy: float) -> bool:
-    """Credit a newer packet's finite energy >= 0 [J] once; else count it rejected."""
+    """Credit a packet's finite energy >= 0 [J] once (see _accept); else count it rejected."""
     return _accept(books, prm, seq, energy)
 
 

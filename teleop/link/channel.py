@@ -3,8 +3,9 @@
 A :class:`Channel` takes packets at one end (``send``) and hands out the newest packet that
 has arrived at the other (``receive``). The receiver keeps the packet with the highest
 sequence number seen so far and holds it until a newer one arrives; an older packet that
-arrives late (reordered by jitter) is dropped and counted. Subclasses only say when packets
-arrive: :class:`~teleop.link.simulated_channel.SimulatedChannel` from a delay, jitter and
+arrives late (reordered by jitter) is dropped and counted; a listener (:attr:`Channel.passed_over`)
+is still handed every packet that arrived and will never be the newest. Subclasses only say when
+packets arrive: :class:`~teleop.link.simulated_channel.SimulatedChannel` from a delay, jitter and
 loss model, a UDP channel from a socket.
 """
 
@@ -12,6 +13,7 @@ from __future__ import annotations
 
 import math
 from abc import ABC, abstractmethod
+from collections.abc import Callable
 from typing import NamedTuple
 
 from teleop.errors import ConfigError
@@ -41,12 +43,19 @@ class Channel(ABC):
         rate_hz: Packets per second the sender puts on the channel [Hz], or None to send
             at every ``send`` call. Below the control rate the sender sends only at the
             ticks where a new packet period has begun (every k-th tick).
+
+    Attributes:
+        passed_over: None, or called with each packet that :meth:`receive` takes off the
+            channel but never hands out: one older than the newest (late, or a duplicate),
+            or one a newer packet passed within the same call (an energy tank credits
+            these, docs/delay.md, section 5). It survives :meth:`reset`.
     """
 
     def __init__(self, rate_hz: float | None = None):
         if rate_hz is not None and not (math.isfinite(rate_hz) and rate_hz > 0):
             raise ConfigError(f"link rate_hz = {rate_hz!r} must be a positive number of Hz")
         self.rate_hz = rate_hz
+        self.passed_over: Callable[[Packet], None] | None = None
         self.reset()
 
     def reset(self) -> None:
@@ -78,13 +87,21 @@ class Channel(ABC):
         return True
 
     def receive(self, t: float) -> Packet | None:
-        """The newest packet that has arrived by time t [s] (None before the first)."""
-        for packet in self._arrivals(t):
+        """The newest packet that has arrived by time t [s] (None before the first).
+
+        The others that arrived since the last call go to :attr:`passed_over`, if set.
+        """
+        arrivals = self._arrivals(t)
+        for packet in arrivals:
             if self._newest is None or packet.seq > self._newest.seq:
                 self._newest = packet
                 self.delivered += 1
             else:
                 self.late_dropped += 1
+        if self.passed_over is not None:
+            for packet in arrivals:
+                if packet is not self._newest:
+                    self.passed_over(packet)
         return self._newest
 
     def stats(self) -> ChannelStats:

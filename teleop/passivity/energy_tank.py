@@ -109,8 +109,8 @@ class EnergyTank:
         params: Levels and transfer rate.
 
     Attributes:
-        books: ``[H, stored, drawn, sent, received, overflow, last_seq, rejected]``
-            (:mod:`teleop.jit.tank_kernel`).
+        books: ``[H, stored, drawn, sent, received, overflow, last_seq, rejected]``, then
+            the inbox's record of credited packets (:mod:`teleop.jit.tank_kernel`).
         parameters: ``params`` as the compiled calls read them.
     """
 
@@ -218,9 +218,10 @@ class TankInbox:
     """Credits energy packets to a tank once each, by sequence number.
 
     The link's receiver holds its newest packet over several ticks, and an old packet can
-    arrive late: only a packet newer than the last credited one is credited, so a duplicate
-    is rejected and a lost or late packet only destroys the energy it carried. Its state
-    lives in the tank's books (so that a link tank's tick is one compiled call).
+    arrive late: a packet is credited once, whenever it arrives (a late one too), so a
+    duplicate is rejected and a lost packet only destroys the energy it carried; so does one
+    later than :data:`~teleop.jit.tank_kernel.WINDOW` sequence numbers. Its state lives in
+    the tank's books (so that a link tank's tick is one compiled call).
 
     Args:
         tank: The tank to credit.
@@ -231,7 +232,7 @@ class TankInbox:
 
     @property
     def last_seq(self) -> int:
-        """Sequence number of the last credited packet (-1 before the first)."""
+        """Sequence number of the newest credited packet (-1 before the first)."""
         return int(self.tank.books[LAST_SEQ])
 
     @property
@@ -242,8 +243,8 @@ class TankInbox:
     def accept(self, seq: int, energy_J: float) -> bool:
         """Credit ``energy_J`` [J] carried by packet ``seq``.
 
-        Rejected (counted, nothing credited) when the packet is not newer than the last
-        credited one, or its energy is not a finite number >= 0.
+        Rejected (counted, nothing credited) when the packet was credited before, or its
+        energy is not a finite number >= 0 (see :func:`~teleop.jit.tank_kernel.accept_packet`).
         """
         tank = self.tank
         return bool(accept_packet(tank.books, tank.parameters, float(seq), float(energy_J)))

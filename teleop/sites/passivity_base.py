@@ -10,31 +10,44 @@ supply only what differs.
 from __future__ import annotations
 
 from teleop.jit.site_kernel import applied_torque
+from teleop.link.channel import Channel
 from teleop.robot.robot_state import RobotState
 
 
-class _HeldTorque:
-    """What a layer that books the sampled work (tanks) is given by its site.
+class SitePassivity:
+    """What every site's layer has (``none``): its books' figures, its packets' energy value.
 
-    A site whose layer ``books_work`` gives it the arm's joint coordinates at each tick; the
-    layer keeps the torque the site then holds itself.
+    A layer that ``books_work`` (tanks) is given the arm's joint coordinates at each tick and
+    keeps the torque the site then holds itself; a tank also takes, through :meth:`listen`,
+    the packets its incoming channel never hands out.
+
+    Attributes:
+        E_pc: What the layer dissipated or lost [J] (``none``: 0).
+        level: The site's tank level [J] (NaN without a tank).
     """
 
     books_work = False  # whether the layer needs the joint coordinates
+    E_pc = 0.0
+    level = float("nan")
 
     def reset(self) -> None:
         """A new run: no sample booked yet."""
 
-
-class MasterPassivity(_HeldTorque):
-    """``none``: the master applies the received force as is."""
-
-    E_pc = 0.0
-    level = float("nan")
-
     def outgoing(self, ready: bool) -> float:
-        """The energy value of the next state packet [J] (``ready``: it will go out)."""
+        """The energy value of the next packet [J] (``ready``: it will go out; ``none``: 0)."""
         return 0.0
+
+    def listen(self, channel: Channel) -> None:
+        """Take the packets ``channel`` (the one this site receives on) never hands out.
+
+        ``none`` and the TDPA need only the newest packet (the TDPA's E_in is monotone):
+        they take none (:attr:`~teleop.link.channel.Channel.passed_over` None).
+        """
+        channel.passed_over = None
+
+
+class MasterPassivity(SitePassivity):
+    """``none``: the master applies the received force as is."""
 
     def applied(self, s: RobotState, f_rx, energy: float, seq: int, angles, local, limit,
                 dt: float, tau_out):  # fmt: skip
@@ -63,15 +76,8 @@ class MasterPassivity(_HeldTorque):
         return f_rx, clipped, power
 
 
-class SlavePassivity(_HeldTorque):
+class SlavePassivity(SitePassivity):
     """``none``: the slave site uses the received velocity and its own torque as they are."""
-
-    E_pc = 0.0
-    level = float("nan")
-
-    def outgoing(self, ready: bool) -> float:
-        """The energy value of the next force packet [J]."""
-        return 0.0
 
     def received(self, s: RobotState, f_held, energy: float, seq: int, dt: float) -> RobotState:
         """The received remote arm's state the controller is to use (``none``: as received).

@@ -2,7 +2,9 @@
 
 Each site's tank pays for the torque the site applies, booked from the sampled work
 tau(k-1)^T (q(k) - q(k-1)), and energy packets cross the link with the state and force
-packets (:class:`~teleop.passivity.energy_tank.TankInbox` credits each once). The torque
+packets (:class:`~teleop.passivity.energy_tank.TankInbox` credits each once, whenever it
+arrives: the newest packet at the site's tick, and through :meth:`SiteTank.listen` the ones
+its channel never hands out, late or passed by a newer one between two ticks). The torque
 the transparency layer (the decomposed controller) asks for is applied whole unless its
 draw bound over the coming sample exceeds the tank's budget (:mod:`teleop.jit.tank_kernel`):
 braking, holding a press and every torque a filled tank can pay pass unchanged.
@@ -14,6 +16,8 @@ import numpy as np
 
 from teleop.errors import TeleopError
 from teleop.jit.tank_kernel import gated_force_torque, gated_torque, withdraw_transfer
+from teleop.link.channel import Channel
+from teleop.link.packet import Packet
 from teleop.passivity.energy_tank import EnergyTank, TankInbox, TankParams
 from teleop.robot.robot_state import RobotState
 from teleop.sites.passivity_base import MasterPassivity, SlavePassivity
@@ -68,6 +72,19 @@ class SiteTank:
         """The energy packet withdrawn from the tank when a packet goes out [J]."""
         t = self.tank
         return withdraw_transfer(t.books, t.parameters) if ready else 0.0
+
+    def listen(self, channel: Channel) -> None:
+        """Credit the energy of each packet ``channel`` takes in but never hands out.
+
+        A late packet (reordered by jitter) or one that a newer packet passed before this
+        site's tick carries energy its sender has already withdrawn; the inbox credits it
+        once when it arrives (a duplicate, or one credited before, is rejected).
+        """
+        channel.passed_over = self._credit
+
+    def _credit(self, packet: Packet) -> None:
+        """Credit a packet's energy [J] (its payload: a site message, ``energy`` last)."""
+        self.inbox.accept(packet.seq, packet.payload.energy)
 
 
 class TankMaster(SiteTank, MasterPassivity):

@@ -16,25 +16,32 @@ from teleop.robot.robot_state import RobotState
 from teleop.sites.passivity_base import MasterPassivity, SlavePassivity
 
 
-class TdpaMaster(MasterPassivity):
-    """Impedance side: the observer on (f1_rx, xdot1), adaptive damping on a deficit."""
+class _TdpaPort:
+    """What both sites' TDPA layers share: the port controller, its E_pc and E_in."""
 
-    def __init__(self, params: TdpaParams | None = None):
-        self.pc = ImpedancePassivityController(params)
-        self._books = self.pc.observer.books
+    def __init__(self, pc: ImpedancePassivityController | AdmittancePassivityController):
+        self.pc = pc
+        self._books = pc.observer.books
 
     @property
     def E_pc(self) -> float:
-        """Energy the damping dissipated [J]."""
+        """Energy the port's controller dissipated (damping or velocity correction) [J]."""
         return self.pc.E_pc
 
     def outgoing(self, ready: bool) -> float:
-        """The master port's E_in so far [J]."""
+        """The port's E_in so far [J]."""
         return float(self._books[E_IN])
 
     def reset(self) -> None:
-        """A new run: the port's books at zero."""
+        """A new run: the port's books at zero (and the admittance side's drift)."""
         self.pc.reset()
+
+
+class TdpaMaster(_TdpaPort, MasterPassivity):
+    """Impedance side: the observer on (f1_rx, xdot1), adaptive damping on a deficit."""
+
+    def __init__(self, params: TdpaParams | None = None):
+        super().__init__(ImpedancePassivityController(params))
 
     def applied(self, s: RobotState, f_rx, energy: float, seq: int, angles, local, limit,
                 dt: float, tau_out):  # fmt: skip
@@ -42,25 +49,11 @@ class TdpaMaster(MasterPassivity):
         return self.pc.torque(s.J, s.xdot, f_rx, energy, dt, local, limit, tau_out)
 
 
-class TdpaSlave(SlavePassivity):
+class TdpaSlave(_TdpaPort, SlavePassivity):
     """Admittance side: the observer on (f1 held, xdot_rx), velocity correction and drift."""
 
     def __init__(self, params: TdpaParams | None = None):
-        self.pc = AdmittancePassivityController(params)
-        self._books = self.pc.observer.books
-
-    def reset(self) -> None:
-        """A new run: the port's books at zero, no drift."""
-        self.pc.reset()
-
-    @property
-    def E_pc(self) -> float:
-        """Energy the velocity correction dissipated [J]."""
-        return self.pc.E_pc
-
-    def outgoing(self, ready: bool) -> float:
-        """The slave port's E_in so far [J]."""
-        return float(self._books[E_IN])
+        super().__init__(AdmittancePassivityController(params))
 
     def received(self, s: RobotState, f_held, energy: float, seq: int, dt: float) -> RobotState:
         """The received state moved by the admittance correction, in one compiled call.
