@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import json
+import os
 import shutil
+import stat
 
 import pytest
 from cli_helpers import assert_refused, run_cli
@@ -58,9 +60,67 @@ def test_an_out_under_a_file_is_refused(teleop, capsys, tmp_path):
     )
 
 
-def test_an_out_on_a_read_only_file_system_is_refused(teleop, capsys, tmp_path):
+def test_an_out_under_sys_where_nothing_can_be_made_is_refused(teleop, capsys, tmp_path):
     args = ["run", "paper", *SHORT, "--out", "/sys/teleop-run"]
-    refused(capsys, tmp_path, args, "cannot write the run beside '/sys/teleop-run'")
+    refused(capsys, tmp_path, args, "cannot be made: '/sys' is read-only")
+
+
+def _mode(path) -> int:
+    return stat.S_IMODE(path.stat().st_mode)
+
+
+@pytest.mark.parametrize("mode", [0o555, 0o500])
+@pytest.mark.parametrize("earlier", [False, True])
+def test_a_read_only_out_is_refused_up_front_and_left_as_it_was(
+    teleop, capsys, tmp_path, earlier_run, mode, earlier
+):
+    # the check reads the mode bits: as root (these tests) os.access says yes to any folder
+    ro = tmp_path / "ro"
+    if earlier:
+        shutil.copytree(earlier_run, ro)
+    else:
+        ro.mkdir()
+    ro.chmod(mode)
+    try:
+        args = ["run", "paper", *SHORT, "--out", "ro", "--force"]
+        refused(capsys, tmp_path, args, "--out 'ro' is read-only; choose another --out, or make")
+        assert _mode(ro) == mode  # not replaced by a writable folder
+        args = ["run", "paper", *SHORT, "--out", "ro/sub"]
+        refused(capsys, tmp_path, args, f"cannot be made: {str(ro)!r} is read-only")
+        site = ["site", "slave", "paper", "--listen", "0", "--out", "ro", "--force"]
+        refused(capsys, tmp_path, site, "--out 'ro' is read-only")  # before any peer
+    finally:
+        ro.chmod(0o755)
+
+
+@pytest.mark.parametrize("mode", [0o700, 0o750, 0o2770])
+@pytest.mark.parametrize("earlier", [False, True])
+def test_a_folder_the_run_replaces_keeps_its_permission_bits(
+    teleop, tmp_path, earlier_run, mode, earlier
+):
+    out = tmp_path / "mine"
+    if earlier:
+        shutil.copytree(earlier_run, out)
+    else:
+        out.mkdir()
+    group = 4242 if os.geteuid() == 0 else out.stat().st_gid  # a group of the lab (root)
+    os.chown(out, -1, group)
+    out.chmod(mode)  # private, group-only, group-shared (set-group-id)
+    code, err = teleop("run", "paper", *SHORT, "--out", "mine", "--force")
+    assert code == 0, err
+    assert load_run(out).summary["duration_s"] == pytest.approx(0.05)  # this run, in place
+    assert _mode(out) == mode and out.stat().st_gid == group
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["mine"]  # no staging left
+
+
+def test_a_new_out_gets_the_umasks_permissions(teleop, tmp_path):
+    mask = os.umask(0o027)
+    try:
+        code, err = teleop("run", "paper", *SHORT, "--out", "new")
+    finally:
+        os.umask(mask)
+    assert code == 0, err
+    assert _mode(tmp_path / "new") == 0o750  # as mkdir would make it
 
 
 def test_an_earlier_run_is_kept_without_force(teleop, capsys, tmp_path, earlier_run):

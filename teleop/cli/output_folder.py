@@ -5,6 +5,12 @@ end (an earlier run is renamed away first and deleted after), with SIGINT and SI
 during the renames: a folder holds one complete run or none, never a mix of two. When the
 outputs cannot be written or moved (a full disk, a folder made read-only, another run that
 took the target meanwhile), the staging folder is kept and the :class:`WriteError` names it.
+
+A run that replaces a folder (empty, or an earlier run with ``--force``) keeps that folder's
+permission bits (and its group, where the user may set it): ``chmod 700 runs/mine`` stays
+private. A read-only ``--out`` is refused before anything runs: one that this user may not
+write into (``os.access``), or one with no write bit at all (``chmod a-w``), which counts as
+read-only for root too, whose writes the bits do not stop.
 """
 
 from __future__ import annotations
@@ -13,6 +19,7 @@ import contextlib
 import os
 import shutil
 import signal
+import stat
 import tempfile
 import time
 from collections.abc import Callable
@@ -24,6 +31,7 @@ from teleop.errors import ConfigError, WriteError, listing
 #: What a run folder holds (``layout.json``: the log's column layout).
 RUN_ENTRIES = ("log.csv", "layout.json", "summary.json", "config.toml", "plots")
 _SIGNALS = {signal.SIGINT, signal.SIGTERM}
+_WRITE_BITS = stat.S_IWUSR | stat.S_IWGRP | stat.S_IWOTH
 
 
 @dataclass(frozen=True)
@@ -59,7 +67,7 @@ class OutputFolder:
         """
         if out is None:
             path = _new_run_path(name)
-            _check_ancestors(path, str(path))
+            check_writable(path.absolute(), str(path))
             return cls(path, False, fresh=True)
         if not out.strip():
             raise ConfigError("--out is empty; give a folder name, e.g. --out runs/mine")
@@ -70,7 +78,7 @@ class OutputFolder:
                 "e.g. --out runs/mine"
             )
         if not target.exists():
-            _check_ancestors(target, out)
+            check_writable(target, out)
             return cls(target, False)
         if not target.is_dir():
             raise ConfigError(f"--out {out!r} is a file, not a folder; choose another --out")
@@ -154,6 +162,7 @@ def _swap_in(staging: Path, target: Path) -> Path | None:
     old = None
     try:
         if target.exists():
+            _keep_permissions(staging, target)
             old = Path(tempfile.mkdtemp(prefix=f".{target.name}.old-", dir=target.parent))
             os.rename(target, old)  # onto an empty folder: replaces it
         os.rename(staging, target)
@@ -170,6 +179,15 @@ def _swap_in(staging: Path, target: Path) -> Path | None:
         ) from None
 
 
+def _keep_permissions(staging: Path, target: Path) -> None:
+    """Give the staged run the folder's permission bits (and its group, if the user may)."""
+    info = target.stat()
+    if info.st_gid != staging.stat().st_gid:
+        with contextlib.suppress(PermissionError):  # not a member of the folder's group
+            os.chown(staging, -1, info.st_gid)
+    staging.chmod(stat.S_IMODE(info.st_mode))  # after chown, which may clear set-id bits
+
+
 def discard(staging: Path | None) -> None:
     """Remove a staging folder that will not be committed."""
     if staging is not None:
@@ -180,7 +198,8 @@ def check_writable(target: Path, out: str) -> None:
     """``target`` is a folder, or can be made as one, that this user may write into.
 
     The folder itself when it exists, else its nearest existing ancestor (which must be a
-    folder). Nothing is written here.
+    folder). A folder without any write bit (``chmod a-w``) is read-only also for root, to
+    whom ``os.access`` says yes. Nothing is written here.
 
     Args:
         target: The absolute folder.
@@ -193,11 +212,12 @@ def check_writable(target: Path, out: str) -> None:
         raise ConfigError(f"--out {out!r} is a file, not a folder; choose another --out")
     _check_ancestors(target, out)
     folder = next(p for p in (target, *target.parents) if p.exists())
-    if not os.access(folder, os.W_OK | os.X_OK):
-        where = (
-            "is read-only" if folder == target else f"cannot be made: {str(folder)!r} is read-only"
-        )
-        raise ConfigError(f"--out {out!r} {where}; choose another --out")
+    if os.access(folder, os.W_OK | os.X_OK) and folder.stat().st_mode & _WRITE_BITS:
+        return
+    where = "" if folder == target else f" cannot be made: {str(folder)!r}"
+    raise ConfigError(
+        f"--out {out!r}{where} is read-only; choose another --out, or make it writable"
+    )
 
 
 def _check_ancestors(target: Path, out: str) -> None:
