@@ -16,10 +16,12 @@ from typing import NamedTuple
 
 import numpy as np
 
+from teleop.control.teleop_controller import ControlOutput
+from teleop.link.packet import Packet
 from teleop.robot.robot_state import RobotState
 from teleop.robot.task_space import task_error
-from teleop.sites.commanded_slave_site import CommandedSlaveSite
-from teleop.sites.controller_master_site import ControllerMasterSite
+from teleop.sites.commanded_slave_site import CommandedSlaveSite, SlaveAction
+from teleop.sites.controller_master_site import ControllerMasterSite, ControllerStep
 from teleop.sites.split_loop import SplitLoop
 
 
@@ -58,18 +60,9 @@ class MasterControlledSplit(SplitLoop):
     """
 
     Record = CommandRecord
+    controller_at = 0
     master_site: ControllerMasterSite
     slave_site: CommandedSlaveSite
-
-    @property
-    def controller(self):
-        """The decomposed controller (at the master site)."""
-        return self.master_site.controller
-
-    @property
-    def null_space(self):
-        """The controller's null-space controller (or None), applied at the slave site."""
-        return self.controller.null_space
 
     def start(self, q1, v1, q2, v2) -> None:
         """Reset both sites and the link's books at the initial state."""
@@ -77,40 +70,26 @@ class MasterControlledSplit(SplitLoop):
         self.slave_site.start()
         self._restart()
 
-    def control(self, s1: RobotState, s2: RobotState, tau_e, dt: float, tau_h_true=None):
-        """One tick of both sites through the link (arguments as the controller's).
+    def _sense(self, t: float, k: int, s1: RobotState, s2: RobotState, tau_e, dt: float,
+               tau_h_true, ready: bool) -> Packet:  # fmt: skip
+        """The slave's state packet (its state, the environment torque)."""
+        return self.slave_site.sense(t, k, s2, tau_e, ready)
 
-        A site between its ticks holds its last step (its torque, zero-order hold) and
-        sends nothing.
+    def _decide(self, packet: Packet | None, s1: RobotState, s2: RobotState, tau_e, dt: float,
+                tau_h_true) -> tuple[ControllerStep, np.ndarray, float]:  # fmt: skip
+        """The master site's step, its force f2 and its port power f2_held . xdot2_used.
+
+        The power is numpy's dot (the runs' bits; the slave site's is its compiled kernel's).
         """
-        t, k = self._next_tick(dt)
-        self.master_state = s1
-        s2m, m2s = self.link.slave_to_master, self.link.master_to_slave
-        master, slave = self.master_site, self.slave_site
-        m_due, s_due = self._due(k)
-        dt_m, dt_s = self.every[0] * dt, self.every[1] * dt
-        energy = 0.0
-        if s_due:
-            s2m.send(t, slave.sense(t, k, s2, tau_e, s2m.ready(t)))
-        if m_due:
-            step = master.control(s2m.receive(t), s1, dt_m, tau_h_true, self._clutch)
-            m2s.send(t, master.packet(t, k, step.f2, m2s.ready(t)))
-            energy += float(step.f2_held @ step.xdot2_used) * dt_m
-        else:
-            step = self._held[0]
-        if s_due:
-            act = slave.act(s2, m2s.receive(t), dt_s)
-            energy -= act.power * dt_s
-        else:
-            act = self._held[1]
-        self._held = (step, act)
+        step = self.master_site.control(packet, s1, dt, tau_h_true, self._clutch)
+        return step, step.f2, float(step.f2_held @ step.xdot2_used)
+
+    def _output(self, step: ControllerStep, act: SlaveAction, energy_J: float,
+                s1: RobotState, s2: RobotState) -> ControlOutput:  # fmt: skip
+        """The controller's output with the slave torque applied and the true error."""
         out = step.out
-        self._book(energy, step.f1, act.f2, out.xE)
+        self._book(energy_J, step.f1, act.f2, out.xE)
         s1m = out.mapped_master
         xE = task_error(s1m.x, s1m.R, s2.x, s2.R)
         saturated = step.master_saturated or act.saturated
         return out.with_slave_side(act.tau2, act.tau_null, s2, xE, saturated)
-
-    def energy_columns(self) -> tuple[tuple[str, str], ...]:
-        """The controller's energy columns (its works by term, as the master site sees them)."""
-        return self.controller.energy_columns()

@@ -15,10 +15,11 @@ import numpy as np
 
 from teleop.control.teleop_controller import ControlOutput
 from teleop.link.channel import Link
+from teleop.link.packet import Packet
 from teleop.robot.robot_state import RobotState
 from teleop.robot.task_space import task_error
-from teleop.sites.master_site import MasterSite
-from teleop.sites.slave_site import SlaveSite
+from teleop.sites.master_site import MasterAction, MasterSite
+from teleop.sites.slave_site import SlaveSite, SlaveStep
 from teleop.sites.split_loop import SplitLoop
 
 
@@ -55,16 +56,12 @@ class SplitController(SplitLoop):
     """
 
     Record = LinkRecord
+    controller_at = 1
 
     def __init__(self, master_site: MasterSite, slave_site: SlaveSite, link: Link,
                  every: tuple[int, int] = (1, 1)):  # fmt: skip
         super().__init__(master_site, slave_site, link, every)
         self._mapping = slave_site.controller.mapping
-
-    @property
-    def null_space(self):
-        """The slave controller's null-space controller (or None)."""
-        return self.slave_site.controller.null_space
 
     def start(self, q1, v1, q2, v2) -> None:
         """Reset both sites and the link's books at the initial state."""
@@ -73,39 +70,22 @@ class SplitController(SplitLoop):
         self.slave_site.start(q1, v1, q2, v2)
         self._restart()
 
-    def control(self, s1: RobotState, s2: RobotState, tau_e, dt: float, tau_h_true=None):
-        """One tick of both sites through the link (arguments as the controller's).
+    def _sense(self, t: float, k: int, s1: RobotState, s2: RobotState, tau_e, dt: float,
+               tau_h_true, ready: bool) -> Packet:  # fmt: skip
+        """The master's state packet (the clutch flag travels in it)."""
+        return self.master_site.sense(t, k, s1, dt, tau_h_true, self._clutch, ready)
 
-        The clutch flag travels in the master's state packet. A site between its ticks
-        holds its last step (its torque, zero-order hold) and sends nothing.
-        """
-        t, k = self._next_tick(dt)
-        self.master_state = s1
-        m2s, s2m = self.link.master_to_slave, self.link.slave_to_master
-        master, slave = self.master_site, self.slave_site
-        m_due, s_due = self._due(k)
-        dt_m, dt_s = self.every[0] * dt, self.every[1] * dt
-        energy = 0.0
-        if m_due:
-            m2s.send(t, master.sense(t, k, s1, dt_m, tau_h_true, self._clutch, m2s.ready(t)))
-        if s_due:
-            step = slave.control(m2s.receive(t), s2, tau_e, dt_s)
-            s2m.send(t, slave.packet(t, k, step.f1, s2m.ready(t)))
-            energy += step.power * dt_s
-        else:
-            step = self._held[0]
-        if m_due:
-            act = master.act(s1, s2m.receive(t), dt_m)
-            energy -= act.power * dt_m
-        else:
-            act = self._held[1]
-        self._held = (step, act)
-        out: ControlOutput = step.out
-        self._book(energy, act.f1, out.xE)
+    def _decide(self, packet: Packet | None, s1: RobotState, s2: RobotState, tau_e, dt: float,
+                tau_h_true) -> tuple[SlaveStep, np.ndarray, float]:  # fmt: skip
+        """The slave site's step, its force f1 and its port power f1_held . xdot1_used."""
+        step = self.slave_site.control(packet, s2, tau_e, dt)
+        return step, step.f1, step.power
+
+    def _output(self, step: SlaveStep, act: MasterAction, energy_J: float,
+                s1: RobotState, s2: RobotState) -> ControlOutput:  # fmt: skip
+        """The controller's output with the master torque applied and the true error."""
+        out = step.out
+        self._book(energy_J, act.f1, out.xE)
         s1m = self._mapping.apply(s1)
         xE = task_error(s1m.x, s1m.R, s2.x, s2.R)
         return out.with_master_side(act.tau1, s1, xE, out.saturated or act.saturated)
-
-    def energy_columns(self) -> tuple[tuple[str, str], ...]:
-        """The slave site's controller's energy columns (its works by term, as it sees them)."""
-        return self.slave_site.controller.energy_columns()

@@ -5,8 +5,15 @@ Two sites joined by a link, run tick by tick in one process behind the controlle
 of the run's: a site whose period is several ticks acts at its ticks and holds its torque in
 between, zero-order hold), and the link's books: the tick count, the net energy
 W_link the two sites have put into the link, the passivity layers' dissipation and tank
-levels, the packet counters and the log's link columns. A subclass says what one tick does
-(``start``, ``control``) and what its record holds besides the scalars (``Record``).
+levels, the packet counters and the log's link columns.
+
+One tick is the same wherever the controller runs (docs/delay.md, sections 1 and 7): the
+other site (the impedance side of the link's port: it receives a task force and sends its
+state) senses and sends its state packet; the controller's site (the admittance side) runs
+the controller on the newest state packet and sends the task force; the other site applies
+the newest force packet with its own current state. A subclass says which site runs the
+controller (``controller_at``), what each site is asked (``_sense``, ``_decide``), what its
+record holds besides the scalars (``Record``) and how the output is joined (``_output``).
 """
 
 from __future__ import annotations
@@ -15,7 +22,10 @@ from typing import NamedTuple
 
 import numpy as np
 
+from teleop.control.teleop_controller import ControlOutput
 from teleop.link.channel import Link
+from teleop.link.packet import Packet
+from teleop.robot.robot_state import RobotState
 
 
 class SplitLoop:
@@ -29,13 +39,17 @@ class SplitLoop:
 
     Attributes:
         Record: The record type: ``(W_link, E_pc, H_master, H_slave, *vectors)``.
+        controller_at: The site that runs the controller: 0 the master's, 1 the slave's.
+        sites: (master site, slave site), indexed like :attr:`link` and :attr:`every`.
         master_state: The master's state of the last tick (or of the start).
     """
 
     Record: type[NamedTuple]
+    controller_at: int
 
     def __init__(self, master_site, slave_site, link: Link, every: tuple[int, int] = (1, 1)):
         self.master_site, self.slave_site, self.link = master_site, slave_site, link
+        self.sites = (master_site, slave_site)
         self.every = every  # (master, slave): each site's control period [ticks]
         self.master_state = None
         self._last: tuple | None = None
@@ -43,6 +57,79 @@ class SplitLoop:
         self._clutch = False
         self._k = 0
         self._W = 0.0
+
+    @property
+    def controller(self):
+        """The decomposed controller (at the site that runs it)."""
+        return self.sites[self.controller_at].controller
+
+    @property
+    def null_space(self):
+        """The controller's null-space controller (or None)."""
+        return self.controller.null_space
+
+    def energy_columns(self) -> tuple[tuple[str, str], ...]:
+        """The controller's energy columns (its works by term, as its site sees them)."""
+        return self.controller.energy_columns()
+
+    def control(self, s1: RobotState, s2: RobotState, tau_e, dt: float,
+                tau_h_true=None) -> ControlOutput:  # fmt: skip
+        """One tick of both sites through the link (arguments as the controller's).
+
+        The tick of the module, each site at its own ticks; a site between its ticks holds
+        its last step (its torque, zero-order hold) and sends nothing. W_link books the
+        controller site's port power over its period, less the other port's over its own.
+        """
+        t, k = self._next_tick(dt)
+        self.master_state = s1
+        c = self.controller_at
+        o = 1 - c
+        due = self._due(k)
+        period = (self.every[0] * dt, self.every[1] * dt)  # [s]
+        into, out_of = self.link[o], self.link[c]  # the channels of the controller's site
+        energy = 0.0
+        if due[o]:
+            into.send(t, self._sense(t, k, s1, s2, tau_e, period[o], tau_h_true, into.ready(t)))
+        if due[c]:
+            step, f, power = self._decide(into.receive(t), s1, s2, tau_e, period[c], tau_h_true)
+            out_of.send(t, self.sites[c].packet(t, k, f, out_of.ready(t)))
+            energy += power * period[c]
+        else:
+            step = self._held[0]
+        if due[o]:
+            act = self.sites[o].act((s1, s2)[o], out_of.receive(t), period[o])
+            energy -= act.power * period[o]
+        else:
+            act = self._held[1]
+        self._held = (step, act)
+        return self._output(step, act, energy, s1, s2)
+
+    def _sense(self, t: float, k: int, s1: RobotState, s2: RobotState, tau_e, dt: float,
+               tau_h_true, ready: bool) -> Packet:  # fmt: skip
+        """The other site's state packet of tick k at t [s] (``dt``: its period [s])."""
+        raise NotImplementedError
+
+    def _decide(self, packet: Packet | None, s1: RobotState, s2: RobotState, tau_e, dt: float,
+                tau_h_true) -> tuple:  # fmt: skip
+        """The controller site's step on the newest state packet (``dt``: its period [s]).
+
+        Returns:
+            (the step, the task force to send [N], the power its port puts into the link [W]:
+            the force held over the last sample times the velocity the controller used).
+        """
+        raise NotImplementedError
+
+    def _output(self, step, act, energy_J: float, s1: RobotState, s2: RobotState) -> ControlOutput:
+        """Book the tick and join the controller's output with what the other site applied.
+
+        Args:
+            step: The controller site's step (this tick's or the one it holds).
+            act: The other site's action (this tick's or the one it holds).
+            energy_J: What both ports put into the link this tick [J].
+            s1: The master's state.
+            s2: The slave's state.
+        """
+        raise NotImplementedError
 
     def set_clutch(self, pressed: bool) -> None:
         """Press or release the clutch (it acts where the controller runs)."""
