@@ -20,8 +20,8 @@ import meshcat.geometry as g
 import numpy as np
 import pinocchio as pin
 
-#: Prefix of a loose object's pose group in the log.
-POSE_PREFIX = "pose_"
+from teleop.simulation.log_layout import POSE_PREFIX
+
 PLANE_SIZE_M, PLANE_THICKNESS_M = 4.0, 0.002
 
 
