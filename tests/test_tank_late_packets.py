@@ -19,6 +19,7 @@ from teleop.link.simulated_channel import ChannelParams, SimulatedChannel
 from teleop.passivity.energy_tank import EnergyTank, TankInbox, TankParams
 from teleop.simulation import Scenario
 from teleop.sites.layouts import ForceMessage
+from teleop.sites.site_passivity import passivity_layers
 from teleop.sites.tank_passivity import TankMaster
 
 DT = 1e-3
@@ -78,6 +79,14 @@ def test_a_tank_credits_what_its_channel_passes_over_once():
     assert ch.receive(1.0).seq == 4
     assert master.tank.received_J == pytest.approx(0.005)  # 2 and 3 once; 4 at the tick
     assert master.inbox.rejected == 1
+
+
+def test_a_layer_without_a_tank_takes_no_packets_off_the_channel():
+    ch = SimulatedChannel(ChannelParams(), np.random.default_rng(0))
+    for layer in passivity_layers("tdpa") + passivity_layers("none"):
+        TankMaster().listen(ch)  # a link built again with another layer
+        layer.listen(ch)
+        assert ch.passed_over is None
 
 
 class _Ledger(SimulatedChannel):
