@@ -51,6 +51,10 @@ DAMAGES = {
     ),
     "summary-not-json": (lambda d: (d / "summary.json").write_text("{"), "not a readable JSON"),
     "summary-a-list": (lambda d: (d / "summary.json").write_text("[]"), "not a run summary"),
+    "summary-of-one-site": (
+        lambda d: (d / "summary.json").write_text('{"name": "paper", "site": "slave"}'),
+        "join the two sites' folders with 'teleop merge",
+    ),
     "config-bad-value": (
         lambda d: (d / "config.toml").write_text(
             (d / "config.toml").read_text().replace("duration_s = 0.2", "duration_s = -0.2")

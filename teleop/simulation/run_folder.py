@@ -71,6 +71,11 @@ def read_summary(path: Path) -> dict:
         summary = json.loads(path.read_text())
     except (OSError, UnicodeDecodeError, json.JSONDecodeError) as err:
         raise ConfigError(f"{str(path)!r} is not a readable JSON summary: {err}") from None
+    if isinstance(summary, dict) and "site" in summary and "duration_s" not in summary:
+        raise ConfigError(
+            f"{str(path)!r} is one site's summary (a teleop site folder): join the two sites' "
+            "folders with 'teleop merge MASTER SLAVE --out RUN' and give RUN"
+        )
     if not isinstance(summary, dict) or "duration_s" not in summary:
         raise ConfigError(f"{str(path)!r} is not a run summary (no 'duration_s')")
     return summary
