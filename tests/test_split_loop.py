@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from teleop.configs import PairConfig
+from teleop.link import ChannelParams, simulated_link
 from teleop.simulation import Scenario
 from teleop.sites import MasterControlledSplit, SplitController, SplitLoop
 
@@ -86,3 +87,16 @@ def test_w_link_books_each_ports_power_over_its_own_period_at_its_own_ticks(cont
         scale += sum(np.dot(np.abs(f), np.abs(v)) * h for f, v, h in ports)
         assert abs(tick["W"] - W) <= 1e-12 * scale + 1e-300, (k, tick["W"], W)
     assert len(ticks) > 250 and scale > 1e-6  # the ports did work: the books are not all zero
+
+
+@pytest.mark.parametrize("controller_site", ["slave", "master"])
+def test_a_link_set_on_the_loop_carries_the_next_run_at_each_sites_rate(controller_site):
+    scenario = _scenario(controller_site, duration=0.05, slave_control_rate_hz=250.0)
+    loop = scenario.simulator.controller
+    old, channel = loop.link, ChannelParams(delay_s=0.004)
+    loop.link = simulated_link(channel, channel, seed=1)
+    ticks = len(scenario.run().log.block("t"))
+    assert [c.stats().sent for c in old] == [0, 0]
+    # master -> slave at every tick, slave -> master at every 4th (the slave site at 250 Hz)
+    assert [c.stats().sent for c in loop.link] == [ticks, (ticks + 3) // 4]
+    assert ticks > 40

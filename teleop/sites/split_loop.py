@@ -48,8 +48,9 @@ class SplitLoop:
     controller_at: int
 
     def __init__(self, master_site, slave_site, link: Link, every: tuple[int, int] = (1, 1)):
-        self.master_site, self.slave_site, self.link = master_site, slave_site, link
+        self.master_site, self.slave_site = master_site, slave_site
         self.sites = (master_site, slave_site)
+        self.link = link
         self.every = every  # (master, slave): each site's control period [ticks]
         self.master_state = None
         self._last: tuple | None = None
@@ -57,6 +58,19 @@ class SplitLoop:
         self._clutch = False
         self._k = 0
         self._W = 0.0
+
+    @property
+    def link(self) -> Link:
+        """The two one-way channels (a new link takes their place in the tick)."""
+        return self._link
+
+    @link.setter
+    def link(self, link: Link) -> None:
+        self._link = link
+        c, o = self.controller_at, 1 - self.controller_at
+        # (controller's site, other site) as indices, the channels into and out of the
+        # controller's site, and the two sites
+        self._route = (c, o, link[o], link[c], self.sites[c], self.sites[o])
 
     @property
     def controller(self):
@@ -82,23 +96,22 @@ class SplitLoop:
         """
         t, k = self._next_tick(dt)
         self.master_state = s1
-        c = self.controller_at
-        o = 1 - c
-        due = self._due(k)
-        period = (self.every[0] * dt, self.every[1] * dt)  # [s]
-        into, out_of = self.link[o], self.link[c]  # the channels of the controller's site
-        energy = 0.0
-        if due[o]:
-            into.send(t, self._sense(t, k, s1, s2, tau_e, period[o], tau_h_true, into.ready(t)))
-        if due[c]:
-            step, f, power = self._decide(into.receive(t), s1, s2, tau_e, period[c], tau_h_true)
-            out_of.send(t, self.sites[c].packet(t, k, f, out_of.ready(t)))
-            energy += power * period[c]
+        c, o, into, out_of, site_c, site_o = self._route
+        every, energy = self.every, 0.0
+        due_o = k % every[o] == 0
+        if due_o:
+            into.send(t, self._sense(t, k, s1, s2, tau_e, every[o] * dt, tau_h_true, into.ready(t)))
+        if k % every[c] == 0:
+            dt_c = every[c] * dt  # [s]
+            step, f, power = self._decide(into.receive(t), s1, s2, tau_e, dt_c, tau_h_true)
+            out_of.send(t, site_c.packet(t, k, f, out_of.ready(t)))
+            energy += power * dt_c
         else:
             step = self._held[0]
-        if due[o]:
-            act = self.sites[o].act((s1, s2)[o], out_of.receive(t), period[o])
-            energy -= act.power * period[o]
+        if due_o:
+            dt_o = every[o] * dt  # [s]
+            act = site_o.act(s2 if o else s1, out_of.receive(t), dt_o)
+            energy -= act.power * dt_o
         else:
             act = self._held[1]
         self._held = (step, act)
@@ -146,10 +159,6 @@ class SplitLoop:
         k = self._k
         self._k = k + 1
         return k * dt, k
-
-    def _due(self, k: int) -> tuple[bool, bool]:
-        """Whether the master and the slave site act at tick k (each at its own period)."""
-        return k % self.every[0] == 0, k % self.every[1] == 0
 
     def _book(self, energy_J: float, *vectors: np.ndarray) -> None:
         """W_link += the energy both ports put into the link this tick [J].
