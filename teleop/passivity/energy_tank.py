@@ -47,6 +47,7 @@ from teleop.jit.tank_kernel import (
     budget,
     withdraw_transfer,
 )
+from teleop.passivity.books import Book
 
 
 @dataclass(frozen=True)
@@ -129,35 +130,12 @@ class EnergyTank:
         self.books[LEVEL] = self.params.initial_J
         self.books[LAST_SEQ] = -1.0
 
-    @property
-    def level(self) -> float:
-        """H [J]."""
-        return float(self.books[LEVEL])
-
-    @property
-    def stored_J(self) -> float:
-        """Energy put in so far (dissipated by the arm or a damping) [J]."""
-        return float(self.books[STORED])
-
-    @property
-    def drawn_J(self) -> float:
-        """Energy taken out so far by the torques it allowed [J]."""
-        return float(self.books[DRAWN])
-
-    @property
-    def sent_J(self) -> float:
-        """Energy sent away so far [J]."""
-        return float(self.books[SENT])
-
-    @property
-    def received_J(self) -> float:
-        """Energy received so far [J]."""
-        return float(self.books[RECEIVED])
-
-    @property
-    def overflow_J(self) -> float:
-        """Energy dissipated above H_max so far [J]."""
-        return float(self.books[OVERFLOW])
+    level = Book(LEVEL, "H [J].")
+    stored_J = Book(STORED, "Energy put in so far (dissipated by the arm or a damping) [J].")
+    drawn_J = Book(DRAWN, "Energy taken out so far by the torques it allowed [J].")
+    sent_J = Book(SENT, "Energy sent away so far [J].")
+    received_J = Book(RECEIVED, "Energy received so far [J].")
+    overflow_J = Book(OVERFLOW, "Energy dissipated above H_max so far [J].")
 
     def scaling(self, predicted_draw_J: float = 0.0) -> float:
         """Factor s in [0, 1] for the torque of the coming sample.
@@ -230,15 +208,14 @@ class TankInbox:
     def __init__(self, tank: EnergyTank):
         self.tank = tank
 
-    @property
-    def last_seq(self) -> int:
-        """Sequence number of the newest credited packet (-1 before the first)."""
-        return int(self.tank.books[LAST_SEQ])
+    last_seq = Book(
+        LAST_SEQ,
+        "Sequence number of the newest credited packet (-1 before the first).",
+        path="tank.books",
+        kind=int,
+    )
 
-    @property
-    def rejected(self) -> int:
-        """Packets rejected so far."""
-        return int(self.tank.books[REJECTED])
+    rejected = Book(REJECTED, "Packets rejected so far.", path="tank.books", kind=int)
 
     def accept(self, seq: int, energy_J: float) -> bool:
         """Credit ``energy_J`` [J] carried by packet ``seq``.

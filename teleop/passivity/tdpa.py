@@ -47,6 +47,7 @@ from teleop.jit.tdpa_kernel import (
     observe_sample,
     received_motion,
 )
+from teleop.passivity.books import Book
 
 
 @dataclass(frozen=True)
@@ -111,15 +112,8 @@ class PassivityObserver:
     def __init__(self, books: np.ndarray | None = None):
         self.books = np.zeros(BOOKS) if books is None else books
 
-    @property
-    def E_in(self) -> float:
-        """Energy that has entered the channel at this port [J] (monotone)."""
-        return float(self.books[E_IN])
-
-    @property
-    def E_out(self) -> float:
-        """Energy that has left the channel at this port [J] (monotone)."""
-        return float(self.books[E_OUT])
+    E_in = Book(E_IN, "Energy that has entered the channel at this port [J] (monotone).")
+    E_out = Book(E_OUT, "Energy that has left the channel at this port [J] (monotone).")
 
     def observe(self, power_in_W: float, dt: float) -> None:
         """Book one sample of the power entering the channel [W] over dt [s]."""
@@ -144,15 +138,10 @@ class _PortController:
         W_observed, dissipated = float(b[W_OBSERVED]), float(b[DISSIPATED])
         return PortCorrection(value, W_observed, dissipated, W_observed + dissipated)
 
-    @property
-    def E_pc(self) -> float:
-        """Energy the controller has dissipated [J]."""
-        return float(self._books[E_PC])
-
-    @property
-    def E_in_remote(self) -> float:
-        """The newest (largest) E_in the other side sent [J]."""
-        return float(self._books[E_IN_REMOTE])
+    E_pc = Book(E_PC, "Energy the controller has dissipated [J].", path="_books")
+    E_in_remote = Book(
+        E_IN_REMOTE, "The newest (largest) E_in the other side sent [J].", path="_books"
+    )
 
     @property
     def W(self) -> float:
