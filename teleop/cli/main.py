@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 import signal
 import sys
 import threading
@@ -20,6 +21,52 @@ from teleop.errors import TeleopError, WriteError
 EXIT_BAD_INPUT = 2
 EXIT_WRITE_FAILED = 5  # the outputs could not be written in whole (kept where it says)
 EXIT_INTERRUPTED = 130
+
+
+class PipeSafeStdout:
+    """``sys.stdout`` that outlives its reader: ``teleop list | head -1`` ends quietly.
+
+    The first write or flush that finds the pipe closed (``BrokenPipeError``) points the
+    stdout file descriptor at ``os.devnull`` (the Python docs' "Note on SIGPIPE") and lets the
+    command go on: a run still writes its folder in whole and keeps its exit status, only
+    what it prints after the reader left is dropped.
+    """
+
+    def __init__(self, stream):
+        self.stream = stream
+        self.reader_left = False
+
+    def write(self, text: str) -> int:
+        """Write ``text``; to nowhere once the reader has gone."""
+        try:
+            return self.stream.write(text)
+        except BrokenPipeError:
+            self._to_devnull()
+            return len(text)
+
+    def flush(self) -> None:
+        """Flush; a closed pipe sends the buffered rest to ``os.devnull``."""
+        try:
+            self.stream.flush()
+        except BrokenPipeError:
+            self._to_devnull()
+            try:
+                self.stream.flush()  # (the buffer's rest, now into os.devnull)
+            except BrokenPipeError:
+                pass  # (no descriptor to point elsewhere: the rest is dropped)
+
+    def __getattr__(self, name: str):
+        return getattr(self.stream, name)
+
+    def _to_devnull(self) -> None:
+        self.reader_left = True
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        try:
+            os.dup2(devnull, self.stream.fileno())
+        except (OSError, ValueError, AttributeError):
+            pass  # (a stream without a descriptor: its rest is dropped with it)
+        finally:
+            os.close(devnull)
 
 
 class OneLineParser(argparse.ArgumentParser):
@@ -76,7 +123,22 @@ def main(argv: Sequence[str] | None = None) -> int:
     noted, and is remembered for the next :class:`~teleop.cli.stop_request.StopRequest`
     (:func:`~teleop.cli.stop_request.interrupt_early`); a command that ends normally after
     a noted signal exits with 130. The previous signal handlers are restored on the way out.
+    Output into a pipe whose reader has gone (``| head``) is dropped quietly
+    (:class:`PipeSafeStdout`); the exit status stays the command's.
     """
+    stdout = sys.stdout
+    sys.stdout = guard = PipeSafeStdout(stdout)
+    try:
+        return _main(argv)
+    finally:
+        try:
+            guard.flush()
+        except (OSError, ValueError):
+            pass  # (stdout closed or unusable: nothing more can be said on it)
+        sys.stdout = stdout
+
+
+def _main(argv: Sequence[str] | None) -> int:
     main_thread = threading.current_thread() is threading.main_thread()
     signals = (signal.SIGINT, signal.SIGTERM) if main_thread else ()  # (only it may set them)
     previous = {s: signal.signal(s, note_early) for s in signals}  # while the modules load
