@@ -241,12 +241,27 @@ def _write_site_run(folder: OutputFolder, record: SiteRecord, outcome: SiteRun) 
 
 
 def _report(role: str, outcome: SiteRun, out: Path) -> None:
-    """Print the loop's figures (ticks, median period [ms], deadline misses) and how it ended."""
+    """Print the loop's figures (ticks, median period [ms], deadline misses) and how it ended.
+
+    When more than 5 % of the ticks were late (run behind schedule, catching up) or missed
+    their deadline, a warning on stderr says the loop fell behind real time and names
+    ``--realtime`` (docs/network.md, section 3: the loop and its late ticks).
+    """
     loop_stats = outcome.summary["loop"]
+    ticks, misses = loop_stats["ticks"], loop_stats["deadline_misses"]
+    late = loop_stats.get("late_ticks", 0)
     print(
-        f"teleop site {role}: {loop_stats['ticks']} ticks, median period "
-        f"{1e3 * loop_stats['median_period_s']:.3f} ms, {loop_stats['deadline_misses']} "
-        f"deadline misses; run in {out}"
+        f"teleop site {role}: {ticks} ticks, median period "
+        f"{1e3 * loop_stats['median_period_s']:.3f} ms, {misses} deadline misses, {late} late "
+        f"ticks; run in {out}"
     )
+    if max(late, misses) > 0.05 * ticks:
+        print(
+            f"teleop site {role}: warning: the loop fell behind real time: {late} of {ticks} "
+            f"ticks late (catching up), {misses} deadline misses; the machine is loaded or the "
+            "loop is not prioritised: run with --realtime PRIORITY (SCHED_RR, needs root or "
+            "CAP_SYS_NICE; docs/network.md)",
+            file=sys.stderr,
+        )
     if outcome.message is not None:
         print(f"teleop site {role}: {outcome.message}; log kept in {out}", file=sys.stderr)
