@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import time
 import webbrowser
@@ -30,6 +31,7 @@ def add_parser(sub) -> None:
         metavar="FILE",
         help="write the run as one self-contained HTML animation (play, pause, scrub) and exit",
     )
+    p.add_argument("--force", action="store_true", help="replace an existing --html file")
     p.set_defaults(handler=run)
 
 
@@ -37,7 +39,7 @@ def run(args: argparse.Namespace) -> int:
     """Load the run; write it as HTML, or print the viewer's URL and play it."""
     from teleop.viz.replay import check_speed, load_run
 
-    problem = None if args.html is None else html_problem(Path(args.html))
+    problem = None if args.html is None else html_problem(Path(args.html), args.run_dir, args.force)
     if problem is not None:
         print(f"teleop replay: --html {args.html!r}: {problem}", file=sys.stderr)
         return EXIT_BAD_INPUT
@@ -53,13 +55,33 @@ def run(args: argparse.Namespace) -> int:
     return _play(scenario, log, args)
 
 
-def html_problem(path: Path) -> str | None:
-    """Why the HTML animation cannot be written at ``path`` (with the way out), or None."""
+def html_problem(path: Path, run_dir: str | Path, force: bool = False) -> str | None:
+    """Why the HTML animation cannot be written at ``path`` (with the way out), or None.
+
+    Never into the run folder ``run_dir`` (as written or through a link: it would replace
+    the run's own files), and never over an existing file unless ``force``.
+    """
     if path.is_dir():
         return "is a folder; give a file name (e.g. run.html)"
     if not path.resolve().parent.is_dir():
         return "its folder does not exist; give a file in an existing folder"
+    if _inside(path, Path(run_dir)):
+        return (
+            f"is inside the run folder {str(run_dir)!r} (it would replace the run's files); "
+            "give a file outside it (e.g. run.html)"
+        )
+    if path.exists() and not force:
+        return "exists; give another file name, or --force to replace it"
     return None
+
+
+def _inside(path: Path, folder: Path) -> bool:
+    """Whether ``path`` lies in ``folder``, as written or once the links are resolved."""
+    if not folder.is_dir():
+        return False
+    pairs = ((Path(os.path.abspath(path)), Path(os.path.abspath(folder))),
+             (path.resolve(), folder.resolve()))  # fmt: skip
+    return any(inner == outer or outer in inner.parents for inner, outer in pairs)
 
 
 def _play(scenario, log, args: argparse.Namespace) -> int:
