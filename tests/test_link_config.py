@@ -44,8 +44,9 @@ def test_the_log_and_summary_carry_the_link_books():
     assert link["packets"]["lost"] > 0 and link["H_J"]["min"] >= 0
     assert link["W_link_J"]["final"] == result.log.column("W_link")[-1]
     assert set(summary["delayed_coordination_error_m"]) == {"max", "rms", "final", "settled"}
-    line = headline(summary, None).splitlines()[-2]
-    assert line.startswith("link tank, delay [5.0, 8.0] ms:") and "lost" in line
+    lines = headline(summary, None).splitlines()
+    assert lines[-3].startswith("link tank, delay [5.0, 8.0] ms:") and "lost" in lines[-3]
+    assert lines[-2].startswith("link energy: W_link min") and "tanks min" in lines[-2]
 
 
 @pytest.mark.parametrize(

@@ -143,12 +143,18 @@ class _SummaryBooks:
     def effort_figures(self, dt: float) -> dict:
         """Events (ticks, clutch time [s]), torques [N m], secondary cost, observer, wall [N].
 
+        ``events.ticks`` counts the logged control ticks (rows of the log, t = 0 included), the
+        whole of which ``saturated_ticks`` (a torque clipped to its limit) and ``damped_ticks``
+        (a task inverse damped near a singularity) are parts. ``wall_contact_s`` is the total
+        time [s] the slave touches a wall (not a time of day).
+
         Args:
             dt: The control period [s] (a tick's share of the clutch and contact times).
         """
         r = self.all
         return {
             "events": {
+                "ticks": self.rows,
                 "saturated_ticks": int(r.sum["saturated"]),
                 "damped_ticks": int(r.sum["damped"]),
                 "clutch_s": r.sum["clutch"] * dt,
