@@ -7,7 +7,9 @@ the newest slave state packet, applies tau1 at once and sends the slave's task f
 slave site applies J2^T f2 + tau_null + g2 from the newest command packet, with its own
 current state. With an ideal link at the control rate every packet arrives at the tick it is
 sent, so the torques are those of the run without a link. The simulator calls it like a
-:class:`~teleop.control.teleop_controller.TeleopController`.
+:class:`~teleop.control.teleop_controller.TeleopController`. The tick is
+:class:`~teleop.sites.split_loop.SplitLoop`'s; this class says what each site is asked
+and how the output is joined.
 """
 
 from __future__ import annotations

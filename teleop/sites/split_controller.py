@@ -5,6 +5,8 @@ slave site controls on the newest state packet it has and sends the task force; 
 site applies the newest force packet it has. With an ideal link at the control rate every
 packet arrives at the tick it is sent, so the torques are today's (docs/delay.md, section 1).
 The simulator calls it like a :class:`~teleop.control.teleop_controller.TeleopController`.
+The tick is :class:`~teleop.sites.split_loop.SplitLoop`'s; this class says what each site
+is asked (the slave site runs the controller) and how the output is joined.
 """
 
 from __future__ import annotations
