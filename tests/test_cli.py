@@ -136,7 +136,10 @@ def test_run_from_flags_alone_writes_a_repeatable_config(tmp_path):
     [
         (["run", "--master", "ur5", "--slave", "panda", "--task", "xyz"], "square"),
         (["run", "--master", "phantom_omni_3dof"], "--slave"),
-        (["run", "paper", "--master", "ur5"], "not both"),
+        (["run", "paper", "--master", "ur5"], "use --set master.urdf=..."),
+        (["run", "paper", "--task", "pose"], "--task (a pair built from flags) cannot be given"),
+        (["run", "paper", "--master-q", "0", "0"], "CONFIG 'paper'; to change the config use"),
+        (["run", "paper", "--slave-frame", "x", "--task", "xy"], "--slave-frame, --task"),
         (["run", "--master", "bad.urdf", "--slave", "panda"], "not found"),
         (
             ["run", "--master", "phantom_omni_3dof", "--slave", "panda", "--slave-q", "0"],

@@ -73,3 +73,18 @@ def test_the_two_process_sites_refuse_a_site_control_rate(site, tmp_path, capsys
     err = capsys.readouterr().err.strip()
     assert "\n" not in err and f"link.{site}_control_rate_hz = 500" in err and "simulated" in err
     assert not out.exists()
+
+
+def test_every_divisor_the_refusal_suggests_is_accepted_as_printed():
+    from teleop.configs.link_config import LinkConfig
+    from teleop.sites.link_from_config import site_periods
+
+    with pytest.raises(ConfigError, match="use one of") as refusal:
+        site_periods(LinkConfig(master_control_rate_hz=300.0), 1000.0)
+    printed = str(refusal.value).split("use one of ")[1].removesuffix(", ...").split(", ")
+    assert printed == ["1000", "500", "333.3333", "250", "200"]
+    for n, text in enumerate(printed, start=1):
+        assert site_periods(LinkConfig(master_control_rate_hz=float(text)), 1000.0) == (n, 1)
+    assert site_periods(LinkConfig(slave_control_rate_hz=1000 / 7 * (1 + 5e-7)), 1e3) == (1, 7)
+    with pytest.raises(ConfigError, match="slave_control_rate_hz = 142.857 must divide"):
+        site_periods(LinkConfig(slave_control_rate_hz=1000 / 7 * (1 + 2e-6)), 1e3)

@@ -93,23 +93,37 @@ def add_parser(sub) -> None:
     p.set_defaults(handler=run)
 
 
+#: The flags that build a pair without a config, with the config key each one sets.
+PAIR_FLAGS = {
+    "--master": "master.urdf",
+    "--slave": "slave.urdf",
+    "--master-frame": "master.frame",
+    "--slave-frame": "slave.frame",
+    "--master-q": "master.q0",
+    "--slave-q": "slave.q0",
+    "--task": "task.axes",
+}
+
+
+def _flag(args: argparse.Namespace, flag: str):
+    """The value of ``--some-flag`` on ``args`` (None: not given)."""
+    return getattr(args, flag.removeprefix("--").replace("-", "_"))
+
+
 def config_from_args(args: argparse.Namespace) -> PairConfig:
     """The config a command line asks for: a named/TOML config, or a pair from flags.
 
     Precedence: the config file, then the flags, then ``--set KEY=VALUE`` in order.
     """
-    pair_flags = (
-        args.master,
-        args.slave,
-        args.master_frame,
-        args.slave_frame,
-        args.master_q,
-        args.slave_q,
-        args.task,
-    )
     if args.config is not None:
-        if any(f is not None for f in pair_flags):
-            raise ConfigError("give either CONFIG or --master/--slave flags, not both")
+        given = [(flag, key) for flag, key in PAIR_FLAGS.items() if _flag(args, flag) is not None]
+        if given:
+            flags = ", ".join(flag for flag, _ in given)
+            sets = " ".join(f"--set {key}=..." for _, key in given)
+            raise ConfigError(
+                f"{flags} (a pair built from flags) cannot be given with CONFIG "
+                f"{args.config!r}; to change the config use {sets}"
+            )
         config = PairConfig.load(args.config)
     elif args.master is None or args.slave is None:
         raise ConfigError("give a CONFIG (see 'teleop list') or both --master and --slave")

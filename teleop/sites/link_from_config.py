@@ -73,21 +73,30 @@ def split_from_config(
     )  # fmt: skip
 
 
+RATE_TOLERANCE = 1e-6
+"""Relative distance of a site's rate from a divisor of the run's rate taken as that divisor."""
+
+
 def site_periods(cfg: LinkConfig, control_rate_hz: float) -> tuple[int, int]:
     """(master, slave) control period of each site [ticks]: the run's rate over the site's.
 
+    A rate within a relative :data:`RATE_TOLERANCE` of ``control_rate_hz / n`` is that divisor
+    (333.3333 for 1000 / 3): the site runs every ``n`` ticks, at exactly the divisor.
+
     Raises:
-        ConfigError: A site's rate is not a whole divisor of the run's control rate.
+        ConfigError: A site's rate is not a whole divisor of the run's control rate (the
+            message lists divisors printed so that each is accepted as given).
     """
     periods = []
     for site in ("master", "slave"):
         rate = getattr(cfg, f"{site}_control_rate_hz")
         ratio = 1.0 if rate is None else control_rate_hz / rate
-        if ratio < 1 - 1e-9 or abs(ratio - round(ratio)) > 1e-9:
+        period = max(round(ratio), 1)
+        if abs(ratio - period) > RATE_TOLERANCE * period:
             divisors = [control_rate_hz / n for n in range(1, 6)]
             raise ConfigError(
                 f"link.{site}_control_rate_hz = {rate:g} must divide control_rate_hz = "
-                f"{control_rate_hz:g}; use one of {', '.join(f'{d:g}' for d in divisors)}, ..."
+                f"{control_rate_hz:g}; use one of {', '.join(f'{d:.7g}' for d in divisors)}, ..."
             )
-        periods.append(round(ratio))
+        periods.append(period)
     return periods[0], periods[1]
