@@ -64,7 +64,7 @@ def show(value: Any, limit: int = 80) -> str:
 
 def bad_value(path: str, need: str, value: Any, source: str = "<dict>") -> ConfigError:
     """The one-line error ``PATH NEED, got VALUE`` (with the config's source)."""
-    return ConfigError(f"{path} {need}, got {show(value)}{_where(source)}")
+    return ConfigError(f"{path} {need}, got {show(value)}{where_note(source)}")
 
 
 def config_error(err: ValidationError, source: str = "<dict>") -> ConfigError:
@@ -83,14 +83,14 @@ def config_error(err: ValidationError, source: str = "<dict>") -> ConfigError:
     if kind == "missing":
         parent = key_path(loc[:-1])
         where = f"[{parent}]" if parent else "the config"
-        return ConfigError(f"missing key {loc[-1]!r} in {where}{_where(source)}")
+        return ConfigError(f"missing key {loc[-1]!r} in {where}{where_note(source)}")
     if kind == "teleop":
         return bad_value(key_path(loc, ctx["sub"]), ctx["need"], ctx["value"], source)
     if kind == "union_tag_invalid":
         need = f"must be one of {ctx['expected_tags']}"
         return bad_value(f"{section}.type", need, ctx["tag"], source)
     if kind == "union_tag_not_found":
-        return ConfigError(f"[{section}] needs a 'type' key{_where(source)}")
+        return ConfigError(f"[{section}] needs a 'type' key{where_note(source)}")
     if kind in ("too_short", "too_long"):
         return bad_value(section, _length_need(kind, ctx, loc), value, source)
     if kind == "literal_error":
@@ -112,5 +112,6 @@ def _choices(expected: str) -> str:
     return expected.replace(" or ", ", ")
 
 
-def _where(source: str) -> str:
+def where_note(source: str) -> str:
+    """`` (in SOURCE)`` for a message, or nothing for a config built in code (``<dict>``)."""
     return "" if source.startswith("<") else f" (in {source})"

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import tomllib
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -12,6 +12,7 @@ from pydantic import ValidationError
 
 from teleop.configs.config_errors import config_error
 from teleop.configs.config_model import PairConfigModel
+from teleop.configs.config_paths import absolute_paths
 from teleop.configs.overrides import with_changes
 from teleop.errors import ConfigError, listing
 
@@ -30,25 +31,40 @@ class PairConfig:
         data: The config as nested dicts (the TOML file's layout). Treat it as read-only:
             :meth:`with_overrides` makes changed copies, and :attr:`model` checks it again.
         source: Where it came from (a path or a shipped name).
+        changed: The dotted keys given as changes (:meth:`with_overrides`: ``--set`` and
+            the command line's flags), so that an error in one names the changes
+            (:meth:`origin`).
     """
 
     data: dict
     source: str = "<dict>"
+    changed: tuple[str, ...] = field(default=(), compare=False)
 
     @classmethod
-    def from_dict(cls, raw: Any, source: str = "<dict>") -> PairConfig:
+    def from_dict(cls, raw: Any, source: str = "<dict>", base: Path | None = None) -> PairConfig:
         """Validate a config dict and fill in defaults.
+
+        Args:
+            raw: The config as nested dicts.
+            source: Where it came from, for messages.
+            base: The folder its relative paths (``urdf``, ``operator.csv``) are read
+                from (None: the current folder); they are stored absolute
+                (:mod:`teleop.configs.config_paths`).
 
         Raises:
             ConfigError: one line naming the key path, what it must be and the value
                 given (``shape.kp[1] must be >= 0, got -5.0``), or an unknown key with the
                 valid ones.
         """
-        return cls(validate(raw, source).model_dump(), source)
+        data = validate(raw, source).model_dump()
+        return cls(absolute_paths(data, Path.cwd() if base is None else base), source)
 
     @classmethod
     def load(cls, name_or_path: str | Path) -> PairConfig:
-        """Load a shipped config by name (``"paper"``) or a TOML file by path."""
+        """Load a shipped config by name (``"paper"``) or a TOML file by path.
+
+        Relative paths in the file are read from the file's folder.
+        """
         path = Path(name_or_path)
         shipped = shipped_configs()
         if not path.is_file():
@@ -64,7 +80,7 @@ class PairConfig:
             raise ConfigError(f"config {str(path)!r} is not valid TOML: {err}") from None
         except OSError as err:
             raise ConfigError(f"cannot read config {str(path)!r}: {err.strerror}") from None
-        return cls.from_dict(raw, str(path))
+        return cls.from_dict(raw, str(path), base=path.parent)
 
     @property
     def model(self) -> PairConfigModel:
@@ -73,6 +89,9 @@ class PairConfig:
 
     def with_overrides(self, changes: dict[str, Any] | None = None, /, **top: Any) -> PairConfig:
         """A validated copy with keys replaced; None values are ignored.
+
+        A relative path among the changes is read from the current folder (they come from
+        the command line). The changed keys are remembered (:attr:`changed`).
 
         Args:
             changes: Dotted keys (``"shape.kp"``, ``"walls.0.stiffness"``) to values.
@@ -84,7 +103,26 @@ class PairConfig:
         merged = {k: v for k, v in {**(changes or {}), **top}.items() if v is not None}
         changed = with_changes(self.data, merged)
         where = f"the changes to {self.source}" if merged else self.source  # (this one is valid)
-        return PairConfig(validate(changed, where).model_dump(), self.source)
+        data = absolute_paths(validate(changed, where).model_dump(), Path.cwd())
+        return PairConfig(data, self.source, self.changed + tuple(merged))
+
+    def origin(self, key: str) -> str:
+        """Where the value of ``key`` came from, for a message: the changes, or the source.
+
+        Args:
+            key: A key path as errors name it (``operator.waypoints[1]``, ``shape.kp``).
+        """
+        parts = key.replace("[", ".").replace("]", "").split(".")
+        for dotted in self.changed:
+            given = dotted.split(".")
+            n = min(len(given), len(parts))
+            if given[:n] == parts[:n]:
+                return f"the changes to {self.source}"
+        return self.source
+
+    def with_origin(self, other: PairConfig) -> PairConfig:
+        """This config with the changed keys of ``other`` (a config it was resolved from)."""
+        return replace(self, changed=other.changed)
 
     def __getitem__(self, key: str) -> Any:
         return self.data[key]

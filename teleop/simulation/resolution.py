@@ -13,11 +13,12 @@ left out are computed at the initial state (docs/sampling.md for the choice of r
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any, NamedTuple
 
 import numpy as np
 
-from teleop.configs.config_errors import bad_value
+from teleop.configs.config_errors import bad_value, where_note
 from teleop.configs.config_model import PairConfigModel
 from teleop.configs.pair_config import PairConfig
 from teleop.decomposition import PassiveDecomposition
@@ -25,7 +26,12 @@ from teleop.errors import ConfigError, DimensionError
 from teleop.mapping import WorkspaceMapping
 from teleop.robot.initial_configuration import initial_configuration
 from teleop.robot.robot import Robot
+from teleop.robot.task_rank import check_task_rank
+from teleop.robot.task_space import TASK_SPECS, TaskSpace
 from teleop.simulation.operator_csv import check_operator_csv
+
+#: Where the value of a key came from (:meth:`PairConfig.origin`).
+Origin = Callable[[str], str]
 
 
 class StartState(NamedTuple):
@@ -46,9 +52,9 @@ def resolve(config: PairConfig, master: Robot, slave: Robot) -> PairConfig:
     """
     c = config.model
     check_pair(master, slave)
-    check_lengths(c, master, slave, config.source)
-    q1 = initial_q(master, c.master.q0, "master")
-    q2 = initial_q(slave, c.slave.q0, "slave")
+    check_lengths(c, master, slave, config.origin)
+    q1 = initial_q(master, c.master.q0, "master", config.origin("master.q0"))
+    q2 = initial_q(slave, c.slave.q0, "slave", config.origin("slave.q0"))
     start = start_state(c, master, slave, q1, q2)
     changes: dict[str, Any] = {"master.q0": q1.tolist(), "slave.q0": q2.tolist()}
     if c.settling_time_s is None:
@@ -58,7 +64,7 @@ def resolve(config: PairConfig, master: Robot, slave: Robot) -> PairConfig:
     if c.null_space.tasks:
         changes |= _gains(c.null_space, "null_space", "gain", "damping", np.diag(start.s2.M))
     changes |= _operator_defaults(c, start, pose)
-    return config.with_overrides(changes)
+    return config.with_overrides(changes).with_origin(config)
 
 
 def start_state(c: PairConfigModel, master: Robot, slave: Robot, q1, q2) -> StartState:
@@ -73,23 +79,50 @@ def start_state(c: PairConfigModel, master: Robot, slave: Robot, q1, q2) -> Star
 
 
 def check_pair(master: Robot, slave: Robot) -> None:
-    """The master square in the task space, the slave at least as wide."""
+    """The master square in the task space, the slave at least as wide, both able to move it.
+
+    Raises:
+        DimensionError: the master is not square (n1 != m), the slave is narrower than the
+            task (n2 < m), or an arm's task Jacobian is rank-deficient everywhere
+            (:func:`teleop.robot.task_rank.check_task_rank`).
+    """
     m = master.task_dim
     if master.nv != m:
         raise DimensionError(
             f"master {master.name!r} has n1 = {master.nv} joints but the task "
             f"{master.task.spec!r} has dimension {m}: the master must be square in the task "
-            f"space (n1 = task dimension); choose a task of dimension {master.nv} or another arm"
+            f"space (n1 = task dimension); {_master_way_out(master.nv)}"
         )
     if slave.nv < m:
         raise DimensionError(
             f"slave {slave.name!r} has n2 = {slave.nv} joints, fewer than the task "
             f"{slave.task.spec!r} needs ({m}); choose a smaller task or another arm"
         )
+    for which, robot in (("master", master), ("slave", slave)):
+        check_task_rank(robot, which)
 
 
-def check_lengths(c: PairConfigModel, master: Robot, slave: Robot, source: str) -> None:
-    """Every vector as long as the robots need, every joint index inside the slave."""
+def _master_way_out(n1: int) -> str:
+    """The tasks a master of n1 joints fits, or the dimensions the tasks have."""
+    fits = [spec for spec in TASK_SPECS if TaskSpace.parse(spec).dim == n1]
+    if fits:
+        return f"choose --task {' or '.join(fits)} (dimension {n1}) or another master"
+    dims = ", ".join(f"{spec} {TaskSpace.parse(spec).dim}" for spec in TASK_SPECS)
+    return (
+        f"no task has dimension {n1} (tasks and dimensions: {dims}): choose a non-redundant "
+        "master with as many joints as the task's dimension (the redundant arm is the slave)"
+    )
+
+
+def check_lengths(c: PairConfigModel, master: Robot, slave: Robot, origin: Origin) -> None:
+    """Every vector as long as the robots need, every joint index inside the slave.
+
+    Args:
+        c: The config's model.
+        master: The master arm.
+        slave: The slave arm.
+        origin: Where the value of a key came from (:meth:`PairConfig.origin`), for messages.
+    """
     k = len(master.task.position_rows)
     sizes = {
         "m": (master.task_dim, "task coordinate"),
@@ -100,12 +133,13 @@ def check_lengths(c: PairConfigModel, master: Robot, slave: Robot, source: str) 
     for path, value, size in _sized(c):
         if isinstance(value, list):
             scalar_ok = not path.endswith(("q_ref", "offset", "point"))
-            _exact(path, value, *sizes[size], source, scalar_ok=scalar_ok)
+            _exact(path, value, *sizes[size], origin(path), scalar_ok=scalar_ok)
     for j, task in enumerate(c.null_space.tasks):
         if any(i >= slave.nv for i in getattr(task, "joints", [])):
             need = f"must be slave joint indices 0 .. {slave.nv - 1} ({slave.name!r})"
-            raise bad_value(f"null_space.tasks[{j}].joints", need, task.joints, source)
-    _check_path(c, k, source)
+            key = f"null_space.tasks[{j}].joints"
+            raise bad_value(key, need, task.joints, origin(key))
+    _check_path(c, k, origin)
 
 
 def _sized(c: PairConfigModel) -> list[tuple[str, object, str]]:
@@ -135,25 +169,37 @@ def _exact(path, value, n, what, source, scalar_ok=False) -> None:
         raise bad_value(path, need, value, source)
 
 
-def _check_path(c: PairConfigModel, k: int, source: str) -> None:
+def _check_path(c: PairConfigModel, k: int, origin: Origin) -> None:
     op = c.operator
     if op.csv is not None:
         check_operator_csv(op.csv, k)
         return
     if op.circle is not None and max(op.circle.axes) >= k:
         need = f"must be two indices below the task's {k} position coordinates"
-        raise bad_value("operator.circle.axes", need, op.circle.axes, source)
+        key = "operator.circle.axes"
+        raise bad_value(key, need, op.circle.axes, origin(key))
     for j, row in enumerate(op.waypoints or []):
         if row[1:] != ["start"] and len(row) != k + 1:
             need = f"must be [t_s, 'start'] or [t_s, x_0 .. x_{k - 1}] ({k} positions [m])"
-            raise bad_value(f"operator.waypoints[{j}]", need, row, source)
+            key = f"operator.waypoints[{j}]"
+            raise bad_value(key, need, row, origin(key))
     times = [row[0] for row in op.waypoints or []]
     if any(b <= a for a, b in zip(times, times[1:], strict=False)):
-        raise bad_value("operator.waypoints", "must have increasing times", times, source)
+        key = "operator.waypoints"
+        raise bad_value(key, "must have increasing times", times, origin(key))
 
 
-def initial_q(robot: Robot, q0: list[float] | None, which: str) -> np.ndarray:
-    """The configured q0 (joint angles or a configuration), or one away from singularities."""
+def initial_q(
+    robot: Robot, q0: list[float] | None, which: str, source: str = "<dict>"
+) -> np.ndarray:
+    """The configured q0 (joint angles or a configuration), or one away from singularities.
+
+    Args:
+        robot: The arm.
+        q0: The configured ``q0`` (None: chosen).
+        which: ``"master"`` or ``"slave"``, for messages.
+        source: Where ``q0`` came from, for messages.
+    """
     if q0 is None:
         q = initial_configuration(robot)
     else:
@@ -163,13 +209,14 @@ def initial_q(robot: Robot, q0: list[float] | None, which: str) -> np.ndarray:
         if q.shape != (robot.nq,):
             raise DimensionError(
                 f"{which}.q0 has {q.size} entries, expected nq = {robot.nq} for {robot.name!r}"
+                f"{where_note(source)}"
             )
     outside = robot.limits.violation(q)
     if np.any(outside):
         k = int(np.argmax(outside))
         raise ConfigError(
             f"{which}.q0[{k}] = {q[k]:.4g} is outside the joint limits "
-            f"[{robot.limits.lower[k]:.4g}, {robot.limits.upper[k]:.4g}]"
+            f"[{robot.limits.lower[k]:.4g}, {robot.limits.upper[k]:.4g}]{where_note(source)}"
         )
     return q
 

@@ -1,0 +1,50 @@
+"""The path-valued keys of a pair config, made absolute once, where the config is read.
+
+A relative path in a config file means a file next to that config (as in other robotics
+tools); a relative path on the command line (``--slave arm.urdf``, ``--set operator.csv=p.csv``)
+or in a dict built in Python means one in the current folder. Both are made absolute when
+the config is read, so the ``config.toml`` a run writes names the same files from wherever
+it is read again (``teleop replay``, ``teleop run RUN/config.toml``).
+
+A URDF key may also hold a name (a shipped URDF such as ``"planar_3r"`` or an
+example-robot-data robot such as ``"panda"``): it is a path only when it looks like one
+(it ends in ``.urdf``, holds a folder separator or starts with ``~``) or names an existing
+file, the order :func:`teleop.robot.loading.load_robot` tries. Names are kept as given.
+"""
+
+from __future__ import annotations
+
+import copy
+import os
+from pathlib import Path
+
+#: The keys whose values name files: (section, key, always a path).
+PATH_KEYS = (("master", "urdf", False), ("slave", "urdf", False), ("operator", "csv", True))
+
+
+def absolute_paths(data: dict, base: Path) -> dict:
+    """A copy of a config dict with every relative path-valued key made absolute.
+
+    Args:
+        data: The config as nested dicts (validated: the keys hold strings or None).
+        base: The folder relative paths are read from (the config file's, or the current).
+    """
+    out = copy.deepcopy(data)
+    for section, key, always in PATH_KEYS:
+        table = out.get(section)
+        value = table.get(key) if isinstance(table, dict) else None
+        if isinstance(value, str) and (always or _looks_like_path(value, base)):
+            table[key] = str(_absolute(value, base))
+    return out
+
+
+def _looks_like_path(value: str, base: Path) -> bool:
+    seps = {os.sep, "/"} | ({os.altsep} if os.altsep else set())
+    if value.endswith(".urdf") or value.startswith("~") or any(s in value for s in seps):
+        return True
+    return (base / value).is_file()
+
+
+def _absolute(value: str, base: Path) -> Path:
+    path = Path(value).expanduser()
+    return Path(os.path.normpath(path if path.is_absolute() else base.absolute() / path))
