@@ -9,7 +9,9 @@ The counts are checked against the log's own columns.
 from __future__ import annotations
 
 import copy
+import json
 import re
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -162,3 +164,17 @@ def test_the_wall_line_gives_the_total_contact_time(runs):
     assert _line(headline(summary, None).splitlines(), "wall") == (
         "wall: in contact for 7.94 s in total, max force 0.204 N"
     )
+
+
+def test_the_readme_quotes_the_headline_of_the_pinned_paper_run():
+    """README's block equals the headline of ``teleop run paper``'s pinned summary.
+
+    The first line (wall-clock time) and the last (the folder) are the machine's and the run's.
+    """
+    root = Path(__file__).resolve().parents[1]
+    readme = (root / "README.md").read_text()
+    block = readme.split("```text\nmode paper, 30 s simulated", 1)[1].split("```", 1)[0]
+    quoted = block.strip().splitlines()[1:-1]
+    pinned = json.loads((root / "tests" / "pinned" / "figures.json").read_text())
+    printed = headline(pinned["runs"]["paper_paper"]["summary"], None).splitlines()[1:-1]
+    assert quoted == printed
