@@ -27,6 +27,7 @@ from teleop.robot.urdf_loading import (
     check_urdf,
     default_frame,
     example_robot_data_source,
+    mesh_dirs,
     resolve_urdf_path,
 )
 
@@ -56,7 +57,8 @@ def robot_from_urdf(
         FrameNotFoundError: ``frame`` is not in the model (the message lists frames).
         TaskSpaceError: ``task`` is not a valid axis set.
     """
-    source = check_urdf(resolve_urdf_path(path))
+    file = resolve_urdf_path(path)
+    source = check_urdf(file, package_dirs=mesh_dirs(file))
     return build_robot(source, frame, task, locked_joints=locked_joints, gravity=gravity, name=name)
 
 

@@ -86,6 +86,17 @@ def resolve_urdf_path(path_or_name: str | Path) -> Path:
     )
 
 
+def mesh_dirs(path: Path) -> tuple[str, ...]:
+    """Folders a URDF file's mesh references resolve against, wherever it is read from.
+
+    Its own folder (a relative ``filename="meshes/a.stl"`` is next to the URDF, as the URDF
+    format says) and the two above it (``package://NAME/...`` for a package folder NAME
+    holding ``robot.urdf`` or ``urdf/robot.urdf``).
+    """
+    folder = path.resolve().parent
+    return tuple(str(p) for p in (folder, *folder.parents[:2]))
+
+
 def check_urdf(path: Path, package_dirs: tuple[str, ...] = ()) -> UrdfSource:
     """Check that a URDF parses, is valid and physical, and read its mimic joints.
 
