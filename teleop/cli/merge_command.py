@@ -43,12 +43,30 @@ def _site_summary(folder: str, role: str) -> dict:
         raise ConfigError(
             f"{str(path)!r} is missing or damaged: give a 'teleop site' folder"
         ) from None
-    if summary.get("site") != role:
+    if not isinstance(summary, dict) or summary.get("site") != role:
         raise ConfigError(
-            f"{folder!r} is not a {role} site's run (site: {summary.get('site')!r}); "
-            f"give MASTER_DIR then SLAVE_DIR"
+            f"{folder!r} is not a {role} site's run: it is {_what(summary)}; "
+            f"give MASTER_DIR then SLAVE_DIR, each written by 'teleop site'"
         )
     return summary
+
+
+def _what(summary) -> str:
+    """What a folder's summary says the folder is (for messages)."""
+    if isinstance(summary, dict) and summary.get("site") in ("master", "slave"):
+        return f"the {summary['site']} site's run"
+    if isinstance(summary, dict) and "duration_s" in summary:
+        return "a whole run of 'teleop run' (both arms in one process: nothing to merge)"
+    return "no site's run (its summary.json names no site)"
+
+
+def _check_two_folders(master_dir: str, slave_dir: str) -> None:
+    """MASTER_DIR and SLAVE_DIR are two folders."""
+    if Path(master_dir).resolve() == Path(slave_dir).resolve():
+        raise ConfigError(
+            f"MASTER_DIR {master_dir!r} and SLAVE_DIR {slave_dir!r} are the same folder; "
+            "give the master site's folder then the slave site's"
+        )
 
 
 class MergedRecord:
@@ -84,6 +102,7 @@ class MergedRecord:
 
 def run(args: argparse.Namespace) -> int:
     """Read both site folders, join them, write the merged run folder."""
+    _check_two_folders(args.master_dir, args.slave_dir)
     master, slave = _site_summary(args.master_dir, "master"), _site_summary(args.slave_dir, "slave")
     config = PairConfig.load(str(Path(args.master_dir) / CONFIG_FILE))
     for site in (args.master_dir, args.slave_dir):

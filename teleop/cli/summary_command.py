@@ -6,21 +6,19 @@ import argparse
 import json
 
 from teleop.cli.headline import headline
-from teleop.simulation.run_folder import load_run
+from teleop.simulation.run_folder import load_summary
 
 
 def add_parser(sub) -> None:
     """Register ``summary`` on the sub-command parser."""
     p = sub.add_parser("summary", help="print the headline figures of a run folder")
-    p.add_argument("run_dir", help="a folder written by 'teleop run'")
+    p.add_argument("run_dir", help="a folder written by 'teleop run' (or a sweep's point)")
     p.add_argument("--json", action="store_true", help="print summary.json instead")
     p.set_defaults(handler=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    """Read and check the whole run, then print its summary."""
-    folder = load_run(args.run_dir)
-    print(
-        json.dumps(folder.summary, indent=2) if args.json else headline(folder.summary, folder.path)
-    )
+    """Read and check the whole run (a sweep point: its summary), then print its summary."""
+    path, summary = load_summary(args.run_dir)
+    print(json.dumps(summary, indent=2) if args.json else headline(summary, path))
     return 0

@@ -109,7 +109,18 @@ def _checked(args: argparse.Namespace) -> tuple[SweepSpec, Path, list[Point]]:
 
 def sweep_plot(args: argparse.Namespace) -> int:
     """Draw the maps of a sweep folder into ``DIR/plots``."""
-    _plot(Path(args.folder))
+    from teleop.simulation.run_folder import SUMMARY_FILE
+
+    folder = Path(args.folder)
+    if not folder.is_dir():
+        what = "is not a folder" if folder.exists() else "does not exist"
+        raise ConfigError(f"{args.folder!r} {what}: give a folder written by 'teleop sweep'")
+    if (folder / SUMMARY_FILE).is_file():
+        raise ConfigError(
+            f"{args.folder!r} is a run folder, not a sweep: 'teleop plot {args.folder}' draws "
+            "its figures"
+        )
+    _plot(folder)
     return 0
 
 

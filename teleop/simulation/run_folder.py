@@ -21,6 +21,10 @@ SUMMARY_FILE = "summary.json"
 CONFIG_FILE = "config.toml"
 #: The files every run folder holds.
 RUN_FILES = (LOG_FILE, LAYOUT_FILE, SUMMARY_FILE, CONFIG_FILE)
+#: A sweep folder's spec (``teleop.sweep.runner.SWEEP_FILE``; that module loads Dask).
+SWEEP_SPEC_FILE = "sweep.toml"
+#: What a sweep point that raised holds instead of a summary (``teleop.sweep.point_run``).
+FAILURE_FILE = "failure.json"
 
 
 class RunFolder(NamedTuple):
@@ -51,6 +55,8 @@ def load_run(folder: str | Path) -> RunFolder:
     if not path.is_dir():
         raise ConfigError(f"{str(path)!r} is not a folder: give a folder written by 'teleop run'")
     missing = [name for name in RUN_FILES if not (path / name).is_file()]
+    if missing and (hint := not_a_run(path)) is not None:
+        raise ConfigError(hint)
     if missing:
         raise ConfigError(
             f"{str(path)!r} is not a complete run: it holds no {' and no '.join(missing)}; "
@@ -63,6 +69,51 @@ def load_run(folder: str | Path) -> RunFolder:
     log = RunLog.read(path)
     _check_length(log, summary, path, config["control_rate_hz"])
     return RunFolder(path, config, summary, log)
+
+
+def is_sweep_point(folder: str | Path) -> bool:
+    """Whether ``folder`` is one point of a sweep (``SWEEP/points/<id>``, beside ``sweep.toml``)."""
+    path = Path(folder).resolve()
+    return path.parent.name == "points" and (path.parent.parent / SWEEP_SPEC_FILE).is_file()
+
+
+def not_a_run(path: Path) -> str | None:
+    """What a folder that is not a complete run is, with the command that works on it, or None.
+
+    A sweep folder (its maps: ``teleop sweep-plot``), a sweep point run without its log
+    (``teleop summary`` prints it; its ``config.toml`` runs it again with a log), a sweep
+    point that raised (its ``failure.json``).
+    """
+    where = str(path)
+    if (path / SWEEP_SPEC_FILE).is_file():
+        return (
+            f"{where!r} is a sweep folder, not a run: 'teleop sweep-plot {where}' draws its "
+            f"maps, and each of {str(path / 'points')!r}/<id> is one point"
+        )
+    if not is_sweep_point(path):
+        return None
+    if (path / FAILURE_FILE).is_file() and not (path / SUMMARY_FILE).is_file():
+        return f"{where!r} is a sweep point that failed: its cause is in {FAILURE_FILE}"
+    if not (path / LOG_FILE).is_file():
+        return (
+            f"{where!r} is a sweep point kept without its log (the sweep ran without --logs): "
+            f"'teleop summary {where}' prints its figures; "
+            f"'teleop run {str(path / CONFIG_FILE)} --out RUN' runs it again with a log"
+        )
+    return None
+
+
+def load_summary(folder: str | Path) -> tuple[Path, dict]:
+    """(folder, summary) of a run folder, checked in full (:func:`load_run`).
+
+    A sweep point kept without its log (``teleop sweep`` without ``--logs``) has only its
+    ``summary.json`` to show: that is read and checked alone.
+    """
+    path = Path(folder)
+    if is_sweep_point(path) and not (path / LOG_FILE).is_file() and (path / SUMMARY_FILE).is_file():
+        return path, read_summary(path / SUMMARY_FILE)
+    run = load_run(path)
+    return run.path, run.summary
 
 
 def read_summary(path: Path) -> dict:
