@@ -41,6 +41,17 @@ def test_list_names_the_paper_config_and_robots(capsys):
     assert "paper" in out and "phantom_omni_2dof" in out and "panda" in out
 
 
+def test_list_names_the_shipped_sweeps_that_teleop_sweep_loads_by_name(capsys):
+    from teleop.sweep.spec import SweepSpec
+
+    assert main(["list"]) == 0
+    out = capsys.readouterr().out
+    sweeps = out.split("sweeps (teleop sweep NAME):\n")[1].split("shipped URDFs:")[0]
+    names = [line.split()[0] for line in sweeps.splitlines()]
+    assert "delay_stability" in names and "shape_gains" in names
+    assert all(SweepSpec.load(name).name for name in names)
+
+
 @pytest.mark.parametrize(
     "args, message",
     [
@@ -151,3 +162,24 @@ def test_bad_pair_flags_are_one_line_and_exit_2(tmp_path, monkeypatch, capsys, a
     monkeypatch.chdir(tmp_path)
     assert_refused([*args, "--out", "o"], capsys, tmp_path, message)
     assert not (tmp_path / "o").exists()  # nothing written
+
+
+def _help(command: str, capsys) -> str:
+    with pytest.raises(SystemExit):
+        main([command, "--help"])
+    return " ".join(capsys.readouterr().out.split())  # (argparse wraps lines)
+
+
+def test_inspect_help_names_every_task_it_accepts(capsys):
+    from teleop.robot.task_space import TASK_SPECS
+
+    text = _help("inspect", capsys)
+    assert f"task axes: {', '.join(TASK_SPECS)}" in text and "pose" in TASK_SPECS
+
+
+def test_site_help_names_the_ros2_topic_a_ros2_user_echoes(capsys):
+    from teleop.net.ros2_joint_states import topic_name
+
+    text = _help("site", capsys)
+    assert "ROS 2 topic /teleop/<site>/joint_states (DDS name rt/teleop/<site>/" in text
+    assert topic_name("slave") == "rt/teleop/slave/joint_states"

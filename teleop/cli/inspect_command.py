@@ -8,6 +8,7 @@ import numpy as np
 
 from teleop.robot.loading import load_robot
 from teleop.robot.robot import Robot
+from teleop.robot.task_space import TASK_SPECS
 
 
 def add_parser(sub) -> None:
@@ -18,7 +19,11 @@ def add_parser(sub) -> None:
     )
     p.add_argument("urdf", help="URDF path, shipped URDF name, or example-robot-data name")
     p.add_argument("--frame", default=None, help="end-effector frame (default: 'ee' or last)")
-    p.add_argument("--task", default="xyz", help="task axes: x, y, z, xy, xz, yz, xyz")
+    p.add_argument(
+        "--task",
+        default="xyz",
+        help=f"task axes: {', '.join(TASK_SPECS)} (pose: position and orientation)",
+    )
     p.add_argument("--q", type=float, nargs="+", default=None, help="joint configuration")
     p.add_argument("--no-gravity", action="store_true", help="zero the model's gravity")
     p.set_defaults(handler=run)

@@ -1,4 +1,4 @@
-"""``teleop list``: the configs and robots teleop knows."""
+"""``teleop list``: the configs, sweeps and robots teleop knows."""
 
 from __future__ import annotations
 
@@ -10,17 +10,23 @@ from teleop.robot.urdf_loading import packaged_urdfs
 
 def add_parser(sub) -> None:
     """Register ``list`` on the sub-command parser."""
-    p = sub.add_parser("list", help="list the shipped configs and the robots teleop can load")
+    p = sub.add_parser(
+        "list", help="list the shipped configs and sweeps, and the robots teleop can load"
+    )
     p.set_defaults(handler=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    """Print configs, shipped URDFs and example-robot-data robots."""
+    """Print configs, sweep specs, shipped URDFs and example-robot-data robots."""
     from teleop.configs import shipped_configs
+    from teleop.sweep.spec import SHIPPED
 
     print("configs (teleop run NAME):")
     for name, path in shipped_configs().items():
         print(f"  {name:24s} {path}")
+    print("sweeps (teleop sweep NAME):")
+    for path in sorted(SHIPPED.glob("*.toml")):  # (as SweepSpec.load finds them by name)
+        print(f"  {path.stem:24s} {path}")
     print("shipped URDFs:")
     for name, path in packaged_urdfs().items():
         print(f"  {name:24s} {path}")

@@ -78,8 +78,9 @@ def add_parser(sub) -> None:
     p.add_argument(
         "--ros2",
         action="store_true",
-        help="publish the arm's sensor_msgs/JointState on rt/teleop/<site>/joint_states "
-        "(Cyclone DDS, docs/network.md)",
+        help="publish the arm's sensor_msgs/JointState on the ROS 2 topic "
+        "/teleop/<site>/joint_states (DDS name rt/teleop/<site>/joint_states; Cyclone DDS, "
+        "docs/network.md)",
     )
     p.add_argument(
         "--ros2-every", type=int, default=10, help="publish every N ticks (10: 100 Hz at 1 kHz)"
@@ -258,9 +259,8 @@ def _report(role: str, outcome: SiteRun, out: Path) -> None:
     if max(late, misses) > 0.05 * ticks:
         print(
             f"teleop site {role}: warning: the loop fell behind real time: {late} of {ticks} "
-            f"ticks late (catching up), {misses} deadline misses; the machine is loaded or the "
-            "loop is not prioritised: run with --realtime PRIORITY (SCHED_RR, needs root or "
-            "CAP_SYS_NICE; docs/network.md)",
+            f"ticks late (catching up), {misses} deadline misses; run with --realtime PRIORITY "
+            "(SCHED_RR: root or CAP_SYS_NICE; docs/network.md)",
             file=sys.stderr,
         )
     if outcome.message is not None:
