@@ -88,3 +88,14 @@ def test_a_master_that_is_not_square_is_told_the_tasks_that_exist(master, messag
     with pytest.raises(DimensionError, match=message) as err:
         Scenario.from_config(pair(master, "panda", "xyz"))
     assert "dimension 7 or" not in str(err.value)
+
+
+def test_an_operator_csv_given_as_a_change_is_blamed_on_the_changes(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    config = PairConfig.load("paper").with_overrides({"operator.csv": "nope.csv"})
+    expected = (
+        f"cannot read operator.csv {str(tmp_path / 'nope.csv')!r} (in the changes to {PAPER})"
+    )
+    with pytest.raises(ConfigError, match="No such file") as err:
+        Scenario.from_config(config)
+    assert str(err.value).startswith(expected)

@@ -6,22 +6,30 @@ import csv
 import math
 from pathlib import Path
 
+from teleop.configs.config_errors import where_note
 from teleop.errors import ConfigError
 
 
-def check_operator_csv(path: str | Path, k: int) -> None:
+def check_operator_csv(path: str | Path, k: int, source: str = "<dict>") -> None:
     """Check a CSV of t [s], x_0 .. x_{k-1} [m]: rectangular, finite, times increasing.
 
     An optional header row and ``#`` comment lines are allowed.
 
+    Args:
+        path: The CSV file.
+        k: The task's position coordinates.
+        source: Where ``operator.csv`` was given (a config file, or the changes to one).
+
     Raises:
         ConfigError: one line naming the file, the line and what is wrong.
     """
-    name = f"operator.csv {str(path)!r}"
+    name = f"operator.csv {str(path)!r}{where_note(source)}"
     try:
         text = Path(path).read_text()
-    except (OSError, UnicodeDecodeError) as err:
-        raise ConfigError(f"cannot read {name}: {err}") from None
+    except OSError as err:
+        raise ConfigError(f"cannot read {name}: {err.strerror}") from None
+    except UnicodeDecodeError as err:
+        raise ConfigError(f"cannot read {name}: not text ({err.reason})") from None
     rows = [
         (n, row)
         for n, row in enumerate(csv.reader(text.splitlines()), start=1)

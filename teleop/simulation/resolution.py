@@ -172,7 +172,7 @@ def _exact(path, value, n, what, source, scalar_ok=False) -> None:
 def _check_path(c: PairConfigModel, k: int, origin: Origin) -> None:
     op = c.operator
     if op.csv is not None:
-        check_operator_csv(op.csv, k)
+        check_operator_csv(op.csv, k, origin("operator.csv"))
         return
     if op.circle is not None and max(op.circle.axes) >= k:
         need = f"must be two indices below the task's {k} position coordinates"
