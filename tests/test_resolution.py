@@ -99,3 +99,10 @@ def test_an_operator_csv_given_as_a_change_is_blamed_on_the_changes(tmp_path, mo
     with pytest.raises(ConfigError, match="No such file") as err:
         Scenario.from_config(config)
     assert str(err.value).startswith(expected)
+
+
+def test_a_pair_refused_after_a_change_of_its_task_is_blamed_on_the_changes():
+    config = PairConfig.load("paper").with_overrides({"task.axes": "xyz"})
+    with pytest.raises(DimensionError, match="choose --task xy or xz or yz") as err:
+        Scenario.from_config(config)
+    assert str(err.value).endswith(f"(in the changes to {PAPER})")

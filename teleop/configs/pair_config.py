@@ -106,18 +106,20 @@ class PairConfig:
         data = absolute_paths(validate(changed, where).model_dump(), Path.cwd())
         return PairConfig(data, self.source, self.changed + tuple(merged))
 
-    def origin(self, key: str) -> str:
-        """Where the value of ``key`` came from, for a message: the changes, or the source.
+    def origin(self, *keys: str) -> str:
+        """Where the values of ``keys`` came from, for a message: the changes, or the source.
 
         Args:
-            key: A key path as errors name it (``operator.waypoints[1]``, ``shape.kp``).
+            *keys: Key paths as errors name them (``operator.waypoints[1]``, ``shape.kp``);
+                the changes when any of them (or a table holding it) was changed.
         """
-        parts = key.replace("[", ".").replace("]", "").split(".")
-        for dotted in self.changed:
-            given = dotted.split(".")
-            n = min(len(given), len(parts))
-            if given[:n] == parts[:n]:
-                return f"the changes to {self.source}"
+        for key in keys:
+            parts = key.replace("[", ".").replace("]", "").split(".")
+            for dotted in self.changed:
+                given = dotted.split(".")
+                n = min(len(given), len(parts))
+                if given[:n] == parts[:n]:
+                    return f"the changes to {self.source}"
         return self.source
 
     def with_origin(self, other: PairConfig) -> PairConfig:

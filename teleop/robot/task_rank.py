@@ -14,6 +14,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from teleop.configs.config_errors import where_note
 from teleop.errors import DimensionError
 from teleop.robot.robot import Robot
 from teleop.robot.task_space import POSITION_SPECS
@@ -77,8 +78,13 @@ def task_rank(robot: Robot, draws: int = DRAWS, seed: int = 0) -> TaskRank:
     return TaskRank(rank, len(labels), dead, tuple(subtasks))
 
 
-def check_task_rank(robot: Robot, which: str) -> None:
+def check_task_rank(robot: Robot, which: str, source: str = "<dict>") -> None:
     """Refuse an arm that cannot move along some task axis at any configuration.
+
+    Args:
+        robot: The arm, with its task.
+        which: ``"master"`` or ``"slave"``: a master must also be square in the task.
+        source: Where the pair was given, for the message (:func:`where_note`).
 
     Raises:
         DimensionError: one line: the arm, the rank over the task's axes, the axes it
@@ -91,7 +97,8 @@ def check_task_rank(robot: Robot, which: str) -> None:
     cannot = f"along {', '.join(rank.dead)}" if rank.dead else "in some direction of them"
     fits = [t for t in rank.subtasks if which == "slave" or len(t) == robot.nv]
     if fits:
-        way = f"choose --task {fits[0]}" + (f" (or {', '.join(fits[1:])})" if fits[1:] else "")
+        others = f" (or {', '.join(fits[1:])})" if fits[1:] else ""
+        way = f"choose --task {fits[0]}{others} (task.axes in a config)"
         way += ", with a master of as many joints" if which == "slave" else ""
     else:
         moves = f" (it can move {' or '.join(rank.subtasks)})" if rank.subtasks else ""
@@ -100,6 +107,7 @@ def check_task_rank(robot: Robot, which: str) -> None:
         f"{which} {robot.name!r}: its task Jacobian over the {rank.dim} axes of task "
         f"{task.spec!r} ({', '.join(task.labels)}) has rank {rank.rank} at every one of "
         f"{DRAWS} random configurations within its joint limits: it cannot move {cannot}; {way}"
+        f"{where_note(source)}"
     )
 
 

@@ -30,6 +30,9 @@ from teleop.robot.task_rank import check_task_rank
 from teleop.robot.task_space import TASK_SPECS, TaskSpace
 from teleop.simulation.operator_csv import check_operator_csv
 
+#: The keys that make a pair: a refused pair is blamed on them.
+PAIR_KEYS = ("task.axes", "master.urdf", "master.frame", "master.locked_joints", "slave.urdf")
+PAIR_KEYS += ("slave.frame", "slave.locked_joints")
 #: Where the value of a key came from (:meth:`PairConfig.origin`).
 Origin = Callable[[str], str]
 
@@ -51,7 +54,7 @@ def resolve(config: PairConfig, master: Robot, slave: Robot) -> PairConfig:
         ConfigError, DimensionError: one line naming the key, its value and what fits.
     """
     c = config.model
-    check_pair(master, slave)
+    check_pair(master, slave, config.origin(*PAIR_KEYS))
     check_lengths(c, master, slave, config.origin)
     q1 = initial_q(master, c.master.q0, "master", config.origin("master.q0"))
     q2 = initial_q(slave, c.slave.q0, "slave", config.origin("slave.q0"))
@@ -78,8 +81,13 @@ def start_state(c: PairConfigModel, master: Robot, slave: Robot, q1, q2) -> Star
     return StartState(mapping, decomposition, s1, s2, d0)
 
 
-def check_pair(master: Robot, slave: Robot) -> None:
+def check_pair(master: Robot, slave: Robot, source: str = "<dict>") -> None:
     """The master square in the task space, the slave at least as wide, both able to move it.
+
+    Args:
+        master: The master arm.
+        slave: The slave arm.
+        source: Where the pair was given (the config file, or the changes to it).
 
     Raises:
         DimensionError: the master is not square (n1 != m), the slave is narrower than the
@@ -91,22 +99,26 @@ def check_pair(master: Robot, slave: Robot) -> None:
         raise DimensionError(
             f"master {master.name!r} has n1 = {master.nv} joints but the task "
             f"{master.task.spec!r} has dimension {m}: the master must be square in the task "
-            f"space (n1 = task dimension); {_master_way_out(master.nv)}"
+            f"space (n1 = task dimension); {_master_way_out(master.nv)}{where_note(source)}"
         )
     if slave.nv < m:
         raise DimensionError(
             f"slave {slave.name!r} has n2 = {slave.nv} joints, fewer than the task "
             f"{slave.task.spec!r} needs ({m}); choose a smaller task or another arm"
+            f"{where_note(source)}"
         )
     for which, robot in (("master", master), ("slave", slave)):
-        check_task_rank(robot, which)
+        check_task_rank(robot, which, source)
 
 
 def _master_way_out(n1: int) -> str:
     """The tasks a master of n1 joints fits, or the dimensions the tasks have."""
     fits = [spec for spec in TASK_SPECS if TaskSpace.parse(spec).dim == n1]
     if fits:
-        return f"choose --task {' or '.join(fits)} (dimension {n1}) or another master"
+        return (
+            f"choose --task {' or '.join(fits)} (task.axes in a config; dimension {n1}) "
+            "or another master"
+        )
     dims = ", ".join(f"{spec} {TaskSpace.parse(spec).dim}" for spec in TASK_SPECS)
     return (
         f"no task has dimension {n1} (tasks and dimensions: {dims}): choose a non-redundant "
