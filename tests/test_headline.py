@@ -178,3 +178,14 @@ def test_the_readme_quotes_the_headline_of_the_pinned_paper_run():
     pinned = json.loads((root / "tests" / "pinned" / "figures.json").read_text())
     printed = headline(pinned["runs"]["paper_paper"]["summary"], None).splitlines()[1:-1]
     assert quoted == printed
+
+
+def test_a_joint_beyond_its_limits_and_a_divergence_are_printed_only_when_they_happened(runs):
+    summary = copy.deepcopy(runs["plain"].summary)
+    lines = headline(summary, None).splitlines()
+    assert _line(lines, "joint limits") is None and "diverged" not in lines[0]
+    summary["events"]["joint_limit_excess_rad"] = 0.0123
+    summary["diverged"] = {"time_s": 0.15, "cause": "kinetic energy 1.01 J > 1 J"}
+    lines = headline(summary, None).splitlines()
+    assert _line(lines, "joint limits") == "joint limits exceeded by up to 0.0123 rad"
+    assert lines[0].startswith("mode paper, 0.2 s simulated (diverged at 0.150 s) in ")

@@ -1,8 +1,9 @@
 """The few lines ``teleop run`` and ``teleop summary`` print about a run.
 
-A line that reports an event (torques saturated, a task inverse damped near a singularity)
-appears only when the event happened; the orientation error only for a task with rotation.
-The max, after-settling and final values of an error share one format (:func:`figure_format`).
+A line that reports an event (torques saturated, a task inverse damped near a singularity, a
+joint beyond its limits) appears only when the event happened; the orientation error only for
+a task with rotation. The max, after-settling and final values of an error share one format
+(:func:`figure_format`).
 """
 
 from __future__ import annotations
@@ -14,6 +15,8 @@ from pathlib import Path
 def headline(summary: dict, out: Path) -> str:
     """The figures a reader checks first, from a run's summary."""
     state = " (interrupted)" if summary.get("interrupted") else ""
+    if summary.get("diverged"):
+        state = f" (diverged at {summary['diverged']['time_s']:.3f} s)"
     written = sorted(p.name + "/" * p.is_dir() for p in Path(out).iterdir()) if out else []
     rotation = summary.get("orientation_error_rad")
     return "\n".join(
@@ -72,10 +75,10 @@ def _error_line(name: str, error: dict, scale: float, unit: str) -> str:
 
 
 def _event_lines(events: dict) -> list[str]:
-    """``N of M ticks`` for the saturated and the damped (singular) ticks, those that happened.
+    """``N of M ticks`` for the saturated and the damped (singular) ticks; a joint-limit excess.
 
-    ``events["ticks"]`` (the logged control ticks) is missing from the summaries of runs
-    written before it was added: then only N is printed.
+    Each line only when its event happened. ``events["ticks"]`` (the logged control ticks) is
+    missing from the summaries of runs written before it was added: then only N is printed.
     """
     total = events.get("ticks")
     of = "" if total is None else f" of {total}"
@@ -86,6 +89,8 @@ def _event_lines(events: dict) -> list[str]:
         lines.append(
             f"damped (singular): {events['damped_ticks']}{of} ticks (damped least squares)"
         )
+    if events.get("joint_limit_excess_rad"):
+        lines.append(f"joint limits exceeded by up to {events['joint_limit_excess_rad']:.3g} rad")
     return lines
 
 
