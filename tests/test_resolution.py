@@ -81,7 +81,7 @@ def test_a_singular_start_pose_of_a_capable_arm_is_accepted():
     "master, message",
     [
         ("panda", r"no task has dimension 7 \(tasks and dimensions: x 1, .*xyz 3, pose 6\)"),
-        ("ur5", r"choose --task pose \(dimension 6\) or another master"),
+        ("ur5", r"choose --task pose \(task.axes in a config; dimension 6\) or another master"),
     ],
 )
 def test_a_master_that_is_not_square_is_told_the_tasks_that_exist(master, message):
