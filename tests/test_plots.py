@@ -68,3 +68,23 @@ def test_importing_the_plots_selects_no_backend_and_no_pyplot():
         [sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env
     )
     assert out.stdout.split() == ["False", "None"]
+
+
+def test_the_energy_figure_calls_c2_a_bound_not_the_measured_maximum(
+    saved_run, tmp_path, monkeypatch
+):
+    from matplotlib.figure import Figure
+
+    from teleop.viz.plots import energy
+
+    titles = []
+    save = Figure.savefig
+
+    def recording_save(fig, *args, **kwargs):
+        titles.append(fig.axes[0].get_title())
+        return save(fig, *args, **kwargs)
+
+    monkeypatch.setattr(Figure, "savefig", recording_save)
+    energy(RunLog.read(saved_run), tmp_path)
+    assert "W_ctrl <= c^2" in titles[0] and "not its max" in titles[0]
+    assert "max W_ctrl is c^2" not in titles[0]  # (the max is measured; c^2 bounds it, eq. 15)

@@ -135,7 +135,7 @@ def energy(log: RunLog, out: Path) -> Path:
     for name, w in works.items():
         axes[0].plot(t, w, label=f"{name} (cumulative work)")
     axes[0].set_ylabel("energy [J]")
-    axes[0].set_title("Energy and passivity: max W_ctrl is c^2 of Assumption 4")
+    axes[0].set_title("Energy and passivity: eq. (15) asks W_ctrl <= c^2 (a bound, not its max)")
     axes[1].plot(t, e - e[0] - sum(works.values()), color="k", label="E - E(0) - sum W")
     axes[1].set_ylabel("balance residual [J]")
     axes[1].set_xlabel("time [s]")
