@@ -204,7 +204,7 @@ def test_operator_csv_problems_are_refused(teleop, tmp_path):
         (["--set", "shape.kp"], "is not KEY=VALUE"),
         (["--set", "walls.4.stiffness=1.0"], "'4' is not an entry of walls"),
         (["--set", "name=../up"], "name must be a plain file name"),
-        (["--master", "ur5"], "not both"),
+        (["--master", "ur5"], "--master (a pair built from flags) cannot be given with CONFIG"),
         (["--bogus"], "unrecognized arguments: --bogus"),
     ],
 )
