@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import signal
 import socket
 import subprocess
@@ -17,11 +18,30 @@ import numpy as np
 
 from teleop.simulation.run_log import RunLog
 
-#: The sites' scheduling: the real-time policy when the tests run as root, as a lab runs a
+
+def _realtime_allowed() -> bool:
+    """Whether a child process may take the real-time policy, as ``teleop site --realtime``.
+
+    Root with CAP_SYS_NICE may, or a user with an RLIMIT_RTPRIO; tried in a child.
+    """
+    probe = "import os; os.sched_setscheduler(0, os.SCHED_RR, os.sched_param(10))"
+    try:
+        done = subprocess.run([sys.executable, "-c", probe], capture_output=True, timeout=60)
+    except (OSError, subprocess.TimeoutExpired):
+        return False
+    return done.returncode == 0
+
+
+#: The sites' scheduling: the real-time policy where a process may take it, as a lab runs a
 #: real-time loop on a shared computer (the machine running the tests is shared with other
 #: jobs: at the normal policy a site may lose the processor for more than the watchdog time).
-PRIORITY = ["--realtime", "10"] if os.geteuid() == 0 else []
+#: Root without CAP_SYS_NICE (a default container) may not: there the sites run at the normal
+#: policy rather than exit 2 on ``--realtime``.
+PRIORITY = ["--realtime", "10"] if _realtime_allowed() else []
 STARTUP_S = 90.0  # bound on a site's start (imports, model loading, warm-up) on a busy machine
+#: A site waits for its peer as long as the peer may take to start (``--connect-timeout``;
+#: the default 10 s is shorter than a start on a loaded machine at the normal policy).
+CONNECT = ["--connect-timeout", str(STARTUP_S)]
 
 
 def free_port() -> int:
@@ -60,6 +80,14 @@ class SiteProcess:
             time.sleep(0.02)
         raise AssertionError(f"no {text!r} from pid {self.pid}: {self.lines} {self.finish(1)}")
 
+    def port(self, timeout_s: float = STARTUP_S) -> int:
+        """The UDP port a site printed ("UDP port N, waiting for the peer"; bounded wait)."""
+        self.wait_for("waiting for the peer", timeout_s)
+        line = next(line for line in self.lines if "waiting for the peer" in line)
+        match = re.search(r"UDP port (\d+)", line)
+        assert match, f"no port in {line!r}"
+        return int(match.group(1))
+
     def finish(self, timeout_s: float) -> int:
         """Wait for the exit status (bounded); stderr is kept in :attr:`stderr`."""
         try:
@@ -80,14 +108,16 @@ class SiteProcess:
 @contextmanager
 def site_pair(tmp: Path, config: str, duration: float, extra: list[str], master_extra=(),
               slave_extra=()):  # fmt: skip
-    """A slave site and a master site on loopback; both killed by PID on the way out."""
-    port = free_port()
-    common = ["--duration", str(duration), *PRIORITY, *extra]
-    slave = SiteProcess(["slave", config, "--listen", str(port), "--out", str(tmp / "slave"),
+    """A slave site and a master site on loopback; both killed by PID on the way out.
+
+    The slave binds a free port itself (``--listen 0``) and prints it; the master is given it.
+    """
+    common = ["--duration", str(duration), *PRIORITY, *CONNECT, *extra]
+    slave = SiteProcess(["slave", config, "--listen", "0", "--out", str(tmp / "slave"),
                          *common, *slave_extra], tmp)  # fmt: skip
     master = None
     try:
-        slave.wait_for("waiting for the peer")
+        port = slave.port()
         master = SiteProcess(["master", config, "--peer", f"127.0.0.1:{port}", "--out",
                               str(tmp / "master"), *common, *master_extra], tmp)  # fmt: skip
         yield master, slave, port

@@ -46,13 +46,15 @@ def test_a_stalled_tick_is_a_miss_and_the_loop_catches_up_without_skipping():
 def test_the_real_limiter_keeps_a_1_khz_loop_on_average():
     limiter = RateLimiter(1e-3)
     limiter.restart()
-    for _ in range(200):
-        limiter.sleep()
-    stats = limiter.stats()
-    # ticks never start early; the median period is the period whatever the load
-    assert limiter.now() >= 0.2
-    assert abs(stats["median_period_s"] - 1e-3) < 0.5e-3
-    assert stats["ticks"] == 201
+    starts = np.array([limiter.sleep() for _ in range(200)])
+    # What holds at any load: no tick starts before its deadline k T, so 200 ticks take at
+    # least 200 T (on average no faster than 1 kHz). A stall of S is followed by about S / T
+    # ticks started back to back (the catch-up), so the median period is not bounded under
+    # load; the fake-clock tests above check the periods exactly.
+    assert np.all(starts >= 1e-3 * np.arange(1, 201))
+    assert np.all(np.diff(starts) >= 0)
+    assert starts[-1] >= 0.2 and limiter.now() >= starts[-1]
+    assert limiter.stats()["ticks"] == 201
 
 
 def test_period_statistics_are_the_median_p99_and_max_of_the_differences():

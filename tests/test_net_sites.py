@@ -10,17 +10,44 @@ import time
 
 import numpy as np
 import pytest
-from net_helpers import PRIORITY, SiteProcess, first_index, free_port, site_log, site_pair, summary
+from net_helpers import (
+    CONNECT,
+    PRIORITY,
+    SiteProcess,
+    first_index,
+    free_port,
+    site_log,
+    site_pair,
+    summary,
+)
 
 from teleop.cli.main import main
 from teleop.configs import PairConfig
 from teleop.link.packet import PacketLayout
-from teleop.net.watchdog import LOST
+from teleop.net.watchdog import LOST, WatchdogParams
 from teleop.simulation import Scenario
 from teleop.simulation.run_log import RunLog
 
 EXIT_PEER_LOST = 4
 RUN_S = 5.0
+#: The watchdog time of the tests that kill or stop a site [s]: longer than the stalls of a
+#: loaded 2-core machine (up to 44 ms measured even at the real-time policy), so that the
+#: watchdog fires on the kill, not on a stall before it. What these tests check ("fires at
+#: the watchdog time plus one period", "zero a fade time after the fire") holds at any value.
+WATCHDOG_S = 0.2
+WATCHDOG = ["--watchdog-ms", f"{WATCHDOG_S * 1e3:g}"]
+FADE_S = WatchdogParams().fade_s  # the master's fade time [s] (the default)
+
+
+def _fire_after(state: np.ndarray, i: int) -> int:
+    """The first row at or after row i whose link state is lost (the watchdog's fire)."""
+    return i + first_index(state[i:] == LOST)
+
+
+def _fires(state: np.ndarray) -> int:
+    """How many times the log's link state turned lost (the watchdog's fires)."""
+    lost = state == LOST
+    return int(np.count_nonzero(lost[1:] & ~lost[:-1]) + lost[0])
 
 
 def _junk(port: int) -> dict:
@@ -68,7 +95,16 @@ def test_two_site_processes_match_the_simulated_run(tmp_path):
         assert net["loop"]["deadline_misses"] >= 0 and net["loop"]["ticks"] == RUN_S * 1000 + 1
     assert merged["net"]["slave"]["rejected"] == sent  # counted and ignored, the run went on
     log = RunLog.read(tmp_path / "merged")  # a normal run folder: log, layout and plots
-    assert log.rows > 0.99 * RUN_S * 1000 and (tmp_path / "merged" / "plots").is_dir()
+    assert (tmp_path / "merged" / "plots").is_dir()
+    # its rows are the master's ticks over the time the slave's log covers on the master's
+    # clock: every one of them, in order (how many is the sites' start and end offset, which
+    # a loaded machine stretches: the master starts after the slave's first packet and each
+    # site ends as late as its last catch-up)
+    mwall = site_log(tmp_path / "master").column("t_wall")
+    span = site_log(tmp_path / "slave").column("t_wall")[[0, -1]] - merged["net"]["clock_offset_s"]
+    covered = (mwall >= span[0]) & (mwall <= span[1])
+    t = log.view().column("t")
+    assert log.rows == np.count_nonzero(covered) > 0 and np.allclose(np.diff(t), 1e-3)
     page = tmp_path / "replay.html"
     assert main(["replay", str(tmp_path / "merged"), "--html", str(page)]) == 0
     assert page.stat().st_size > 0
@@ -128,7 +164,12 @@ def test_the_sites_send_at_the_tables_packet_rate_and_apply_its_burst_loss(tmp_p
         assert s["net"]["rate_hz"] == rate
         assert s["net"]["burst_loss"] == {"enter": 0.05, "leave": 0.5}
         packets = s["packets"]
-        assert abs(packets["sent"] - rate * duration) <= 5  # not one a tick: 2000
+        # one packet per period 1 / rate of tick time, ticks k T for k = 0 .. duration / T: the
+        # slots 0 .. rate x duration (501, not one a tick: 2001); the master's hellos, sent
+        # while it waits for the slave (more on a slow start), come on top of them
+        hellos = packets["hellos"]
+        assert packets["sent"] - hellos == rate * duration + 1
+        assert (hellos >= 1) if site == "master" else (hellos == 0)  # the slave only answers
         assert packets["wire_lost"] <= 2  # loopback: a packet skipped by the rate is no loss
         # bursts of 2 packets on average, 9 % of them (enter / (enter + leave)) on average
         assert 0.02 * rate * duration < packets["impairment_lost"] < 0.2 * rate * duration
@@ -138,7 +179,7 @@ def test_the_sites_send_at_the_tables_packet_rate_and_apply_its_burst_loss(tmp_p
 
 
 def test_the_slave_holds_when_the_master_is_killed_and_stops_with_its_log(tmp_path):
-    extra = ["--peer-timeout", "1.5"]
+    extra = ["--peer-timeout", "1.5", *WATCHDOG]
     with site_pair(tmp_path, "paper", 20.0, extra) as (master, slave, _):
         master.wait_for("running")
         time.sleep(2.5)
@@ -147,15 +188,22 @@ def test_the_slave_holds_when_the_master_is_killed_and_stops_with_its_log(tmp_pa
         assert slave.finish(60) == EXIT_PEER_LOST, slave.stderr
     assert "peer lost" in slave.stderr and "Traceback" not in slave.stderr
     s = summary(tmp_path / "slave")
-    assert s["exit"]["status"] == EXIT_PEER_LOST and s["watchdog"]["watchdog_fired"] == 1
     log = site_log(tmp_path / "slave")
     wall, seq, state = log.column("t_wall"), log.column("rx_seq"), log.column("link_state")
-    last_rx = wall[first_index(seq == seq.max())]
-    fire = first_index(state == LOST)
+    last = first_index(seq == seq.max())  # the tick that received the master's last packet
+    fire = _fire_after(state, last)  # the fire on the kill (a stall before it may fire too)
+    assert np.all(state[fire:] == LOST)  # lost from the fire to the end: never back up
+    assert s["exit"]["status"] == EXIT_PEER_LOST and s["watchdog"]["watchdog_fired"] == _fires(
+        state
+    )
+    # The last packet was received after row last - 1 was logged and no later than row last
+    # was, so the fire (age > watchdog time) comes more than the watchdog time after row
+    # last - 1, and within the watchdog time plus the fire's period after row last. Slack: half
+    # the watchdog time for the scheduler between a tick's receive and its log row on a busy
+    # machine (a watchdog that waited twice as long would still fail).
     period = wall[fire] - wall[fire - 1]
-    # watchdog_ms plus one period; 25 ms of slack for the scheduler on a busy 2-core machine
-    # (half the watchdog: a watchdog that waited twice as long would still fail)
-    assert 0.05 < wall[fire] - last_rx <= 0.05 + max(1e-3, period) + 2.5e-2
+    assert wall[fire] - wall[last - 1] > WATCHDOG_S
+    assert wall[fire] - wall[last] <= WATCHDOG_S + max(1e-3, period) + 0.5 * WATCHDOG_S
     after = (wall >= wall[fire]) & (wall <= wall[fire] + 1.0)
     x2 = log.block("x2")[after]
     assert np.max(np.linalg.norm(x2 - x2[0], axis=1)) < 1e-3
@@ -163,7 +211,7 @@ def test_the_slave_holds_when_the_master_is_killed_and_stops_with_its_log(tmp_pa
 
 
 def test_the_master_fades_its_force_when_the_slave_is_killed(tmp_path):
-    extra = ["--peer-timeout", "1.0"]
+    extra = ["--peer-timeout", "1.0", *WATCHDOG]
     with site_pair(tmp_path, "paper", 20.0, extra) as (master, slave, _):
         master.wait_for("running")
         time.sleep(2.0)
@@ -171,11 +219,15 @@ def test_the_master_fades_its_force_when_the_slave_is_killed(tmp_path):
         assert master.finish(60) == EXIT_PEER_LOST, master.stderr
     assert "Traceback" not in master.stderr
     log = site_log(tmp_path / "master")
-    wall, state = log.column("t_wall"), log.column("link_state")
-    fire = first_index(state == LOST)
+    wall, seq, state = log.column("t_wall"), log.column("rx_seq"), log.column("link_state")
+    fire = _fire_after(state, first_index(seq == seq.max()))  # the first lost after the kill
     f1 = np.linalg.norm(log.block("f1_k"), axis=1)
     assert f1[fire - 1] > 0.0
-    faded = wall >= wall[fire] + 0.02 + 2e-3  # fade time 20 ms, one tick more
+    # The gain falls by (time since the last update) / fade time at each tick from the fire's.
+    # Row r's update comes after row r - 1 was logged, and the fire's update before its row:
+    # so the gain is zero at every row whose previous row was logged a fade time after the fire.
+    faded = np.r_[False, wall[:-1] >= wall[fire] + FADE_S]
+    assert faded[-1]  # the master stops a peer timeout after the fire, faded
     assert np.all(f1[faded] == 0.0) and np.all(log.block("tau1")[faded] == 0.0)
     assert np.all(np.diff(log.column("gain")[fire:]) <= 0.0)  # a fade, not a jump
 
@@ -226,19 +278,28 @@ def test_bad_site_flags_are_one_line_and_exit_2(argv, needle, capsys, tmp_path):
 
 
 def test_when_packets_come_back_the_slave_relatches_instead_of_jumping(tmp_path):
-    with site_pair(tmp_path, "paper", 5.0, []) as (master, slave, _):
+    silent_s = 2 * WATCHDOG_S  # the master's silence: twice the watchdog time
+    with site_pair(tmp_path, "paper", 5.0, WATCHDOG) as (master, slave, _):
         master.wait_for("running")
-        time.sleep(1.5)
+        time.sleep(1.0)
         os.kill(master.pid, signal.SIGSTOP)  # the master goes silent ...
         try:
-            time.sleep(0.4)
+            time.sleep(silent_s)
         finally:
             os.kill(master.pid, signal.SIGCONT)  # ... and comes back
         assert master.finish(60) == 0, master.stderr
         assert slave.finish(30) == 0, slave.stderr
+    # The master's stop is its longest period; its packets before it carry stamps up to the
+    # tick before that period (or that tick, sent before the stop): the slave's fire on the
+    # silence is its first lost row holding one of these (a stall before may fire too).
+    mlog = site_log(tmp_path / "master")
+    mt, mwall = mlog.column("t"), mlog.column("t_wall")
+    stop = int(np.argmax(np.diff(mwall)))
+    assert mwall[stop + 1] - mwall[stop] >= silent_s
     log = site_log(tmp_path / "slave")
     state, clutch = log.column("link_state"), log.column("clutch")
-    fire = first_index(state == LOST)
+    silent = log.column("rx_stamp") >= mt[stop] - 0.5 * (mt[1] - mt[0])
+    fire = _fire_after(state, first_index(silent))
     back = fire + first_index(state[fire:] != LOST)
     err = np.linalg.norm(log.block("xE_delayed"), axis=1)
     assert err[fire - 1] > 0.01  # still converging from the start error when it went silent
@@ -252,7 +313,7 @@ def test_when_packets_come_back_the_slave_relatches_instead_of_jumping(tmp_path)
 
 def test_a_master_started_before_its_slave_waits_for_it(tmp_path):
     port = free_port()
-    common = ["--duration", "2", *PRIORITY]
+    common = ["--duration", "2", *PRIORITY, *CONNECT]  # the master waits for its slave's start
     master = SiteProcess(
         [
             "master",
@@ -294,7 +355,7 @@ def test_a_link_flag_refuses_what_the_link_table_refuses(capsys, tmp_path):
 
 
 def test_a_site_interrupted_while_waiting_for_its_peer_exits_130_with_one_line(tmp_path):
-    args = ["slave", "paper", "--listen", str(free_port()), "--connect-timeout", "60"]
+    args = ["slave", "paper", "--listen", "0", "--connect-timeout", "60"]
     site = SiteProcess([*args, "--out", str(tmp_path / "x")], tmp_path)
     try:
         site.wait_for("waiting for the peer")

@@ -73,6 +73,7 @@ class MasterLoop(SiteLoop):
         hello = Packet(self._seq, HELLO_STAMP, StateMessage(self._start, zeros, False, 0.0))
         if self.outgoing.send(0.0, hello, paced=False):  # a packet rate paces the run only
             self._seq += 1
+            self.hellos += 1
 
     def tick(self, k: int, t: float, log: RunLog) -> str | None:
         """Sense and send, receive, apply J1^T f1 (+ g1), log, advance the plant."""

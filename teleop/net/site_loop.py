@@ -70,6 +70,7 @@ class SiteLoop(ABC):
         self.publisher = None  # a JointStatePublisher (``--ros2``), or None
         self.one_way_min_s = math.inf  # min over packets of (receive time - sender's stamp)
         self._rx_seq = -1
+        self.hellos = 0  # hellos sent while connecting (counted in the packets sent too)
 
     @property
     @abstractmethod
@@ -210,6 +211,7 @@ class SiteLoop(ABC):
             "watchdog": self.watchdog.summary(),
             "packets": {
                 "sent": tx.stats().sent,
+                "hellos": self.hellos,
                 "received": rx.arrived,
                 "delivered": stats.delivered,
                 "lost": stats.lost + rx.wire_lost,
