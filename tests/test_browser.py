@@ -8,10 +8,12 @@ framed: the arms' bounding box must span most of the picture.
 from __future__ import annotations
 
 import os
+import queue
 import shutil
 import signal
 import subprocess
 import sys
+import threading
 import time
 
 import matplotlib.image as mpimg
@@ -101,41 +103,87 @@ def browser():
         yield b
 
 
-def held_replay(run_dir) -> tuple[subprocess.Popen, str]:
-    """Start `teleop replay --hold` and wait until it has played; return it and its URL."""
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "teleop", "replay", str(run_dir), "--speed", "20", "--hold"],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-        start_new_session=True,
-    )
-    url, deadline = None, time.time() + 120
-    while time.time() < deadline:
-        line = proc.stdout.readline()
-        if not line and proc.poll() is not None:
-            pytest.fail(f"teleop replay exited: {proc.stderr.read()}")
-        if line.startswith("viewer: "):
-            url = line.split(" ", 1)[1].strip()
-        if line.startswith("holding the viewer open"):
-            return proc, url
-    os.killpg(proc.pid, signal.SIGTERM)
-    pytest.fail("teleop replay did not finish playing within 120 s")
+REPLAY_START_S = 120.0  # bound on a held replay's start and play at --speed 20 [s]
+
+
+class HeldReplay:
+    """``teleop replay --hold`` in its own process group; its output read by threads.
+
+    A reader thread per pipe, so a wait for a line is bounded (a replay that hangs without
+    printing cannot block the test) and neither pipe fills up.
+    """
+
+    def __init__(self, run_dir):
+        cmd = [sys.executable, "-m", "teleop", "replay", str(run_dir), "--speed", "20", "--hold"]
+        self.proc = subprocess.Popen(
+            cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True
+        )
+        self.lines: queue.Queue[str | None] = queue.Queue()
+        self.stderr: list[str] = []
+        self._readers = [
+            threading.Thread(target=t, daemon=True) for t in (self._read_out, self._read_err)
+        ]
+        for reader in self._readers:
+            reader.start()
+
+    def _read_out(self) -> None:
+        for line in self.proc.stdout:
+            self.lines.put(line)
+        self.lines.put(None)  # end of output: the replay exited
+
+    def _read_err(self) -> None:
+        self.stderr.extend(self.proc.stderr)
+
+    def wait_held(self, timeout_s: float = REPLAY_START_S) -> str:
+        """Wait (bounded) until the replay has played and holds; its viewer URL."""
+        url, deadline = None, time.monotonic() + timeout_s
+        while (left := deadline - time.monotonic()) > 0:
+            try:
+                line = self.lines.get(timeout=left)
+            except queue.Empty:
+                break
+            if line is None:
+                self.stop()
+                pytest.fail(f"teleop replay exited: {''.join(self.stderr)}")
+            if line.startswith("viewer: "):
+                url = line.split(" ", 1)[1].strip()
+            if line.startswith("holding the viewer open"):
+                return url
+        self.stop()
+        pytest.fail(f"teleop replay did not finish playing within {timeout_s:g} s")
+
+    def stop(self) -> None:
+        """SIGTERM to its process group, SIGKILL if it is still there after 30 s."""
+        self._signal(signal.SIGTERM)
+        try:
+            self.proc.wait(timeout=30)
+        except subprocess.TimeoutExpired:
+            self._signal(signal.SIGKILL)
+            self.proc.wait(timeout=30)
+        for reader in self._readers:
+            reader.join(timeout=5)
+
+    def _signal(self, sig: int) -> None:
+        """Send sig to the replay's process group (its own session), if any is left."""
+        try:
+            os.killpg(self.proc.pid, sig)
+        except ProcessLookupError:
+            pass
 
 
 @needs_chromium
 @pytest.mark.parametrize("pair", list(PAIRS))
 def test_live_replay_shows_both_arms(pair, runs, browser, tmp_path):
-    proc, url = held_replay(runs[pair])
+    replay = HeldReplay(runs[pair])
     try:
+        url = replay.wait_held()
         browser.open(url)
         browser.wait_for(f"{MESHES_JS} >= {SHAPES[pair]}", timeout_s=60, what="the arms' meshes")
         browser.evaluate(HIDE_TRAILS_JS)
         time.sleep(0.5)  # a few frames drawn after the last mesh arrived
         shot = browser.screenshot(tmp_path / f"live_{pair}.png")
     finally:
-        os.killpg(proc.pid, signal.SIGTERM)
-        proc.wait(timeout=30)
+        replay.stop()
     check_both_arms_framed(shot)
 
 

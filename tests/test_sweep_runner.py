@@ -7,7 +7,6 @@ import json
 import math
 import os
 import signal
-import socket
 import subprocess
 import sys
 import time
@@ -84,10 +83,20 @@ def test_the_sweep_matches_the_same_points_run_one_by_one_with_teleop_run(local_
         _same([row], [{"point": row["point"], "status": "stable"} | alone])
 
 
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
+def _scheduler_address(info: Path, scheduler: subprocess.Popen, timeout_s: float = 90.0) -> str:
+    """The address a ``dask scheduler --port 0 --scheduler-file info`` bound (bounded wait).
+
+    The scheduler picks its own free port and writes it: no port is chosen here, released and
+    then bound by another process (which a third could take in between).
+    """
+    deadline = time.monotonic() + timeout_s
+    while True:
+        try:
+            return json.loads(info.read_text())["address"]
+        except (FileNotFoundError, json.JSONDecodeError, KeyError):
+            assert scheduler.poll() is None, "the dask scheduler exited"
+            assert time.monotonic() < deadline, "the dask scheduler wrote no address"
+            time.sleep(0.2)
 
 
 def _wait_for_worker(address: str, timeout_s: float = 90.0) -> None:
@@ -114,16 +123,15 @@ def test_a_sweep_on_a_scheduler_and_a_worker_in_other_processes_gives_the_same_t
     local_sweep,
 ):
     folder, local = local_sweep
-    port = _free_port()
-    address = f"tcp://127.0.0.1:{port}"
+    info = folder / "scheduler.json"
     dask = [sys.executable, "-m", "dask"]  # the `dask` command of this interpreter
     quiet = {"stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL}
     scheduler = worker = None
     try:
         scheduler = subprocess.Popen(
-            [*dask, "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
-            **quiet,
-        )
+            [*dask, "scheduler", "--host", "127.0.0.1", "--port", "0", "--no-dashboard",
+             "--scheduler-file", str(info)], **quiet)  # fmt: skip
+        address = _scheduler_address(info, scheduler)
         worker = subprocess.Popen(
             [*dask, "worker", address, "--host", "127.0.0.1", "--nthreads", "1", "--no-nanny",
              "--no-dashboard"], **quiet)  # fmt: skip
