@@ -129,7 +129,10 @@ def dask_client(workers: int, scheduler: str | None, timeout_s: float = 10.0) ->
         threads_per_worker=1,
         processes=True,
         dashboard_address=None,
-        silence_logs=logging.ERROR,
+        # CRITICAL: a stopped sweep made the scheduler and the workers log the keys it cancelled
+        # and the heartbeats that failed (ERROR, with tracebacks); a point's failure is
+        # recorded in the table with its cause, not read from these logs
+        silence_logs=logging.CRITICAL,
         plugins=(IgnoreSigint(),),  # a worker argument: also on a worker the nanny restarts
     )
     with cluster, Client(cluster) as client:
