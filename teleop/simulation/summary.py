@@ -290,8 +290,8 @@ def energy_figures(log: RunLog) -> dict:
     """Energy balance and passivity figures.
 
     ``balance_residual_rel`` is max_t |E(t) - E(0) - W_ctrl - W_human - W_env| over the
-    total absolute work sum_k |dW_k|; ``W_ctrl_max_J`` is max_t W_ctrl(t), the c^2 of
-    Assumption 4 (eq. 15).
+    total absolute work sum_k |dW_k|; ``W_ctrl_max_J`` is max_t W_ctrl(t) [J], measured
+    (eq. 15 of Assumption 4 asks W_ctrl <= c^2, a bound).
     """
     books = _EnergyBooks()
     for chunk in log.chunks():
