@@ -117,3 +117,16 @@ def in_process_dask(monkeypatch):
             yield local
 
     monkeypatch.setattr("teleop.sweep.runner.dask_client", client)
+
+
+@pytest.fixture(scope="module")
+def finished(tmp_path_factory):
+    """A finished 0.2 s ``teleop run paper`` folder (no plots), made once per test module.
+
+    Tests that change it work on a copy.
+    """
+    from teleop.cli.main import main
+
+    out = tmp_path_factory.mktemp("finished") / "run"
+    assert main(["run", "paper", "--duration", "0.2", "--no-plots", "--out", str(out)]) == 0
+    return out

@@ -14,13 +14,6 @@ from teleop.cli.main import main
 from teleop.simulation.run_folder import SWEEP_SPEC_FILE, is_sweep_point, load_summary
 
 
-@pytest.fixture(scope="module")
-def finished(tmp_path_factory):
-    out = tmp_path_factory.mktemp("finished") / "run"
-    assert main(["run", "paper", "--duration", "0.2", "--no-plots", "--out", str(out)]) == 0
-    return out
-
-
 @pytest.fixture
 def sweep(finished, tmp_path, monkeypatch):
     """A sweep folder as 'teleop sweep' (without --logs) leaves it: points hold no log."""

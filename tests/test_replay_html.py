@@ -7,15 +7,7 @@ import shutil
 import pytest
 from cli_helpers import assert_refused, run_cli
 
-from teleop.cli.main import main
 from teleop.simulation.run_folder import load_run
-
-
-@pytest.fixture(scope="module")
-def finished(tmp_path_factory):
-    out = tmp_path_factory.mktemp("finished") / "run"
-    assert main(["run", "paper", "--duration", "0.2", "--no-plots", "--out", str(out)]) == 0
-    return out
 
 
 @pytest.fixture

@@ -13,13 +13,6 @@ from teleop.errors import TeleopError
 from teleop.simulation.run_folder import load_run
 
 
-@pytest.fixture(scope="module")
-def finished(tmp_path_factory):
-    out = tmp_path_factory.mktemp("finished") / "run"
-    assert main(["run", "paper", "--duration", "0.2", "--no-plots", "--out", str(out)]) == 0
-    return out
-
-
 def test_a_complete_run_loads_with_config_summary_and_log(finished):
     run = load_run(finished)
     assert run.config["name"] == "paper" and run.summary["duration_s"] == pytest.approx(0.2)
