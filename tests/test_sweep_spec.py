@@ -88,3 +88,31 @@ def test_every_point_of_a_shipped_spec_resolves(name):
     points = plan(spec)
     assert len(points) == len(spec.points()) == {"delay_stability": 36, "shape_gains": 48}[name]
     assert len({p.id for p in points}) == len(points)
+
+
+def test_relative_file_paths_in_a_spec_file_are_read_from_its_folder(tmp_path, monkeypatch):
+    folder = tmp_path / "specs"
+    folder.mkdir()
+    (folder / "ops.csv").write_text("t,x,y\n0,0,0\n")
+    (folder / "s.toml").write_text(
+        '"operator.csv" = "ops.csv"\n'
+        'base = "paper"\n'
+        '[axes]\n"slave.urdf" = ["arms/a.urdf", "panda"]\n"link.delay_ms" = [0, 10]\n'
+    )
+    monkeypatch.chdir(tmp_path)  # elsewhere: the paths are the spec's, not the current folder's
+    spec = SweepSpec.load(folder / "s.toml")
+    assert spec.folder == folder
+    assert spec.overrides["operator.csv"] == str(folder / "ops.csv")
+    assert spec.axes[0].values == (str(folder / "arms" / "a.urdf"), "panda")  # a name is kept
+    assert spec.axes[1].values == (0, 10)
+
+
+def test_an_inline_base_table_reads_its_relative_paths_from_the_spec_folder(tmp_path):
+    from teleop.configs.pair_config import PairConfig
+    from teleop.sweep.plan import _base
+
+    table = PairConfig.load("paper").data
+    table["slave"]["urdf"] = "arms/my.urdf"
+    config = _base(table, tmp_path)
+    assert config["slave"]["urdf"] == str(tmp_path / "arms" / "my.urdf")
+    assert config["master"]["urdf"] == table["master"]["urdf"]  # a shipped name is kept

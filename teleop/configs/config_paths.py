@@ -30,12 +30,25 @@ def absolute_paths(data: dict, base: Path) -> dict:
         base: The folder relative paths are read from (the config file's, or the current).
     """
     out = copy.deepcopy(data)
-    for section, key, always in PATH_KEYS:
+    for section, key, _ in PATH_KEYS:
         table = out.get(section)
-        value = table.get(key) if isinstance(table, dict) else None
-        if isinstance(value, str) and (always or _looks_like_path(value, base)):
-            table[key] = str(_absolute(value, base))
+        if isinstance(table, dict) and isinstance(table.get(key), str):
+            table[key] = absolute_path_at(f"{section}.{key}", table[key], base)
     return out
+
+
+def absolute_path_at(dotted: str, value, base: Path):
+    """``value`` of the dotted key ``dotted``, absolute if the key names a file and it is a path.
+
+    Args:
+        dotted: The key (``"slave.urdf"``); keys that name no file keep their value.
+        value: Its value (a name such as ``"panda"`` is kept).
+        base: The folder a relative path is read from.
+    """
+    for section, key, always in PATH_KEYS:
+        if dotted == f"{section}.{key}" and isinstance(value, str):
+            return str(_absolute(value, base)) if always or _looks_like_path(value, base) else value
+    return value
 
 
 def _looks_like_path(value: str, base: Path) -> bool:

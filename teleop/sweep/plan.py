@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+from pathlib import Path
 from typing import Any, NamedTuple
 
 from teleop.configs.pair_config import PairConfig
@@ -40,7 +41,7 @@ def plan(spec: SweepSpec) -> list[Point]:
     """
     where = f"sweep spec {spec.source!r}"
     try:
-        base = _base(spec.base).with_overrides(spec.overrides)
+        base = _base(spec.base, spec.folder).with_overrides(spec.overrides)
     except TeleopError as err:
         name = _name(spec.base)
         raise ConfigError(f"{where}: base {name!r} with the fixed keys: {err}") from None
@@ -61,9 +62,9 @@ def point_id(index: int, config: PairConfig) -> str:
     return f"{index:04d}-{digest}"
 
 
-def _base(base: str | dict) -> PairConfig:
+def _base(base: str | dict, folder: Path) -> PairConfig:
     if isinstance(base, dict):
-        return PairConfig.from_dict(base, "<sweep base>")
+        return PairConfig.from_dict(base, "<sweep base>", base=folder)
     return PairConfig.load(base)
 
 

@@ -27,6 +27,7 @@ from typing import Any
 
 import numpy as np
 
+from teleop.configs.config_paths import absolute_path_at
 from teleop.configs.config_types import plain_name
 from teleop.errors import ConfigError, listing
 
@@ -119,7 +120,11 @@ class SweepSpec:
         if isinstance(base, str) and source != "<dict>" and not Path(base).is_absolute():
             beside = Path(source).parent / base
             base = str(beside) if beside.is_file() else base
-        axes = tuple(_axis(k, v, where) for k, v in _flatten(raw.get("axes", {}), axes=True))
+        folder = spec_folder(source)
+        axes = tuple(
+            _axis(k, _absolute(k, v, folder), where)
+            for k, v in _flatten(raw.get("axes", {}), axes=True)
+        )
         if not axes:
             raise ConfigError(f'{where}: no [axes]; give e.g. "link.delay_ms" = [0, 10, 50]')
         samples, seed = raw.get("samples"), raw.get("seed", 0)
@@ -143,7 +148,7 @@ class SweepSpec:
         return cls(
             name=_name(raw.get("name", default_name), where),
             base=base,
-            overrides=dict(_flatten(fixed)),
+            overrides={k: absolute_path_at(k, v, folder) for k, v in _flatten(fixed)},
             axes=axes,
             samples=samples,
             seed=seed,
@@ -165,9 +170,23 @@ class SweepSpec:
         return dict(self.raw) | {"name": self.name, "base": resolved_base(self.base)}
 
     @property
+    def folder(self) -> Path:
+        """The folder its relative file paths are read from (see :func:`spec_folder`)."""
+        return spec_folder(self.source)
+
+    @property
     def keys(self) -> tuple[str, ...]:
         """The swept keys, in the spec's order."""
         return tuple(a.key for a in self.axes)
+
+
+def spec_folder(source: str) -> Path:
+    """The spec file's folder (the current one for a spec given as a dict).
+
+    A relative path in a spec (its base, a URDF or an operator CSV among its fixed keys, its
+    axes or an inline base table) names a file next to the spec, as in a pair config.
+    """
+    return Path.cwd() if source == "<dict>" else Path(source).parent
 
 
 def resolved_base(base: str | dict) -> str | dict:
@@ -210,6 +229,13 @@ def _axis(key: str, value: Any, where: str) -> Axis:
     raise ConfigError(
         f"{where}: axis {key!r} = {value!r}: give a list of values or a range {{min, max}}"
     )
+
+
+def _absolute(key: str, value: Any, folder: Path) -> Any:
+    """An axis's values with relative file paths read from ``folder`` (the spec's)."""
+    if isinstance(value, list):
+        return [absolute_path_at(key, v, folder) for v in value]
+    return value
 
 
 def _integer(value: Any) -> bool:
