@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
+from teleop.net.watchdog import LOST
 from teleop.simulation.run_log import RunLog
 
 
@@ -142,3 +143,14 @@ def first_index(mask: np.ndarray) -> int:
     hits = np.flatnonzero(mask)
     assert len(hits), "no such tick"
     return int(hits[0])
+
+
+def fire_after(state: np.ndarray, i: int) -> int:
+    """The first row at or after row i whose link state is lost (the watchdog's fire)."""
+    return i + first_index(state[i:] == LOST)
+
+
+def fires(state: np.ndarray) -> int:
+    """How many times a log's link state turned lost (the watchdog's fires)."""
+    lost = state == LOST
+    return int(np.count_nonzero(lost[1:] & ~lost[:-1]) + lost[0])

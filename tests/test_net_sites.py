@@ -14,6 +14,8 @@ from net_helpers import (
     CONNECT,
     PRIORITY,
     SiteProcess,
+    fire_after,
+    fires,
     first_index,
     free_port,
     site_log,
@@ -37,17 +39,6 @@ RUN_S = 5.0
 WATCHDOG_S = 0.2
 WATCHDOG = ["--watchdog-ms", f"{WATCHDOG_S * 1e3:g}"]
 FADE_S = WatchdogParams().fade_s  # the master's fade time [s] (the default)
-
-
-def _fire_after(state: np.ndarray, i: int) -> int:
-    """The first row at or after row i whose link state is lost (the watchdog's fire)."""
-    return i + first_index(state[i:] == LOST)
-
-
-def _fires(state: np.ndarray) -> int:
-    """How many times the log's link state turned lost (the watchdog's fires)."""
-    lost = state == LOST
-    return int(np.count_nonzero(lost[1:] & ~lost[:-1]) + lost[0])
 
 
 def _junk(port: int) -> dict:
@@ -191,11 +182,9 @@ def test_the_slave_holds_when_the_master_is_killed_and_stops_with_its_log(tmp_pa
     log = site_log(tmp_path / "slave")
     wall, seq, state = log.column("t_wall"), log.column("rx_seq"), log.column("link_state")
     last = first_index(seq == seq.max())  # the tick that received the master's last packet
-    fire = _fire_after(state, last)  # the fire on the kill (a stall before it may fire too)
+    fire = fire_after(state, last)  # the fire on the kill (a stall before it may fire too)
     assert np.all(state[fire:] == LOST)  # lost from the fire to the end: never back up
-    assert s["exit"]["status"] == EXIT_PEER_LOST and s["watchdog"]["watchdog_fired"] == _fires(
-        state
-    )
+    assert s["exit"]["status"] == EXIT_PEER_LOST and s["watchdog"]["watchdog_fired"] == fires(state)
     # The last packet was received after row last - 1 was logged and no later than row last
     # was, so the fire (age > watchdog time) comes more than the watchdog time after row
     # last - 1, and within the watchdog time plus the fire's period after row last. Slack: half
@@ -220,7 +209,7 @@ def test_the_master_fades_its_force_when_the_slave_is_killed(tmp_path):
     assert "Traceback" not in master.stderr
     log = site_log(tmp_path / "master")
     wall, seq, state = log.column("t_wall"), log.column("rx_seq"), log.column("link_state")
-    fire = _fire_after(state, first_index(seq == seq.max()))  # the first lost after the kill
+    fire = fire_after(state, first_index(seq == seq.max()))  # the first lost after the kill
     f1 = np.linalg.norm(log.block("f1_k"), axis=1)
     assert f1[fire - 1] > 0.0
     # The gain falls by (time since the last update) / fade time at each tick from the fire's.
@@ -299,7 +288,7 @@ def test_when_packets_come_back_the_slave_relatches_instead_of_jumping(tmp_path)
     log = site_log(tmp_path / "slave")
     state, clutch = log.column("link_state"), log.column("clutch")
     silent = log.column("rx_stamp") >= mt[stop] - 0.5 * (mt[1] - mt[0])
-    fire = _fire_after(state, first_index(silent))
+    fire = fire_after(state, first_index(silent))
     back = fire + first_index(state[fire:] != LOST)
     err = np.linalg.norm(log.block("xE_delayed"), axis=1)
     assert err[fire - 1] > 0.01  # still converging from the start error when it went silent
