@@ -163,12 +163,12 @@ class SiteRecord:
 def run(args: argparse.Namespace) -> int:
     """Check the inputs, wait for the peer, run, write the site's run folder."""
     peer = _checked_flags(args)
+    _renice(args.nice)  # (first: the config, the robots and the kernels load at the new policy)
+    _realtime(args.realtime)
     config = _site_config(args)
     net = net_params(args, getattr(config.model, "link", None), config["control_rate_hz"])
     config_file = Path(args.config) if Path(args.config).is_file() else None
     folder = OutputFolder.check(args.out, f"{config['name']}-{args.role}", config_file, args.force)
-    _renice(args.nice)
-    _realtime(args.realtime)
     scenario = Scenario.from_config(config)
     outcome = _run_site(args, scenario, peer, net, float(config["duration_s"]))
     if outcome.result is None:
