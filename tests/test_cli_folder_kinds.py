@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import json
 import shutil
+import subprocess
+import sys
 
 import pytest
 from cli_helpers import assert_refused, run_cli
@@ -31,12 +33,15 @@ def sweep(finished, tmp_path, monkeypatch):
     return folder
 
 
-def test_the_sweep_spec_file_is_the_sweeps_own():
-    from teleop.simulation.run_folder import FAILURE_FILE
-    from teleop.sweep import point_run
-    from teleop.sweep.runner import SWEEP_FILE
-
-    assert (SWEEP_SPEC_FILE, FAILURE_FILE) == (SWEEP_FILE, point_run.FAILURE_FILE)
+def test_reading_a_run_folder_knows_the_sweep_file_names_without_loading_dask():
+    """The names live once in teleop.sweep.files; the run-folder reader needs no Dask."""
+    code = (
+        "import sys; import teleop.simulation.run_folder, teleop.sweep.spec; "
+        "heavy = {'dask', 'distributed', 'pandas'} & set(sys.modules); "
+        "assert not heavy, heavy"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert done.returncode == 0, done.stderr
 
 
 @pytest.mark.parametrize("command", [["plot"], ["replay", "--html", "r.html"]])

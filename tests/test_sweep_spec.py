@@ -5,7 +5,7 @@ import math
 import pytest
 
 from teleop.errors import ConfigError
-from teleop.sweep.spec import SweepSpec
+from teleop.sweep.spec import SweepSpec, shipped_sweeps
 
 
 def _spec(**raw):
@@ -70,6 +70,17 @@ def test_a_bad_spec_is_one_line_naming_the_axis_and_the_way_out(raw, words):
     with pytest.raises(ConfigError) as err:
         _spec(**raw)
     assert words in str(err.value) and "\n" not in str(err.value)
+
+
+def test_shipped_sweeps_are_the_spec_files_that_load_by_their_name():
+    shipped = shipped_sweeps()
+    assert list(shipped) == sorted(shipped) and {"delay_stability", "shape_gains"} <= set(shipped)
+    for name, path in shipped.items():
+        assert path.suffix == ".toml" and path.stem == name
+        assert SweepSpec.load(name).source == str(path)
+    with pytest.raises(ConfigError) as err:
+        SweepSpec.load("no_such_sweep")
+    assert str(err.value).endswith("shipped sweeps: " + ", ".join(repr(n) for n in shipped))
 
 
 def test_shipped_specs_load_by_name():

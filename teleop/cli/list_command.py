@@ -19,14 +19,14 @@ def add_parser(sub) -> None:
 def run(args: argparse.Namespace) -> int:
     """Print configs, sweep specs, shipped URDFs and example-robot-data robots."""
     from teleop.configs import shipped_configs
-    from teleop.sweep.spec import SHIPPED
+    from teleop.sweep.spec import shipped_sweeps
 
     print("configs (teleop run NAME):")
     for name, path in shipped_configs().items():
         print(f"  {name:24s} {path}")
     print("sweeps (teleop sweep NAME):")
-    for path in sorted(SHIPPED.glob("*.toml")):  # (as SweepSpec.load finds them by name)
-        print(f"  {path.stem:24s} {path}")
+    for name, path in shipped_sweeps().items():
+        print(f"  {name:24s} {path}")
     print("shipped URDFs:")
     for name, path in packaged_urdfs().items():
         print(f"  {name:24s} {path}")

@@ -16,15 +16,13 @@ from teleop.configs.pair_config import PairConfig
 from teleop.errors import ConfigError
 from teleop.simulation.log_layout import LAYOUT_FILE
 from teleop.simulation.run_log import LOG_FILE, RunLog
+from teleop.sweep.files import FAILURE_FILE
+from teleop.sweep.files import SWEEP_FILE as SWEEP_SPEC_FILE
 
 SUMMARY_FILE = "summary.json"
 CONFIG_FILE = "config.toml"
 #: The files every run folder holds.
 RUN_FILES = (LOG_FILE, LAYOUT_FILE, SUMMARY_FILE, CONFIG_FILE)
-#: A sweep folder's spec (``teleop.sweep.runner.SWEEP_FILE``; that module loads Dask).
-SWEEP_SPEC_FILE = "sweep.toml"
-#: What a sweep point that raised holds instead of a summary (``teleop.sweep.point_run``).
-FAILURE_FILE = "failure.json"
 
 
 class RunFolder(NamedTuple):

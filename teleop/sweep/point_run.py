@@ -21,8 +21,7 @@ from teleop.cli.run_command import write_run
 from teleop.configs.pair_config import PairConfig
 from teleop.simulation.run_folder import CONFIG_FILE
 from teleop.simulation.scenario import Scenario
-
-FAILURE_FILE = "failure.json"
+from teleop.sweep.files import FAILURE_FILE
 
 
 class PointOutcome(NamedTuple):

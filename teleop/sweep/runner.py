@@ -36,13 +36,13 @@ import tomli_w
 from teleop.cli.output_folder import check_writable
 from teleop.errors import ConfigError, WriteError, listing
 from teleop.simulation.scenario import Scenario
+from teleop.sweep.files import SWEEP_FILE
 from teleop.sweep.plan import Point
 from teleop.sweep.point_run import run_point
 from teleop.sweep.progress import SweepProgress
 from teleop.sweep.results import CSV_FILE, PARQUET_FILE, axis_cells, point_row, write_table
 from teleop.sweep.spec import SweepSpec
 
-SWEEP_FILE = "sweep.toml"
 POINTS_DIR = "points"
 #: What a sweep folder holds.
 ENTRIES = (SWEEP_FILE, POINTS_DIR, PARQUET_FILE, CSV_FILE, "plots")

@@ -38,6 +38,11 @@ PLOT_KEYS = ("x", "y", "by", "metric")
 SHIPPED = Path(__file__).resolve().parent.parent / "configs" / "sweeps"
 
 
+def shipped_sweeps() -> dict[str, Path]:
+    """The shipped sweep specs by name (``teleop/configs/sweeps/NAME.toml``), sorted by name."""
+    return {p.stem: p for p in sorted(SHIPPED.glob("*.toml"))}
+
+
 @dataclass(frozen=True)
 class Axis:
     """One swept key: a list of values (grid) or a range (random samples).
@@ -95,7 +100,7 @@ class SweepSpec:
         """Read a spec file, or a shipped spec by name (``teleop/configs/sweeps/NAME.toml``)."""
         path = Path(name_or_path)
         if not path.is_file():
-            shipped = {p.stem: p for p in sorted(SHIPPED.glob("*.toml"))}
+            shipped = shipped_sweeps()
             if str(name_or_path) not in shipped:
                 raise ConfigError(
                     f"sweep spec {str(name_or_path)!r} is neither a TOML file nor a shipped "
