@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 from pathlib import Path
 
 from teleop.cli.headline import headline
@@ -16,6 +17,7 @@ from teleop.cli.run_command import write_run
 from teleop.configs.link_config import LinkConfig
 from teleop.configs.pair_config import PairConfig
 from teleop.errors import ConfigError
+from teleop.net.behind_schedule import behind_warning
 from teleop.net.merge import clock_offset, merge_logs
 from teleop.simulation.link_summary import link_summary
 from teleop.simulation.run_folder import CONFIG_FILE, SUMMARY_FILE
@@ -123,4 +125,13 @@ def run(args: argparse.Namespace) -> int:
         lambda staging: write_run(record, result, staging, plots=not args.no_plots)
     )
     print(headline(summary, out))
+    _warn_behind(summary["net"])
     return 0
+
+
+def _warn_behind(net: dict) -> None:
+    """One line on stderr per site whose loop fell behind real time (as ``teleop site``)."""
+    for site in ("master", "slave"):
+        warning = behind_warning(net[site]["loop"])
+        if warning is not None:
+            print(f"teleop merge: warning: the {site} site: {warning}", file=sys.stderr)

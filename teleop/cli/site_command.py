@@ -21,6 +21,7 @@ from teleop.cli.stop_request import StopRequest
 from teleop.configs.pair_config import PairConfig
 from teleop.errors import ConfigError
 from teleop.link.simulated_channel import JITTERS
+from teleop.net.behind_schedule import behind_warning
 from teleop.net.build import ROLES, NetParams, site_loop
 from teleop.net.ros2_joint_states import JointStatePublisher
 from teleop.net.site_loop import SiteRun
@@ -246,7 +247,8 @@ def _report(role: str, outcome: SiteRun, out: Path) -> None:
 
     When more than 5 % of the ticks were late (run behind schedule, catching up) or missed
     their deadline, a warning on stderr says the loop fell behind real time and names
-    ``--realtime`` (docs/network.md, section 3: the loop and its late ticks).
+    ``--realtime`` (:func:`~teleop.net.behind_schedule.behind_warning`; docs/network.md,
+    section 3: the loop and its late ticks).
     """
     loop_stats = outcome.summary["loop"]
     ticks, misses = loop_stats["ticks"], loop_stats["deadline_misses"]
@@ -256,12 +258,8 @@ def _report(role: str, outcome: SiteRun, out: Path) -> None:
         f"{1e3 * loop_stats['median_period_s']:.3f} ms, {misses} deadline misses, {late} late "
         f"ticks; run in {out}"
     )
-    if max(late, misses) > 0.05 * ticks:
-        print(
-            f"teleop site {role}: warning: the loop fell behind real time: {late} of {ticks} "
-            f"ticks late (catching up), {misses} deadline misses; run with --realtime PRIORITY "
-            "(SCHED_RR: root or CAP_SYS_NICE; docs/network.md)",
-            file=sys.stderr,
-        )
+    warning = behind_warning(loop_stats)
+    if warning is not None:
+        print(f"teleop site {role}: warning: {warning}", file=sys.stderr)
     if outcome.message is not None:
         print(f"teleop site {role}: {outcome.message}; log kept in {out}", file=sys.stderr)
