@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -9,7 +10,7 @@ import numpy as np
 from teleop.configs.config_model import ArmConfig, OperatorConfig, WallConfig
 from teleop.configs.null_space_config import NullSpaceConfig
 from teleop.configs.pair_config import PairConfig
-from teleop.control import NullSpaceController, ShapeGains
+from teleop.control import Law, NullSpaceController, ShapeGains, StandardLaw
 from teleop.control.null_space_tank import NullSpaceTank
 from teleop.control.secondary import (
     JointDifferenceTask,
@@ -21,6 +22,7 @@ from teleop.control.secondary import (
 )
 from teleop.control.teleop_controller import TeleopController
 from teleop.environment import CompositeEnvironment, Wall
+from teleop.errors import TeleopError
 from teleop.observer import HumanTorqueObserver
 from teleop.operator import ImpedanceOperator, ReferencePath
 from teleop.operator.circle_path import CirclePath
@@ -33,7 +35,10 @@ from teleop.simulation.simulator import RunResult, Simulator
 from teleop.simulation.summary import summarize
 from teleop.sites.link_from_config import split_from_config
 
-__all__ = ["Scenario", "default_waypoints"]
+__all__ = ["LawChoice", "Scenario", "default_waypoints"]
+
+LawChoice = Law | Callable[[ShapeGains, NullSpaceController | None], Law]
+"""A law, or a function of the scenario's shape gains and null-space controller giving one."""
 
 
 @dataclass
@@ -60,10 +65,16 @@ class Scenario:
     settling_time_s: float
 
     @classmethod
-    def from_config(cls, config: PairConfig) -> Scenario:
+    def from_config(cls, config: PairConfig, law: LawChoice | None = None) -> Scenario:
         """Load the robots, resolve the config's defaults, build controller, walls, operator.
 
         The given config is not changed: the resolved one is :attr:`config`.
+
+        ``law`` (``docs/control_laws.md``): a :class:`~teleop.control.Law` (e.g. a
+        :class:`~teleop.control.ControlLaw` of your own), or a function of the scenario's
+        :class:`ShapeGains` and null-space controller (or None) giving one, as ``StandardLaw``;
+        default the standard law. A :class:`TeleopError` refuses anything else, and a law of
+        your own with ``link.controller_site = "master"``.
         """
         given = config.model  # checked again: the dict may have been changed
         master = _arm(given.master, given.task.axes)
@@ -74,15 +85,18 @@ class Scenario:
         start = start_state(c, master, slave, q1, q2)
         m = len(start.d0.xE)
         observer = _observer(c.observer, master) if c.observer.enabled else None
+        shape = ShapeGains(_vec(c.shape.kp, m), _vec(c.shape.kv, m))
+        null = _null_space(c.null_space, slave, start.s2, 1.0 / c.control_rate_hz)
         controller = TeleopController(
             master,
             slave,
             start.decomposition,
-            ShapeGains(_vec(c.shape.kp, m), _vec(c.shape.kv, m)),
-            _null_space(c.null_space, slave, start.s2, 1.0 / c.control_rate_hz),
+            shape,
+            null,
             observer if c.link is None else None,  # a split loop: at the master site
             mapping=start.mapping,
             saturate=c.saturate_torques,
+            law=_law(law, shape, null, c.link is not None and c.link.controller_site == "master"),
         )
         loop = controller
         if c.link is not None:
@@ -170,6 +184,22 @@ class Scenario:
             on_tick=on_tick,
             **options,
         )
+
+
+def _law(
+    choice: LawChoice | None, shape: ShapeGains, null: NullSpaceController | None, at_master: bool
+) -> Law | None:
+    """The controller's law of ``choice`` (None: the default), refused as in ``from_config``."""
+    if choice is None:
+        return None
+    law = choice if isinstance(choice, Law) else choice(shape, null) if callable(choice) else None
+    if not isinstance(law, Law):
+        why = "pass a teleop.control.ControlLaw, a StandardLaw or a function (shape, null) -> law"
+        raise TeleopError(f"law = {choice!r} gives no control law; {why}")
+    if at_master and not isinstance(law, StandardLaw):
+        why = 'the slave site computes the standard null-space torque; use "slave" or no [link]'
+        raise TeleopError(f'law = {law!r} cannot run with link.controller_site = "master": {why}')
+    return law
 
 
 def _vec(value, n: int) -> np.ndarray:
