@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from teleop.configs.config_model import ArmConfig, OperatorConfig, WallConfig
+from teleop.configs.config_model import OperatorConfig, WallConfig
 from teleop.configs.null_space_config import NullSpaceConfig
 from teleop.configs.pair_config import PairConfig
 from teleop.control import Law, NullSpaceController, ShapeGains, StandardLaw
@@ -27,8 +27,8 @@ from teleop.observer import HumanTorqueObserver
 from teleop.operator import ImpedanceOperator, ReferencePath
 from teleop.operator.circle_path import CirclePath
 from teleop.passivity.energy_tank import TankParams
-from teleop.robot.loading import load_robot
 from teleop.robot.robot import Robot
+from teleop.simulation.arm_loading import load_arm
 from teleop.simulation.link_summary import link_summary
 from teleop.simulation.resolution import default_waypoints, resolve, start_state
 from teleop.simulation.simulator import RunResult, Simulator
@@ -77,8 +77,8 @@ class Scenario:
         your own with ``link.controller_site = "master"``.
         """
         given = config.model  # checked again: the dict may have been changed
-        master = _arm(given.master, given.task.axes)
-        slave = _arm(given.slave, given.task.axes)
+        master = load_arm(given.master, given.task.axes, "master", config.origin)
+        slave = load_arm(given.slave, given.task.axes, "slave", config.origin)
         resolved = resolve(config, master, slave)
         c = resolved.model
         q1, q2 = np.asarray(c.master.q0, float), np.asarray(c.slave.q0, float)
@@ -205,16 +205,6 @@ def _law(
 def _vec(value, n: int) -> np.ndarray:
     """A gain as a vector of n entries (a scalar is the same for every entry)."""
     return np.array(np.broadcast_to(np.asarray(value, dtype=float), (n,)))
-
-
-def _arm(section: ArmConfig, axes: str) -> Robot:
-    return load_robot(
-        section.urdf,
-        section.frame,
-        axes,
-        gravity=section.gravity,
-        locked_joints=section.locked_joints,
-    )
 
 
 def _null_space(
