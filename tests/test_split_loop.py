@@ -100,3 +100,15 @@ def test_a_link_set_on_the_loop_carries_the_next_run_at_each_sites_rate(controll
     # master -> slave at every tick, slave -> master at every 4th (the slave site at 250 Hz)
     assert [c.stats().sent for c in loop.link] == [ticks, (ticks + 3) // 4]
     assert ticks > 40
+
+
+@pytest.mark.parametrize("controller_site", ["slave", "master"])
+def test_a_link_set_on_the_loop_is_the_one_its_tanks_listen_to(controller_site):
+    loop = _scenario(controller_site, passivity="tank", duration=0.05).simulator.controller
+    old = loop.link
+    assert all(c.passed_over is not None for c in old)  # built listening
+    loop.link = simulated_link(ChannelParams(delay_s=0.004), ChannelParams(delay_s=0.004), seed=1)
+    assert all(c.passed_over is None for c in old)
+    # each site's tank credits what the channel it receives on passes over
+    for i, site in enumerate(loop.sites):
+        assert loop.link[1 - i].passed_over.__self__ is site.passivity

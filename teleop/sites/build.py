@@ -53,9 +53,6 @@ def build_split(
             f"{listing(CONTROLLER_SITES)}"
         )
     layers = passivity_layers(passivity, tdpa, tank)
-    at_master, at_slave = layers if controller_site == "slave" else layers[::-1]
-    at_master.listen(link.slave_to_master)  # a tank credits the late packets' energy too
-    at_slave.listen(link.master_to_slave)
     if controller_site == "master":
         return _master_controlled(controller, observer, link, layers, saturate, every)
     master = controller.master

@@ -66,7 +66,11 @@ class SplitLoop:
 
     @link.setter
     def link(self, link: Link) -> None:
+        for channel in getattr(self, "_link", ()):  # the link it replaces is listened to no more
+            channel.passed_over = None
         self._link = link
+        for i, site in enumerate(self.sites):  # site i receives on link[1 - i]: a tank credits
+            site.passivity.listen(link[1 - i])  # the late packets' energy too
         c, o = self.controller_at, 1 - self.controller_at
         # (controller's site, other site) as indices, the channels into and out of the
         # controller's site, and the two sites
