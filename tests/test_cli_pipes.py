@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 
@@ -62,3 +63,21 @@ def test_summary_json_into_a_closed_pipe_is_quiet(tmp_path):
                            tmp_path)[0] == 0  # fmt: skip
     code, err = closed_pipe_run(["summary", "o", "--json"], tmp_path)
     assert (code, err) == (0, "")
+
+
+@pytest.mark.parametrize("args", [["list"], ["run", "paper", "--duration", "0.05", "--no-plots"]])
+def test_a_command_with_its_stdout_closed_runs_quietly(tmp_path, args):
+    """``teleop ... >&-`` (a cron job, a daemon): Python has no sys.stdout; print() is a no-op."""
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "teleop", *args],
+        stderr=subprocess.PIPE,
+        cwd=tmp_path,
+        preexec_fn=lambda: os.close(1),  # the child starts with file descriptor 1 closed
+    )
+    try:
+        err = proc.communicate(timeout=300)[1].decode()
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait(timeout=10)
+    assert proc.returncode == 0 and "Traceback" not in err, err

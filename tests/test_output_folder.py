@@ -95,7 +95,7 @@ def test_a_read_only_out_is_refused_up_front_and_left_as_it_was(
 
 @pytest.mark.parametrize("mode", [0o700, 0o750, 0o2770])
 @pytest.mark.parametrize("earlier", [False, True])
-def test_a_folder_the_run_replaces_keeps_its_permission_bits(
+def test_a_folder_the_run_replaces_keeps_its_permission_bits_and_owner(
     teleop, tmp_path, earlier_run, mode, earlier
 ):
     out = tmp_path / "mine"
@@ -103,13 +103,14 @@ def test_a_folder_the_run_replaces_keeps_its_permission_bits(
         shutil.copytree(earlier_run, out)
     else:
         out.mkdir()
-    group = 4242 if os.geteuid() == 0 else out.stat().st_gid  # a group of the lab (root)
-    os.chown(out, -1, group)
+    root = os.geteuid() == 0  # then the folder is a lab member's (uid 4243, group 4242)
+    owner, group = (4243, 4242) if root else (out.stat().st_uid, out.stat().st_gid)
+    os.chown(out, owner, group)
     out.chmod(mode)  # private, group-only, group-shared (set-group-id)
     code, err = teleop("run", "paper", *SHORT, "--out", "mine", "--force")
     assert code == 0, err
     assert load_run(out).summary["duration_s"] == pytest.approx(0.05)  # this run, in place
-    assert _mode(out) == mode and out.stat().st_gid == group
+    assert _mode(out) == mode and (out.stat().st_uid, out.stat().st_gid) == (owner, group)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["mine"]  # no staging left
 
 

@@ -127,6 +127,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     (:class:`PipeSafeStdout`); the exit status stays the command's.
     """
     stdout = sys.stdout
+    if stdout is None:  # (stdout closed, ``>&-``: print() writes nothing, as without teleop)
+        return _main(argv)
     sys.stdout = guard = PipeSafeStdout(stdout)
     try:
         return _main(argv)

@@ -180,11 +180,17 @@ def _swap_in(staging: Path, target: Path) -> Path | None:
 
 
 def _keep_permissions(staging: Path, target: Path) -> None:
-    """Give the staged run the folder's permission bits (and its group, if the user may)."""
-    info = target.stat()
-    if info.st_gid != staging.stat().st_gid:
-        with contextlib.suppress(PermissionError):  # not a member of the folder's group
-            os.chown(staging, -1, info.st_gid)
+    """Give the staged run the folder's permission bits, and its owner and group if allowed.
+
+    Root keeps both: a 700 folder of another user stays theirs, not root's alone.
+    """
+    info, mine = target.stat(), staging.stat()
+    if (info.st_uid, info.st_gid) != (mine.st_uid, mine.st_gid):
+        try:
+            os.chown(staging, info.st_uid, info.st_gid)  # (only root may give a folder away)
+        except PermissionError:
+            with contextlib.suppress(PermissionError):  # not a member of the folder's group
+                os.chown(staging, -1, info.st_gid)
     staging.chmod(stat.S_IMODE(info.st_mode))  # after chown, which may clear set-id bits
 
 
