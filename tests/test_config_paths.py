@@ -86,3 +86,20 @@ def test_shipped_configs_keep_their_robot_names(name):
     config = PairConfig.load(name)
     for arm in ("master", "slave"):
         assert config[arm]["urdf"] == raw[arm]["urdf"]
+
+
+def test_an_old_run_folder_naming_its_urdf_from_the_current_folder_is_still_read(
+    cfg2, tmp_path, capsys
+):
+    """Run folders written before paths were read from the config's folder stored them
+    relative to the current folder: such a path, with no file beside the config, is read
+    from there; one beside the config wins."""
+    shutil.copy(cfg2 / "my3r.urdf", tmp_path / "my3r.urdf")  # cwd: tmp_path
+    code, err = run_cli(["run", "cfg2/u.toml", *RUN, "--out", "old"], capsys)
+    assert code == 0, err
+    (tmp_path / "old" / "config.toml").write_text(CUSTOM)  # as the old code wrote it
+    assert load_run(tmp_path / "old").config["slave"]["urdf"] == str(tmp_path / "my3r.urdf")
+    shutil.copy(cfg2 / "my3r.urdf", tmp_path / "old" / "my3r.urdf")
+    assert load_run(tmp_path / "old").config["slave"]["urdf"] == str(
+        tmp_path / "old" / "my3r.urdf"
+    )

@@ -4,7 +4,9 @@ A relative path in a config file means a file next to that config (as in other r
 tools); a relative path on the command line (``--slave arm.urdf``, ``--set operator.csv=p.csv``)
 or in a dict built in Python means one in the current folder. Both are made absolute when
 the config is read, so the ``config.toml`` a run writes names the same files from wherever
-it is read again (``teleop replay``, ``teleop run RUN/config.toml``).
+it is read again (``teleop replay``, ``teleop run RUN/config.toml``). A relative path that
+names no file next to the config but one in the current folder is read from there: run
+folders and configs written before paths were read from the config's folder named them so.
 
 A URDF key may also hold a name (a shipped URDF such as ``"planar_3r"`` or an
 example-robot-data robot such as ``"panda"``): it is a path only when it looks like one
@@ -60,4 +62,9 @@ def _looks_like_path(value: str, base: Path) -> bool:
 
 def _absolute(value: str, base: Path) -> Path:
     path = Path(value).expanduser()
-    return Path(os.path.normpath(path if path.is_absolute() else base.absolute() / path))
+    if path.is_absolute():
+        return Path(os.path.normpath(path))
+    beside = Path(os.path.normpath(base.absolute() / path))
+    if not beside.exists() and path.exists():  # named from the current folder, as before
+        return Path(os.path.normpath(path.absolute()))
+    return beside
