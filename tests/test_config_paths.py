@@ -100,6 +100,4 @@ def test_an_old_run_folder_naming_its_urdf_from_the_current_folder_is_still_read
     (tmp_path / "old" / "config.toml").write_text(CUSTOM)  # as the old code wrote it
     assert load_run(tmp_path / "old").config["slave"]["urdf"] == str(tmp_path / "my3r.urdf")
     shutil.copy(cfg2 / "my3r.urdf", tmp_path / "old" / "my3r.urdf")
-    assert load_run(tmp_path / "old").config["slave"]["urdf"] == str(
-        tmp_path / "old" / "my3r.urdf"
-    )
+    assert load_run(tmp_path / "old").config["slave"]["urdf"] == str(tmp_path / "old" / "my3r.urdf")
