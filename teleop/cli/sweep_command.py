@@ -56,13 +56,10 @@ def sweep(args: argparse.Namespace) -> int:
     try:
         stop_if_requested()  # a signal that came while the modules were imported
         with dask_client(workers, args.scheduler) as client:
+            stop_if_requested()  # a signal that came while Dask was imported and started
             report = run_sweep(spec, points, out, client, logs=args.logs, progress=not args.quiet)
     except KeyboardInterrupt:
-        print(
-            f"teleop sweep: interrupted; the finished points are kept in {out} "
-            "(run again with --resume to finish)",
-            file=sys.stderr,
-        )
+        _print_interrupted(out)
         return EXIT_INTERRUPTED
     print(
         f"teleop sweep {spec.name}: {report.ran} points run, {report.skipped} skipped "
@@ -72,6 +69,20 @@ def sweep(args: argparse.Namespace) -> int:
     if not args.no_plots:
         _plot(out)
     return 0
+
+
+def _print_interrupted(out: Path) -> None:
+    """The one line of a stopped sweep; it points to ``--resume`` once ``DIR`` was written."""
+    from teleop.sweep.files import SWEEP_FILE
+
+    if not (out / SWEEP_FILE).is_file():  # stopped before the sweep folder was written
+        print("teleop sweep: interrupted", file=sys.stderr)
+        return
+    print(
+        f"teleop sweep: interrupted; the finished points are kept in {out} "
+        "(run again with --resume to finish)",
+        file=sys.stderr,
+    )
 
 
 def _checked(args: argparse.Namespace) -> tuple[SweepSpec, Path, list[Point]]:

@@ -2,7 +2,7 @@
 
 Layout of a sweep folder ``DIR``::
 
-    DIR/sweep.toml          the spec, repeated (a file base as an absolute path)
+    DIR/sweep.toml          the spec, repeated (every file path in it absolute)
     DIR/points/<id>/        one run folder per point (see :mod:`teleop.sweep.point_run`)
     DIR/results.parquet     one row per point (see :mod:`teleop.sweep.results`)
     DIR/results.csv
@@ -34,6 +34,7 @@ from pathlib import Path
 import tomli_w
 
 from teleop.cli.output_folder import check_writable
+from teleop.cli.stop_request import stop_if_requested
 from teleop.errors import ConfigError, WriteError, listing
 from teleop.simulation.scenario import Scenario
 from teleop.sweep.files import SWEEP_FILE
@@ -230,7 +231,7 @@ def _submit_all(client, todo: list[Point], folder: Path, logs: bool, bar) -> dic
     }
     lost: dict[str, str] = {}
     try:
-        for future in as_completed(futures):
+        for future in _as_completed_polled(as_completed(futures)):
             if future.status == "finished":
                 outcome = future.result()
                 bar.update(outcome.failed is not None, outcome.diverged is not None)
@@ -242,6 +243,22 @@ def _submit_all(client, todo: list[Point], folder: Path, logs: bool, bar) -> dic
         client.cancel(list(futures))
         raise
     return lost
+
+
+def _as_completed_polled(completed, poll_s: float = 0.05) -> Iterator:
+    """The futures of ``completed`` (a ``distributed.as_completed``) as they finish.
+
+    Wakes every ``poll_s`` [s] to ask :func:`stop_if_requested`: a stop signal that came
+    while a module was imported (the Dask client's start-up) is only noted, and stops the
+    sweep here.
+    """
+    while not completed.is_empty():
+        stop_if_requested()
+        batch = completed.next_batch(block=False)
+        if not batch:
+            time.sleep(poll_s)
+        yield from batch
+    stop_if_requested()
 
 
 def _prepare(spec: SweepSpec, out: Path, folder: Path) -> None:
