@@ -96,3 +96,44 @@ def test_resume_refuses_a_folder_without_its_spec_or_with_a_broken_one(tmp_path,
     _refused(capsys, spec, out, "holds no sweep.toml")
     (out / "sweep.toml").write_text("base = [\n")
     _refused(capsys, spec, out, "its sweep.toml is not a sweep spec")
+
+
+def test_resume_of_a_sweep_with_relative_urdf_paths_from_another_folder_runs_the_missing_points(
+    tmp_path, capsys, monkeypatch, in_process_dask
+):
+    import shutil
+
+    import teleop
+    from teleop.sweep.results import read_table
+
+    urdfs = Path(teleop.__file__).resolve().parents[1] / "urdf"
+    folder = tmp_path / "sw"
+    (folder / "arms").mkdir(parents=True)
+    shutil.copy(urdfs / "planar_3r.urdf", folder / "my.urdf")
+    shutil.copy(urdfs / "phantom_omni_2dof.urdf", folder / "arms" / "other.urdf")
+    spec = folder / "spec.toml"
+    spec.write_text(
+        'base = "paper"\nduration_s = 0.02\nintegrator = "semi_implicit"\n'
+        'slave = {urdf = "my.urdf"}\n[axes]\n"shape.damping_ratio" = [1.0, 2.0]\n'
+        '"master.urdf" = ["phantom_omni_2dof", "arms/other.urdf"]\n'
+    )
+    out = tmp_path / "out"
+    monkeypatch.chdir(folder)
+    assert main(["sweep", "spec.toml", "--out", str(out), *QUIET]) == 0
+    rows = read_table(out)
+    assert len(rows) == 4
+    kept = sorted((out / "points").iterdir())[:2]
+    for point in sorted((out / "points").iterdir())[2:]:
+        shutil.rmtree(point)  # as if the sweep had stopped after two points
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    monkeypatch.chdir(elsewhere)
+    capsys.readouterr()
+    assert main(["sweep", str(spec), "--out", str(out), "--resume", *QUIET]) == 0
+    assert "2 points run, 2 skipped" in capsys.readouterr().out
+    assert sorted((out / "points").iterdir())[:2] == kept
+    assert [(r["point"], r["status"]) for r in read_table(out)] == [
+        (r["point"], "stable") for r in rows
+    ]
+    assert main(["sweep", str(out / "sweep.toml"), "--out", str(out), "--resume", *QUIET]) == 0
+    assert "0 points run, 4 skipped" in capsys.readouterr().out

@@ -127,3 +127,28 @@ def test_an_inline_base_table_reads_its_relative_paths_from_the_spec_folder(tmp_
     config = _base(table, tmp_path)
     assert config["slave"]["urdf"] == str(tmp_path / "arms" / "my.urdf")
     assert config["master"]["urdf"] == table["master"]["urdf"]  # a shipped name is kept
+
+
+def test_the_table_written_into_the_sweep_folder_holds_every_file_path_absolute(tmp_path):
+    from teleop.configs.pair_config import PairConfig
+
+    base = PairConfig.load("paper").data
+    base["slave"]["urdf"] = "arms/my.urdf"
+    raw = {
+        "base": base,
+        "slave": {"urdf": "b.urdf"},
+        "operator.csv": "ops.csv",
+        "axes": {"master": {"urdf": ["m.urdf", "panda"]}, "link.delay_ms": {"min": 0, "max": 1}},
+        "samples": 2,
+    }
+    spec = SweepSpec.from_dict(raw, str(tmp_path / "spec.toml"))
+    table = spec.table()
+    assert table["base"]["slave"]["urdf"] == str(tmp_path / "arms" / "my.urdf")
+    assert table["slave"] == {"urdf": str(tmp_path / "b.urdf")}
+    assert table["operator.csv"] == str(tmp_path / "ops.csv")
+    assert table["axes"]["master"] == {"urdf": [str(tmp_path / "m.urdf"), "panda"]}
+    assert table["axes"]["link.delay_ms"] == {"min": 0, "max": 1}
+    assert raw["slave"] == {"urdf": "b.urdf"}  # the spec as read is not changed
+    again = SweepSpec.from_dict(table, str(tmp_path / "out" / "sweep.toml"))
+    for field in ("base", "overrides", "axes", "samples", "seed"):
+        assert getattr(again, field) == getattr(spec, field), field

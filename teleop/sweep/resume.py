@@ -2,7 +2,7 @@
 
 Two checks, both before anything is written. :func:`check_same_spec` compares the folder's
 ``sweep.toml`` with the new spec as parsed (not as text: comments, spacing and key order do
-not count, a base file is compared by its absolute path; the name and ``[plot]`` only label the
+not count, file paths are compared as absolute paths; the name and ``[plot]`` only label the
 results and may change). :func:`check_points` then refuses a folder holding finished points
 that are not points of the new spec (ids carry a digest of each point's config, so this also
 catches a base file or a teleop version that changed the configs).

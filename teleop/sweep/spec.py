@@ -27,7 +27,7 @@ from typing import Any
 
 import numpy as np
 
-from teleop.configs.config_paths import absolute_path_at
+from teleop.configs.config_paths import absolute_path_at, absolute_paths
 from teleop.configs.config_types import plain_name
 from teleop.errors import ConfigError, listing
 
@@ -126,6 +126,8 @@ class SweepSpec:
             beside = Path(source).parent / base
             base = str(beside) if beside.is_file() else base
         folder = spec_folder(source)
+        if isinstance(base, dict):
+            base = absolute_paths(base, folder)
         axes = tuple(
             _axis(k, _absolute(k, v, folder), where)
             for k, v in _flatten(raw.get("axes", {}), axes=True)
@@ -171,8 +173,18 @@ class SweepSpec:
         return [{a.key: a.draw(rng) for a in self.axes} for _ in range(self.samples)]
 
     def table(self) -> dict:
-        """The spec as ``DIR/sweep.toml`` repeats it: its name, a file base as an absolute path."""
-        return dict(self.raw) | {"name": self.name, "base": resolved_base(self.base)}
+        """The spec as ``DIR/sweep.toml`` repeats it: its name, and every file path absolute.
+
+        A file base, a URDF or operator CSV among the fixed keys, the axes or an inline base
+        table: read again from ``DIR`` (``--resume``), they name the same files.
+        """
+        fixed = {k: v for k, v in self.raw.items() if k not in RESERVED}
+        axes = _absolute_table(self.raw.get("axes", {}), self.folder, axes=True)
+        return (
+            dict(self.raw)
+            | _absolute_table(fixed, self.folder)
+            | {"name": self.name, "base": resolved_base(self.base), "axes": axes}
+        )
 
     @property
     def folder(self) -> Path:
@@ -211,6 +223,23 @@ def _flatten(table: Any, prefix: str = "", axes: bool = False):
             yield from _flatten(value, dotted, axes)
         else:
             yield dotted, value
+
+
+def _absolute_table(table: dict, folder: Path, prefix: str = "", axes: bool = False) -> dict:
+    """A copy of nested spec tables with relative file paths read from ``folder`` (the spec's).
+
+    The tables nest as :func:`_flatten` reads them (with ``axes``: a range stays a value).
+    """
+    out = {}
+    for key, value in table.items():
+        dotted = f"{prefix}.{key}" if prefix else str(key)
+        if isinstance(value, dict) and not (axes and {"min", "max"} & set(value)):
+            out[key] = _absolute_table(value, folder, dotted, axes)
+        elif axes:
+            out[key] = _absolute(dotted, value, folder)
+        else:
+            out[key] = absolute_path_at(dotted, value, folder)
+    return out
 
 
 def _axis(key: str, value: Any, where: str) -> Axis:
