@@ -103,14 +103,14 @@ def test_resume_of_a_sweep_with_relative_urdf_paths_from_another_folder_runs_the
 ):
     import shutil
 
-    import teleop
+    from teleop.robot.urdf_loading import packaged_urdfs
     from teleop.sweep.results import read_table
 
-    urdfs = Path(teleop.__file__).resolve().parents[1] / "urdf"
+    urdfs = packaged_urdfs()  # (in the installed package, not the source tree)
     folder = tmp_path / "sw"
     (folder / "arms").mkdir(parents=True)
-    shutil.copy(urdfs / "planar_3r.urdf", folder / "my.urdf")
-    shutil.copy(urdfs / "phantom_omni_2dof.urdf", folder / "arms" / "other.urdf")
+    shutil.copy(urdfs["planar_3r"], folder / "my.urdf")
+    shutil.copy(urdfs["phantom_omni_2dof"], folder / "arms" / "other.urdf")
     spec = folder / "spec.toml"
     spec.write_text(
         'base = "paper"\nduration_s = 0.02\nintegrator = "semi_implicit"\n'
