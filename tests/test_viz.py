@@ -2,14 +2,11 @@
 
 from __future__ import annotations
 
-import subprocess
-import sys
-
 import matplotlib.image as mpimg
 import numpy as np
 import pytest
 import umsgpack
-from viz_helpers import scene_paths
+from viz_helpers import scene_paths, written_run
 
 from teleop.configs import PairConfig
 from teleop.simulation import Scenario
@@ -24,16 +21,7 @@ from teleop.viz.scene import GHOST_TRAIL, static_viewer
 @pytest.fixture(scope="module")
 def short_run(tmp_path_factory):
     """A 13 s paper run (it reaches the wall) written as `teleop run` writes it."""
-    out = tmp_path_factory.mktemp("run") / "paper"
-    proc = subprocess.run(
-        [sys.executable, "-m", "teleop", "run", "paper", "--duration", "13", "--out", str(out)],
-        capture_output=True,
-        text=True,
-        timeout=300,
-        cwd=out.parent,
-    )
-    assert proc.returncode == 0, proc.stderr
-    return out
+    return written_run(tmp_path_factory, "paper", "paper", "--duration", "13")
 
 
 def test_run_writes_one_real_figure_per_plot(short_run):
@@ -246,13 +234,7 @@ def test_run_without_objects_logs_no_pose(short_run):
 @pytest.fixture(scope="module")
 def delayed_run(tmp_path_factory):
     """A 1 s run of paper_delayed (over the simulated link), written as `teleop run` writes it."""
-    out = tmp_path_factory.mktemp("delayed") / "run"
-    args = ["run", "paper_delayed", "--duration", "1", "--no-plots", "--out", str(out)]
-    proc = subprocess.run(
-        [sys.executable, "-m", "teleop", *args], capture_output=True, text=True, timeout=300
-    )
-    assert proc.returncode == 0, proc.stderr
-    return out
+    return written_run(tmp_path_factory, "run", "paper_delayed", "--duration", "1", "--no-plots")
 
 
 def test_a_linked_run_shows_the_delayed_master_as_a_ghost_on_the_slave(delayed_run):

@@ -3,13 +3,10 @@ objects logged and moved on replay; walls drawn with the MuJoCo plant."""
 
 from __future__ import annotations
 
-import subprocess
-import sys
-
 import numpy as np
 import pytest
 import umsgpack
-from viz_helpers import scene_paths
+from viz_helpers import scene_paths, written_run
 
 from teleop.configs import PairConfig
 from teleop.simulation import Scenario
@@ -21,17 +18,8 @@ from teleop.viz.scene import TeleopScene, static_viewer
 @pytest.fixture(scope="module")
 def box_run(tmp_path_factory):
     """1 s of the shipped panda_box (MuJoCo, semi-implicit) written as `teleop run` writes it."""
-    out = tmp_path_factory.mktemp("run") / "box"
-    args = ["run", "panda_box", "--duration", "1", "--integrator", "semi_implicit"]
-    proc = subprocess.run(
-        [sys.executable, "-m", "teleop", *args, "--out", str(out)],
-        capture_output=True,
-        text=True,
-        timeout=300,
-        cwd=out.parent,
-    )
-    assert proc.returncode == 0, proc.stderr
-    return out
+    args = ["panda_box", "--duration", "1", "--integrator", "semi_implicit"]
+    return written_run(tmp_path_factory, "box", *args)
 
 
 def _matrix(command: dict) -> np.ndarray:
