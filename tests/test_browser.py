@@ -19,6 +19,7 @@ import time
 import matplotlib.image as mpimg
 import numpy as np
 import pytest
+from viz_helpers import written_run
 
 from teleop.viz.browser import BrowserError, HeadlessBrowser, find_chromium
 
@@ -81,19 +82,7 @@ def check_both_arms_framed(path) -> dict[str, float]:
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
     """The two pairs run as `teleop run` runs them."""
-    out = {}
-    for name, args in PAIRS.items():
-        folder = tmp_path_factory.mktemp("runs") / name
-        proc = subprocess.run(
-            [sys.executable, "-m", "teleop", "run", *args, "--out", str(folder)],
-            capture_output=True,
-            text=True,
-            timeout=300,
-            cwd=folder.parent,
-        )
-        assert proc.returncode == 0, proc.stderr
-        out[name] = folder
-    return out
+    return {name: written_run(tmp_path_factory, name, *args) for name, args in PAIRS.items()}
 
 
 @pytest.fixture(scope="module")
