@@ -1,18 +1,18 @@
-"""A Book reads one entry of its owner's books array, read-only, with its docstring."""
+"""A book property reads one entry of its owner's books array, read-only, with its docstring."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from teleop.passivity.books import Book
+from teleop.passivity.books import book
 from teleop.passivity.energy_tank import EnergyTank, TankInbox
 from teleop.passivity.tdpa import ImpedancePassivityController
 
 
 class Ledger:
-    energy_J = Book(1, "An energy [J].")
-    count = Book(2, "A count.", kind=int)
+    energy_J = book(1, "An energy [J].")
+    count = book(2, "A count.", kind=int)
 
     def __init__(self):
         self.books = np.array([0.0, 2.5, 7.0])

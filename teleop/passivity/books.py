@@ -2,7 +2,9 @@
 
 The energy tanks (:mod:`teleop.passivity.energy_tank`) and the TDPA ports
 (:mod:`teleop.passivity.tdpa`) keep their energies in one array that their compiled kernels
-read and write; each entry is exposed as a read-only attribute by :class:`Book`, written once.
+read and write; each entry is exposed as a read-only property made by :func:`book`, written
+once. (A property, not a descriptor class: some are read at every control tick, and a
+property's getter costs what a hand-written one does.)
 """
 
 from __future__ import annotations
@@ -10,28 +12,18 @@ from __future__ import annotations
 from operator import attrgetter
 
 
-class Book:
-    """A read-only attribute: ``kind(obj.<path>[index])``.
+def book(index: int, doc: str, path: str = "books", kind: type = float) -> property:
+    """A read-only property: ``kind(obj.<path>[index])``.
 
     Args:
         index: The entry of the books array.
-        doc: What the entry holds, with its unit (the attribute's docstring).
+        doc: What the entry holds, with its unit (the property's docstring).
         path: The attribute (dotted) that holds the books array on the owner.
         kind: ``float`` for an energy [J], ``int`` for a count or a sequence number.
     """
+    books_of = attrgetter(path)
 
-    def __init__(self, index: int, doc: str, path: str = "books", kind: type = float):
-        self.index, self.kind = index, kind
-        self._books_of = attrgetter(path)
-        self.__doc__ = doc
+    def read(obj) -> float | int:
+        return kind(books_of(obj)[index])
 
-    def __set_name__(self, owner, name: str) -> None:
-        self.name = name
-
-    def __get__(self, obj, owner=None):
-        if obj is None:
-            return self
-        return self.kind(self._books_of(obj)[self.index])
-
-    def __set__(self, obj, value) -> None:
-        raise AttributeError(f"{self.name} is read from the books; the kernels write them")
+    return property(read, doc=doc)

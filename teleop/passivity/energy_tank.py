@@ -47,7 +47,7 @@ from teleop.jit.tank_kernel import (
     budget,
     withdraw_transfer,
 )
-from teleop.passivity.books import Book
+from teleop.passivity.books import book
 
 
 @dataclass(frozen=True)
@@ -130,12 +130,12 @@ class EnergyTank:
         self.books[LEVEL] = self.params.initial_J
         self.books[LAST_SEQ] = -1.0
 
-    level = Book(LEVEL, "H [J].")
-    stored_J = Book(STORED, "Energy put in so far (dissipated by the arm or a damping) [J].")
-    drawn_J = Book(DRAWN, "Energy taken out so far by the torques it allowed [J].")
-    sent_J = Book(SENT, "Energy sent away so far [J].")
-    received_J = Book(RECEIVED, "Energy received so far [J].")
-    overflow_J = Book(OVERFLOW, "Energy dissipated above H_max so far [J].")
+    level = book(LEVEL, "H [J].")
+    stored_J = book(STORED, "Energy put in so far (dissipated by the arm or a damping) [J].")
+    drawn_J = book(DRAWN, "Energy taken out so far by the torques it allowed [J].")
+    sent_J = book(SENT, "Energy sent away so far [J].")
+    received_J = book(RECEIVED, "Energy received so far [J].")
+    overflow_J = book(OVERFLOW, "Energy dissipated above H_max so far [J].")
 
     def scaling(self, predicted_draw_J: float = 0.0) -> float:
         """Factor s in [0, 1] for the torque of the coming sample.
@@ -208,14 +208,14 @@ class TankInbox:
     def __init__(self, tank: EnergyTank):
         self.tank = tank
 
-    last_seq = Book(
+    last_seq = book(
         LAST_SEQ,
         "Sequence number of the newest credited packet (-1 before the first).",
         path="tank.books",
         kind=int,
     )
 
-    rejected = Book(REJECTED, "Packets rejected so far.", path="tank.books", kind=int)
+    rejected = book(REJECTED, "Packets rejected so far.", path="tank.books", kind=int)
 
     def accept(self, seq: int, energy_J: float) -> bool:
         """Credit ``energy_J`` [J] carried by packet ``seq``.

@@ -47,7 +47,7 @@ from teleop.jit.tdpa_kernel import (
     observe_sample,
     received_motion,
 )
-from teleop.passivity.books import Book
+from teleop.passivity.books import book
 
 
 @dataclass(frozen=True)
@@ -112,8 +112,8 @@ class PassivityObserver:
     def __init__(self, books: np.ndarray | None = None):
         self.books = np.zeros(BOOKS) if books is None else books
 
-    E_in = Book(E_IN, "Energy that has entered the channel at this port [J] (monotone).")
-    E_out = Book(E_OUT, "Energy that has left the channel at this port [J] (monotone).")
+    E_in = book(E_IN, "Energy that has entered the channel at this port [J] (monotone).")
+    E_out = book(E_OUT, "Energy that has left the channel at this port [J] (monotone).")
 
     def observe(self, power_in_W: float, dt: float) -> None:
         """Book one sample of the power entering the channel [W] over dt [s]."""
@@ -138,8 +138,8 @@ class _PortController:
         W_observed, dissipated = float(b[W_OBSERVED]), float(b[DISSIPATED])
         return PortCorrection(value, W_observed, dissipated, W_observed + dissipated)
 
-    E_pc = Book(E_PC, "Energy the controller has dissipated [J].", path="_books")
-    E_in_remote = Book(
+    E_pc = book(E_PC, "Energy the controller has dissipated [J].", path="_books")
+    E_in_remote = book(
         E_IN_REMOTE, "The newest (largest) E_in the other side sent [J].", path="_books"
     )
 
