@@ -128,10 +128,8 @@ class SweepSpec:
         folder = spec_folder(source)
         if isinstance(base, dict):
             base = absolute_paths(base, folder)
-        axes = tuple(
-            _axis(k, _absolute(k, v, folder), where)
-            for k, v in _flatten(raw.get("axes", {}), axes=True)
-        )
+        raw = _with_absolute_paths(raw, folder)  # kept so: DIR/sweep.toml names the same files
+        axes = tuple(_axis(k, v, where) for k, v in _flatten(raw.get("axes", {}), axes=True))
         if not axes:
             raise ConfigError(f'{where}: no [axes]; give e.g. "link.delay_ms" = [0, 10, 50]')
         samples, seed = raw.get("samples"), raw.get("seed", 0)
@@ -155,7 +153,7 @@ class SweepSpec:
         return cls(
             name=_name(raw.get("name", default_name), where),
             base=base,
-            overrides={k: absolute_path_at(k, v, folder) for k, v in _flatten(fixed)},
+            overrides=dict(_flatten(fixed)),
             axes=axes,
             samples=samples,
             seed=seed,
@@ -178,13 +176,7 @@ class SweepSpec:
         A file base, a URDF or operator CSV among the fixed keys, the axes or an inline base
         table: read again from ``DIR`` (``--resume``), they name the same files.
         """
-        fixed = {k: v for k, v in self.raw.items() if k not in RESERVED}
-        axes = _absolute_table(self.raw.get("axes", {}), self.folder, axes=True)
-        return (
-            dict(self.raw)
-            | _absolute_table(fixed, self.folder)
-            | {"name": self.name, "base": resolved_base(self.base), "axes": axes}
-        )
+        return dict(self.raw) | {"name": self.name, "base": resolved_base(self.base)}
 
     @property
     def folder(self) -> Path:
@@ -223,6 +215,14 @@ def _flatten(table: Any, prefix: str = "", axes: bool = False):
             yield from _flatten(value, dotted, axes)
         else:
             yield dotted, value
+
+
+def _with_absolute_paths(raw: dict, folder: Path) -> dict:
+    """A copy of a spec table whose fixed keys and axes name files by absolute paths."""
+    out = dict(raw) | _absolute_table({k: v for k, v in raw.items() if k not in RESERVED}, folder)
+    if isinstance(raw.get("axes"), dict):
+        out["axes"] = _absolute_table(raw["axes"], folder, axes=True)
+    return out
 
 
 def _absolute_table(table: dict, folder: Path, prefix: str = "", axes: bool = False) -> dict:
