@@ -5,8 +5,9 @@ from __future__ import annotations
 
 import pytest
 
+from teleop.catalog import shipped_configs
 from teleop.cli.main import main
-from teleop.configs import PairConfig, shipped_configs
+from teleop.configs import PairConfig
 from teleop.errors import FrameNotFoundError, RobotModelError
 from teleop.simulation import Scenario
 from teleop.simulation.arm_loading import load_arm

@@ -14,7 +14,7 @@ import pytest
 import tomli_w
 from cli_helpers import assert_refused
 
-from teleop.configs import shipped_configs
+from teleop.catalog import shipped_configs
 
 PAPER = tomllib.loads(shipped_configs()["paper"].read_text())
 RUN = ["--duration", "0.05", "--no-plots"]

@@ -10,8 +10,8 @@ from pathlib import Path
 import pytest
 from cli_helpers import run_cli
 
-from teleop.configs import PairConfig, shipped_configs
-from teleop.robot.urdf_loading import packaged_urdfs
+from teleop.catalog import packaged_urdfs, shipped_configs
+from teleop.configs import PairConfig
 from teleop.simulation.run_folder import load_run
 
 RUN = ["--duration", "0.05", "--no-plots"]

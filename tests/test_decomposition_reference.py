@@ -21,11 +21,11 @@ import numpy as np
 import pytest
 
 from teleop import Robot
+from teleop.catalog import packaged_urdf_dir
 from teleop.control import NullSpaceController, ShapeGains, StandardLaw
 from teleop.control.secondary import JointReferenceTask
 from teleop.decomposition import PassiveDecomposition
 from teleop.robot.robot_state import RobotState
-from teleop.robot.urdf_loading import packaged_urdf_dir
 
 H = 1e-6
 THRESHOLD = 1e-2

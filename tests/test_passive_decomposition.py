@@ -105,7 +105,7 @@ def test_paper_mode_breaks_skew_symmetry_when_slave_is_redundant(master, slave, 
 @pytest.fixture(scope="module")
 def square_slave():
     """A 2-dof planar arm: n2 = n1, where both modes must coincide."""
-    from teleop.robot.urdf_loading import packaged_urdf_dir
+    from teleop.catalog import packaged_urdf_dir
 
     return Robot.from_urdf(
         packaged_urdf_dir() / "planar_3r.urdf", "ee", "xy", locked_joints=["joint3"], gravity=False

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from teleop.configs import PairConfig, shipped_configs
+from teleop.catalog import shipped_configs
+from teleop.configs import PairConfig
 from teleop.errors import ConfigError, DimensionError
 from teleop.simulation import Scenario
 

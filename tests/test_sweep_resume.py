@@ -103,7 +103,7 @@ def test_resume_of_a_sweep_with_relative_urdf_paths_from_another_folder_runs_the
 ):
     import shutil
 
-    from teleop.robot.urdf_loading import packaged_urdfs
+    from teleop.catalog import packaged_urdfs
     from teleop.sweep.results import read_table
 
     urdfs = packaged_urdfs()  # (in the installed package, not the source tree)

@@ -4,8 +4,9 @@ import math
 
 import pytest
 
+from teleop.catalog import shipped_sweeps
 from teleop.errors import ConfigError
-from teleop.sweep.spec import SweepSpec, shipped_sweeps
+from teleop.sweep.spec import SweepSpec
 
 
 def _spec(**raw):

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from teleop import Robot
-from teleop.robot.urdf_loading import packaged_urdfs
+from teleop.catalog import packaged_urdfs
 from teleop.viz.robot_display import display_models
 
 TRIANGLE = """solid t

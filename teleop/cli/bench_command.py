@@ -6,6 +6,7 @@ import argparse
 import json
 import math
 
+from teleop.cli.commands import add_command
 from teleop.cli.stop_request import stop_if_requested
 from teleop.configs.config_types import MAX_DURATION_S
 from teleop.errors import ConfigError
@@ -13,7 +14,7 @@ from teleop.errors import ConfigError
 
 def add_parser(sub) -> None:
     """Register ``bench`` on the sub-command parser."""
-    p = sub.add_parser("bench", help="time the control step against its Pinocchio baseline")
+    p = add_command(sub, "bench")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--steps", type=int, default=10_000, help="control steps timed per pair")
     p.add_argument(

@@ -6,6 +6,7 @@ import argparse
 
 import numpy as np
 
+from teleop.cli.commands import add_command
 from teleop.robot.loading import load_robot
 from teleop.robot.robot import Robot
 from teleop.robot.task_space import TASK_SPECS
@@ -13,10 +14,7 @@ from teleop.robot.task_space import TASK_SPECS
 
 def add_parser(sub) -> None:
     """Register ``inspect`` on the sub-command parser."""
-    p = sub.add_parser(
-        "inspect",
-        help="print a robot's joints, frames, limits, masses, and M, x, J at a configuration",
-    )
+    p = add_command(sub, "inspect")
     p.add_argument("urdf", help="URDF path, shipped URDF name, or example-robot-data name")
     p.add_argument("--frame", default=None, help="end-effector frame (default: 'ee' or last)")
     p.add_argument(

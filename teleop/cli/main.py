@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import argparse
+import importlib
 import os
 import signal
 import sys
 import threading
 from collections.abc import Sequence
 
+from teleop.cli.commands import COMMANDS, add_command
 from teleop.cli.stop_request import (
     forget_early_interrupts,
     interrupt_early,
@@ -77,39 +79,25 @@ class OneLineParser(argparse.ArgumentParser):
         self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The argument parser with one sub-command per module under ``teleop.cli``."""
-    from teleop.cli import (
-        bench_command,
-        inspect_command,
-        list_command,
-        merge_command,
-        plot_command,
-        replay_command,
-        run_command,
-        site_command,
-        summary_command,
-        sweep_command,
-    )
+def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
+    """The argument parser: the command that ``argv`` names in full, the others by name only.
 
+    Only the module of the command asked for is imported (:data:`~teleop.cli.commands.COMMANDS`):
+    ``teleop --help`` and ``teleop list`` load no numerical library. ``argv`` None: every
+    command by name only (enough for ``--help`` and for a usage error).
+    """
     parser = OneLineParser(
         prog="teleop",
         description="Passivity-based bilateral tele-operation of dissimilar robot arms.",
     )
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    for module in (
-        inspect_command,
-        list_command,
-        run_command,
-        replay_command,
-        plot_command,
-        summary_command,
-        bench_command,
-        sweep_command,
-        site_command,
-        merge_command,
-    ):
-        module.add_parser(sub)
+    wanted = next((a for a in argv or () if not a.startswith("-")), None)
+    module = COMMANDS[wanted].module if wanted in COMMANDS else None
+    for name, command in COMMANDS.items():
+        if command.module != module:
+            add_command(sub, name)
+        elif name not in sub.choices:  # the module registers all of its commands
+            importlib.import_module(f"teleop.cli.{module}").add_parser(sub)
     return parser
 
 
@@ -146,7 +134,7 @@ def _main(argv: Sequence[str] | None) -> int:
     previous = {s: signal.signal(s, note_early) for s in signals}  # while the modules load
     forget_early_interrupts()
     try:
-        parser = build_parser()
+        parser = build_parser(sys.argv[1:] if argv is None else argv)
         for s in signals:
             signal.signal(s, interrupt_early)
         if interrupted_early():

@@ -11,6 +11,7 @@ import json
 import sys
 from pathlib import Path
 
+from teleop.cli.commands import add_command
 from teleop.cli.headline import headline
 from teleop.cli.output_folder import OutputFolder
 from teleop.cli.run_command import write_run
@@ -28,7 +29,7 @@ from teleop.simulation.scenario import Scenario
 
 def add_parser(sub) -> None:
     """Register ``merge`` on the sub-command parser."""
-    p = sub.add_parser("merge", help="join a master site's and a slave site's run folders")
+    p = add_command(sub, "merge")
     p.add_argument("master_dir", help="the master site's run folder")
     p.add_argument("slave_dir", help="the slave site's run folder")
     p.add_argument("--out", required=True, help="the merged run folder")

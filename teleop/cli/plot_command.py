@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from teleop.cli.commands import add_command
 from teleop.errors import ConfigError
 from teleop.simulation.run_folder import RUN_FILES, load_run
 from teleop.simulation.run_log import RunLog
@@ -12,7 +13,7 @@ from teleop.simulation.run_log import RunLog
 
 def add_parser(sub) -> None:
     """Register ``plot`` on the sub-command parser."""
-    p = sub.add_parser("plot", help="write a run's figures (the paper's Figs. 4-9, energy) as PNG")
+    p = add_command(sub, "plot")
     p.add_argument("run_dir", help="a folder written by 'teleop run'")
     p.add_argument(
         "--out", default=None, help="where to write (default: RUN_DIR/plots, its figures redrawn)"

@@ -9,6 +9,7 @@ import time
 import webbrowser
 from pathlib import Path
 
+from teleop.cli.commands import add_command
 from teleop.cli.stop_request import stop_if_requested
 
 EXIT_BAD_INPUT = 2
@@ -16,7 +17,7 @@ EXIT_BAD_INPUT = 2
 
 def add_parser(sub) -> None:
     """Register ``replay`` on the sub-command parser."""
-    p = sub.add_parser("replay", help="play a saved run back in a meshcat viewer (headless)")
+    p = add_command(sub, "replay")
     p.add_argument("run_dir", help="a folder written by 'teleop run'")
     p.add_argument("--speed", type=float, default=1.0, help="speed factor (2: twice real time)")
     p.add_argument("--loop", action="store_true", help="play again and again until Ctrl-C")

@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 from typing import get_args
 
+from teleop.cli.commands import add_command
 from teleop.cli.headline import headline
 from teleop.cli.output_folder import OutputFolder, discard
 from teleop.cli.plot_command import write_plots
@@ -39,9 +40,7 @@ def add_set_option(p: argparse.ArgumentParser) -> None:
 
 def add_parser(sub) -> None:
     """Register ``run`` on the sub-command parser."""
-    p = sub.add_parser(
-        "run", help="simulate a master-slave pair from a config, or from --master/--slave"
-    )
+    p = add_command(sub, "run")
     p.add_argument(
         "config",
         nargs="?",

@@ -14,6 +14,7 @@ import sys
 from pathlib import Path
 
 from teleop.cli import run_command
+from teleop.cli.commands import add_command
 from teleop.cli.output_folder import OutputFolder
 from teleop.cli.run_command import add_set_option, config_from_args, write_run
 from teleop.cli.site_link_flags import net_params, watchdog_params
@@ -34,7 +35,7 @@ Peer = tuple[str, int] | None  # the peer's (host, port); None: answer whoever s
 
 def add_parser(sub) -> None:
     """Register ``site`` on the sub-command parser."""
-    p = sub.add_parser("site", help="run the master or the slave site as a process over UDP")
+    p = add_command(sub, "site")
     p.add_argument("role", choices=ROLES, help="which site this process is")
     p.add_argument("config", help="a shipped config name (see 'teleop list') or a TOML file")
     p.add_argument("--peer", help="master: the slave site's HOST:PORT")

@@ -5,13 +5,14 @@ from __future__ import annotations
 import argparse
 import json
 
+from teleop.cli.commands import add_command
 from teleop.cli.headline import headline
 from teleop.simulation.run_folder import load_summary
 
 
 def add_parser(sub) -> None:
     """Register ``summary`` on the sub-command parser."""
-    p = sub.add_parser("summary", help="print the headline figures of a run folder")
+    p = add_command(sub, "summary")
     p.add_argument("run_dir", help="a folder written by 'teleop run' (or a sweep's point)")
     p.add_argument("--json", action="store_true", help="print summary.json instead")
     p.set_defaults(handler=run)

@@ -9,6 +9,7 @@ import time
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from teleop.cli.commands import add_command
 from teleop.cli.stop_request import stop_if_requested
 from teleop.errors import ConfigError, WriteError
 
@@ -21,7 +22,7 @@ EXIT_INTERRUPTED = 130
 
 def add_parser(sub) -> None:
     """Register ``sweep`` and ``sweep-plot`` on the sub-command parser."""
-    p = sub.add_parser("sweep", help="run a config over a grid or random points of keys, on Dask")
+    p = add_command(sub, "sweep")
     p.add_argument("spec", help="a sweep spec (TOML), or a shipped one: delay_stability, ...")
     p.add_argument("--out", default=None, help="sweep folder (default: sweeps/NAME-STAMP)")
     p.add_argument(
@@ -33,7 +34,7 @@ def add_parser(sub) -> None:
     p.add_argument("--no-plots", action="store_true", help="do not draw the maps at the end")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(handler=sweep)
-    q = sub.add_parser("sweep-plot", help="draw the stability maps and curves of a sweep folder")
+    q = add_command(sub, "sweep-plot")
     q.add_argument("folder", help="a folder written by 'teleop sweep'")
     q.set_defaults(handler=sweep_plot)
 

@@ -10,6 +10,7 @@ from typing import Any
 import tomli_w
 from pydantic import ValidationError
 
+from teleop.catalog import shipped_configs
 from teleop.configs.config_errors import config_error
 from teleop.configs.config_model import PairConfigModel
 from teleop.configs.config_paths import absolute_paths
@@ -142,12 +143,6 @@ def validate(raw: Any, source: str = "<dict>") -> PairConfigModel:
         return PairConfigModel.model_validate(raw)
     except ValidationError as err:
         raise config_error(err, source) from None
-
-
-def shipped_configs() -> dict[str, Path]:
-    """Configs shipped with teleop, by name."""
-    here = Path(__file__).resolve().parent
-    return {p.stem: p for p in sorted(here.glob("*.toml"))}
 
 
 def _drop_none(value: Any) -> Any:

@@ -10,9 +10,15 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-#: The contact rows' types (frictionless, pyramidal, elliptic) are the last of mjtConstraint.
-_FIRST_CONTACT = int(mujoco.mjtConstraint.mjCNSTR_CONTACT_FRICTIONLESS)
-assert _FIRST_CONTACT == max(int(c) for c in mujoco.mjtConstraint.__members__.values()) - 2
+#: The contact rows' types, named one by one: their place in mjtConstraint is not a contract
+#: (mujoco 4.2 added mjCNSTR_FRICTION_CAPSTAN after them).
+CONTACT_TYPES = np.array(
+    [
+        int(mujoco.mjtConstraint.mjCNSTR_CONTACT_FRICTIONLESS),
+        int(mujoco.mjtConstraint.mjCNSTR_CONTACT_PYRAMIDAL),
+        int(mujoco.mjtConstraint.mjCNSTR_CONTACT_ELLIPTIC),
+    ]
+)
 
 
 def contact_joint_torque(model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
@@ -20,7 +26,7 @@ def contact_joint_torque(model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarr
     out = np.zeros(model.nv)
     if data.nefc == 0:
         return out
-    force = np.where(data.efc_type >= _FIRST_CONTACT, data.efc_force, 0.0)
+    force = np.where(np.isin(data.efc_type, CONTACT_TYPES), data.efc_force, 0.0)
     mujoco.mj_mulJacTVec(model, data, out, force)
     return out
 

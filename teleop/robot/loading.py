@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from teleop.catalog import example_robot_data_names
 from teleop.errors import RobotModelError, listing
 from teleop.robot.robot import Robot
 from teleop.robot.task_space import TaskSpace
@@ -14,13 +15,6 @@ from teleop.robot.urdf_loading import (
     packaged_urdfs,
     resolve_urdf_path,
 )
-
-
-def example_robot_data_names() -> list[str]:
-    """Names of the robots example-robot-data ships with a URDF."""
-    from example_robot_data.robots_loader import ROBOTS
-
-    return sorted(name for name, loader in ROBOTS.items() if loader.urdf_filename)
 
 
 def load_robot(

@@ -16,12 +16,12 @@ import xml.etree.ElementTree as ET
 from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field
-from importlib import resources
 from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
 
+from teleop.catalog import packaged_urdfs
 from teleop.errors import RobotModelError, listing
 from teleop.robot.urdf_checks import check_physics
 
@@ -51,19 +51,6 @@ class UrdfSource:
     package_dirs: tuple[str, ...] = ()
     mimics: tuple[Mimic, ...] = ()
     reference_q: dict[str, np.ndarray] | None = field(default=None, compare=False)
-
-
-def packaged_urdf_dir() -> Path:
-    """Folder of the URDF files shipped with teleop (the repository's ``urdf/``)."""
-    try:
-        return Path(str(resources.files("teleop.urdf")))
-    except ModuleNotFoundError:  # running from a source tree without install
-        return Path(__file__).resolve().parents[2] / "urdf"
-
-
-def packaged_urdfs() -> dict[str, Path]:
-    """The shipped URDF files by name (file stem), e.g. ``"planar_3r"``."""
-    return {p.stem: p for p in sorted(packaged_urdf_dir().glob("*.urdf"))}
 
 
 def resolve_urdf_path(path_or_name: str | Path) -> Path:

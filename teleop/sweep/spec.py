@@ -27,6 +27,7 @@ from typing import Any
 
 import numpy as np
 
+from teleop.catalog import shipped_sweeps
 from teleop.configs.config_paths import absolute_path_at, absolute_paths
 from teleop.configs.config_types import plain_name
 from teleop.errors import ConfigError, listing
@@ -35,12 +36,6 @@ from teleop.errors import ConfigError, listing
 RESERVED = ("name", "base", "axes", "samples", "seed", "plot")
 MAX_POINTS = 100_000  # points of one sweep at most (each one a run folder)
 PLOT_KEYS = ("x", "y", "by", "metric")
-SHIPPED = Path(__file__).resolve().parent.parent / "configs" / "sweeps"
-
-
-def shipped_sweeps() -> dict[str, Path]:
-    """The shipped sweep specs by name (``teleop/configs/sweeps/NAME.toml``), sorted by name."""
-    return {p.stem: p for p in sorted(SHIPPED.glob("*.toml"))}
 
 
 @dataclass(frozen=True)

@@ -51,7 +51,7 @@ def _reference(root: Path) -> dict:
 
 def _check_imported_from(root: Path) -> None:
     """Every teleop module and the URDF folder in use come from ``root``."""
-    from teleop.robot.urdf_loading import packaged_urdf_dir
+    from teleop.catalog import packaged_urdf_dir
 
     files = [Path(m.__file__) for k, m in sys.modules.items() if k.split(".")[0] == "teleop"]
     stray = [
