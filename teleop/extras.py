@@ -16,7 +16,7 @@ EXTRAS: dict[str, tuple[str, ...]] = {
     "mujoco": ("mujoco",),
     "sweep": ("dask", "distributed", "pyarrow"),
     "ros2": ("cyclonedds",),
-    "viz": ("meshcat",),
+    "viz": ("meshcat", "tornado", "umsgpack"),
     "robots": ("example_robot_data",),
 }
 
@@ -42,6 +42,12 @@ def require(extra: str, what: str) -> None:
     """
     if not installed(extra):
         raise MissingExtraError(f"{what} needs the {extra!r} extra: pip install 'teleop[{extra}]'")
+
+
+def extra_of(module: str) -> str | None:
+    """The extra that installs ``module`` (a dotted name: its top level counts), or None."""
+    top = module.partition(".")[0]
+    return next((extra for extra, modules in EXTRAS.items() if top in modules), None)
 
 
 def _found(module: str) -> bool:

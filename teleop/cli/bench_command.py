@@ -10,6 +10,7 @@ from teleop.cli.commands import add_command
 from teleop.cli.stop_request import stop_if_requested
 from teleop.configs.config_types import MAX_DURATION_S
 from teleop.errors import ConfigError
+from teleop.extras import require
 
 
 def add_parser(sub) -> None:
@@ -89,6 +90,8 @@ def _check(args: argparse.Namespace) -> None:
     """Refuse a step count below 1 or a simulated time outside (0, MAX_DURATION_S] [s]."""
     if args.steps < 1:
         raise ConfigError(f"--steps {args.steps}: give a number of control steps >= 1")
+    if args.mujoco:
+        require("mujoco", "teleop bench --mujoco")
     seconds = args.sim_seconds
     if not (math.isfinite(seconds) and 0 < seconds <= MAX_DURATION_S):
         raise ConfigError(

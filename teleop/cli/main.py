@@ -11,6 +11,7 @@ import threading
 from collections.abc import Sequence
 
 from teleop.cli.commands import COMMANDS, add_command
+from teleop.cli.dependency_failure import dependency_line, failing_dependency
 from teleop.cli.stop_request import (
     forget_early_interrupts,
     interrupt_early,
@@ -19,10 +20,12 @@ from teleop.cli.stop_request import (
     stop_if_requested,
 )
 from teleop.errors import TeleopError, WriteError
+from teleop.extras import extra_of
 
 EXIT_BAD_INPUT = 2
 EXIT_WRITE_FAILED = 5  # the outputs could not be written in whole (kept where it says)
 EXIT_INTERRUPTED = 130
+EXIT_DEPENDENCY_FAILED = 1  # a dependency raised where it should not (one line names it)
 
 
 class PipeSafeStdout:
@@ -165,6 +168,19 @@ def _run(parser: argparse.ArgumentParser, argv: Sequence[str] | None) -> int:
     except KeyboardInterrupt:
         print(f"{command}: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
+    except ModuleNotFoundError as err:
+        extra = extra_of(err.name or "")
+        if extra is None:
+            raise
+        print(f"{command}: error: {command} needs the {extra!r} extra ({err.name} is not "
+              f"installed): pip install 'teleop[{extra}]'", file=sys.stderr)  # fmt: skip
+        return EXIT_BAD_INPUT
+    except Exception as err:  # a dependency that misbehaves: one line naming it
+        failing = None if os.environ.get("TELEOP_TRACEBACK") else failing_dependency(err)
+        if failing is None:
+            raise  # a bug of teleop's own: its traceback
+        print(f"{command}: error: {dependency_line(err, *failing)}", file=sys.stderr)
+        return EXIT_DEPENDENCY_FAILED
 
 
 if __name__ == "__main__":

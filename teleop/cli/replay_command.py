@@ -11,6 +11,7 @@ from pathlib import Path
 
 from teleop.cli.commands import add_command
 from teleop.cli.stop_request import stop_if_requested
+from teleop.extras import require
 
 EXIT_BAD_INPUT = 2
 
@@ -38,6 +39,7 @@ def add_parser(sub) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Load the run; write it as HTML, or print the viewer's URL and play it."""
+    require("viz", "teleop replay")
     from teleop.viz.replay import check_speed, load_run
 
     problem = None if args.html is None else html_problem(Path(args.html), args.run_dir, args.force)

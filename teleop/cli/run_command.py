@@ -17,6 +17,7 @@ from teleop.configs.config_model import IntegratorName, Mode, PlantName
 from teleop.configs.overrides import parse_assignment
 from teleop.configs.pair_config import PairConfig
 from teleop.errors import ConfigError, WriteError
+from teleop.extras import require
 from teleop.simulation.run_folder import CONFIG_FILE, SUMMARY_FILE
 from teleop.simulation.scenario import Scenario
 from teleop.simulation.simulator import RunResult, terminal_progress
@@ -163,6 +164,8 @@ def run(args: argparse.Namespace) -> int:
     kept), 5 outputs not written in whole (the staged folder kept and named), 130
     interrupted by SIGINT or SIGTERM (the log so far is kept).
     """
+    if args.view:
+        require("viz", "teleop run --view")
     config = config_from_args(args)
     config_file = Path(args.config) if args.config and Path(args.config).is_file() else None
     folder = OutputFolder.check(args.out, config["name"], config_file, args.force)

@@ -21,6 +21,7 @@ from teleop.cli.site_link_flags import net_params, watchdog_params
 from teleop.cli.stop_request import StopRequest
 from teleop.configs.pair_config import PairConfig
 from teleop.errors import ConfigError
+from teleop.extras import require
 from teleop.link.simulated_channel import JITTERS
 from teleop.net.behind_schedule import behind_warning
 from teleop.net.build import ROLES, NetParams, site_loop
@@ -189,6 +190,8 @@ def _checked_flags(args: argparse.Namespace) -> Peer:
     watchdog_params(args)
     if args.ros2_every < 1:
         raise ConfigError(f"--ros2-every {args.ros2_every}: give a number of ticks >= 1")
+    if args.ros2:
+        require("ros2", "teleop site --ros2")
     return peer
 
 

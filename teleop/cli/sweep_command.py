@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING
 from teleop.cli.commands import add_command
 from teleop.cli.stop_request import stop_if_requested
 from teleop.errors import ConfigError, WriteError
+from teleop.extras import require
 
 if TYPE_CHECKING:
     from teleop.sweep.plan import Point
@@ -47,6 +48,7 @@ def sweep(args: argparse.Namespace) -> int:
     ``--resume`` rebuilds the table), 130 interrupted (every finished point is kept;
     ``--resume`` finishes it).
     """
+    require("sweep", "teleop sweep")
     from teleop.sweep.runner import dask_client, run_sweep, warm_up_any
 
     spec, out, points = _checked(args)
@@ -123,6 +125,7 @@ def sweep_plot(args: argparse.Namespace) -> int:
     """Draw the maps of a sweep folder into ``DIR/plots``."""
     from teleop.simulation.run_folder import SUMMARY_FILE
 
+    require("sweep", "teleop sweep-plot")
     folder = Path(args.folder)
     if not folder.is_dir():
         what = "is not a folder" if folder.exists() else "does not exist"

@@ -6,6 +6,7 @@ from pathlib import Path
 
 from teleop.catalog import example_robot_data_names
 from teleop.errors import RobotModelError, listing
+from teleop.extras import installed
 from teleop.robot.robot import Robot
 from teleop.robot.task_space import TaskSpace
 from teleop.robot.urdf_loading import (
@@ -51,7 +52,12 @@ def load_robot(
         return Robot.from_example_robot_data(
             text, frame=frame, task=task, gravity=gravity, locked_joints=locked_joints
         )
+    others = (
+        f"not an example-robot-data robot ({listing(example_robot_data_names(), 12)})"
+        if installed("robots")
+        else "example-robot-data's robots (panda, ur5, ...) need the 'robots' extra: "
+        "pip install 'teleop[robots]'"
+    )
     raise RobotModelError(
-        f"no robot {text!r}: not a file, not a shipped URDF ({listing(packaged_urdfs())}) "
-        f"and not an example-robot-data robot ({listing(example_robot_data_names(), 12)})"
+        f"no robot {text!r}: not a file, not a shipped URDF ({listing(packaged_urdfs())}); {others}"
     )

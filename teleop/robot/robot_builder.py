@@ -1,6 +1,6 @@
 """Build a :class:`Robot` from a URDF: lock joints, couple mimic joints, check the result.
 
-A URDF is checked (XML, yourdfpy, the physical checks of :mod:`teleop.robot.urdf_checks`)
+A URDF is checked (XML, structure, the physical checks of :mod:`teleop.robot.urdf_checks`)
 before Pinocchio loads it. The joints that do not move the end-effector frame are locked
 by default. Mimic joints whose joints both survive the locking are coupled: the robot's
 model holds them as Pinocchio mimic joints and its dynamics run on an independent-joint

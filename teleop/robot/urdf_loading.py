@@ -1,6 +1,7 @@
 """Find, validate and load URDF files into Pinocchio models.
 
-yourdfpy and the physical checks (:mod:`teleop.robot.urdf_checks`) vet a URDF before
+The structural and physical checks (:mod:`teleop.robot.urdf_structure`,
+:mod:`teleop.robot.urdf_checks`) vet a URDF before
 Pinocchio sees it (and report mimic joints); Pinocchio builds the models that all the
 dynamics run on. urdfdom, Pinocchio's C++ parser, writes its messages to file descriptor 2:
 they are caught (:func:`urdfdom_messages`) and turned into one-line errors.
@@ -8,7 +9,6 @@ they are caught (:func:`urdfdom_messages`) and turned into one-line errors.
 
 from __future__ import annotations
 
-import logging
 import os
 import sys
 import tempfile
@@ -24,6 +24,7 @@ import pinocchio as pin
 from teleop.catalog import packaged_urdfs
 from teleop.errors import RobotModelError, listing
 from teleop.robot.urdf_checks import check_physics
+from teleop.robot.urdf_structure import check_structure
 
 
 @dataclass(frozen=True)
@@ -88,7 +89,7 @@ def check_urdf(path: Path, package_dirs: tuple[str, ...] = ()) -> UrdfSource:
     """Check that a URDF parses, is valid and physical, and read its mimic joints.
 
     Raises:
-        RobotModelError: malformed XML, not a ``<robot>``, invalid for yourdfpy, or
+        RobotModelError: malformed XML, not a ``<robot>``, not a URDF tree, or
             physically invalid (:func:`check_physics`).
     """
     try:
@@ -97,7 +98,7 @@ def check_urdf(path: Path, package_dirs: tuple[str, ...] = ()) -> UrdfSource:
         raise RobotModelError(f"URDF {str(path)!r} is not well-formed XML: {err}") from None
     if root.tag != "robot":
         raise RobotModelError(f"URDF {str(path)!r} has root element <{root.tag}>, expected <robot>")
-    _validate_with_yourdfpy(path)
+    check_structure(root, str(path))
     check_physics(root, str(path))
     mimics = []
     for joint in root.iter("joint"):
@@ -112,30 +113,6 @@ def check_urdf(path: Path, package_dirs: tuple[str, ...] = ()) -> UrdfSource:
                 )
             )
     return UrdfSource(path=path, package_dirs=package_dirs, mimics=tuple(mimics))
-
-
-def _validate_with_yourdfpy(path: Path) -> None:
-    import yourdfpy
-
-    logger = logging.getLogger("yourdfpy")
-    level = logger.level
-    logger.setLevel(logging.CRITICAL)
-    try:
-        urdf = yourdfpy.URDF.load(
-            str(path), build_scene_graph=False, load_meshes=False, load_collision_meshes=False
-        )
-        valid = urdf.validate()
-    except Exception as err:  # yourdfpy raises many types for bad files
-        raise RobotModelError(f"URDF {str(path)!r} is not a valid URDF: {err}") from None
-    finally:
-        logger.setLevel(level)
-    if not valid:
-        raise RobotModelError(
-            f"URDF {str(path)!r} fails validation (yourdfpy): check joint parents and "
-            "children, and that every joint and link has a name"
-        )
-    if not urdf.robot.joints:
-        raise RobotModelError(f"URDF {str(path)!r} has no joints: nothing to control")
 
 
 def build_model(source: UrdfSource, mimic: bool) -> pin.Model:

@@ -23,6 +23,7 @@ from teleop.control.secondary import (
 from teleop.control.teleop_controller import TeleopController
 from teleop.environment import CompositeEnvironment, Wall
 from teleop.errors import TeleopError
+from teleop.extras import require
 from teleop.observer import HumanTorqueObserver
 from teleop.operator import ImpedanceOperator, ReferencePath
 from teleop.operator.circle_path import CirclePath
@@ -77,6 +78,8 @@ class Scenario:
         your own with ``link.controller_site = "master"``.
         """
         given = config.model  # checked again: the dict may have been changed
+        if given.plant == "mujoco":
+            require("mujoco", 'plant = "mujoco"')
         master = load_arm(given.master, given.task.axes, "master", config.origin)
         slave = load_arm(given.slave, given.task.axes, "slave", config.origin)
         resolved = resolve(config, master, slave)
