@@ -216,7 +216,7 @@ def _sites(tree: Path, out: Path, seconds: float = 5.0) -> str:
         "--watchdog-ms",
         "500",
         "--set",
-        "settling_time_s=2",
+        "settling_time_s=4",
     ]
     site = [sys.executable, "-m", "teleop", "site"]
     slave = subprocess.Popen([*site, "slave", *common, "--listen", "0", "--out",
