@@ -1,3 +1,11 @@
+"""The packet layout (docs/network.md, section 2).
+
+Version 2 of the wire layout: a 40-byte header (the session's two halves after the value
+count) and a 16-byte tag after the payload; the offsets below are that layout's (version 1
+had a 24-byte header and no tag).
+"""
+
+import hmac
 import struct
 
 import numpy as np
@@ -21,18 +29,22 @@ def test_pack_unpack_round_trip_is_bit_exact():
     q = LAYOUT.unpack(LAYOUT.pack(p))
     assert q.seq == p.seq and q.stamp == p.stamp
     assert q.payload.tobytes() == p.payload.tobytes()
-    assert len(LAYOUT.pack(p)) == LAYOUT.nbytes == 24 + 8 * 16
+    assert len(LAYOUT.pack(p)) == LAYOUT.nbytes == 40 + 8 * 16 + 16
 
 
 def test_packed_header_follows_the_documented_offsets():
-    data = LAYOUT.pack(_packet())
+    key = bytes(range(32))
+    data = LAYOUT.pack(_packet(), (0xA1B2, 0xC3D4), key)
     assert data[:4] == b"TLNK"
-    assert data[4] == 1 and data[5] == 3
+    assert data[4] == 2 and data[5] == 3
     assert struct.unpack_from("<H", data, 6)[0] == 16
-    assert struct.unpack_from("<Q", data, 8)[0] == 41
-    assert struct.unpack_from("<d", data, 16)[0] == 12.345
-    values = struct.unpack_from("<16d", data, 24)
+    assert struct.unpack_from("<QQ", data, 8) == (0xA1B2, 0xC3D4)  # the session's halves
+    assert struct.unpack_from("<Q", data, 24)[0] == 41
+    assert struct.unpack_from("<d", data, 32)[0] == 12.345
+    values = struct.unpack_from("<16d", data, 40)
     np.testing.assert_array_equal(values, _packet().payload)
+    # the tag: HMAC-SHA256 of everything before it, its first 16 bytes
+    assert data[168:] == hmac.digest(key, data[:168], "sha256")[:16] and len(data) == 184
 
 
 def test_fields_are_read_back_by_name():
@@ -45,7 +57,7 @@ def test_fields_are_read_back_by_name():
     "mutate, words",
     [
         (lambda b: b"XXXX" + b[4:], "magic"),
-        (lambda b: b[:4] + bytes([2]) + b[5:], "version"),
+        (lambda b: b[:4] + bytes([1]) + b[5:], "version"),
         (lambda b: b[:5] + bytes([9]) + b[6:], "kind"),
         (lambda b: b[:-8], "bytes"),
         (lambda b: b[:10], "header"),

@@ -72,7 +72,9 @@ def test_two_site_processes_match_the_simulated_run(tmp_path):
         assert net["packets"]["lost"] == 0 and net["packets"]["sent"] > 0.9 * RUN_S * 1000
         assert net["watchdog"]["watchdog_fired"] == 0
         assert net["loop"]["deadline_misses"] >= 0 and net["loop"]["ticks"] == RUN_S * 1000 + 1
-    assert merged["net"]["slave"]["rejected"] == sent  # counted and ignored, the run went on
+    # counted and ignored, the run went on (rejected lists every reason: the others are 0)
+    rejected = merged["net"]["slave"]["rejected"]
+    assert {reason: n for reason, n in rejected.items() if n} == sent
     log = RunLog.read(tmp_path / "merged")  # a normal run folder: log, layout and plots
     assert (tmp_path / "merged" / "plots").is_dir()
     # its rows are the master's ticks over the time the slave's log covers on the master's

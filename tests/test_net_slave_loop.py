@@ -2,13 +2,15 @@
 
 No process is started and nothing is paced: each tick the master site sends its state, the
 slave site receives it (loopback delivers at once), controls, logs and advances its plant.
+The two loops share a session agreed beforehand (``loopback_sessions``: a slave acts on
+nothing outside a session, and there is no handshake here).
 """
 
 import numpy as np
 import pytest
 
 from teleop.configs import PairConfig
-from teleop.net.build import ROLES, NetParams, site_loop
+from teleop.net.build import ROLES, NetParams, loopback_sessions, site_loop
 from teleop.net.udp_channel import UdpEndpoint
 from teleop.simulation import Scenario
 from teleop.simulation.run_log import RunLog
@@ -22,9 +24,10 @@ def _site_logs(config: PairConfig, ticks: int):
     a, b = UdpEndpoint(0, None, "127.0.0.1"), UdpEndpoint(0, None, "127.0.0.1")
     try:
         a.peer, b.peer = ("127.0.0.1", b.port), ("127.0.0.1", a.port)
+        sessions = loopback_sessions(Scenario.from_config(config), a, b, NetParams())
         loops = [
-            site_loop(role, Scenario.from_config(config), e, NetParams())
-            for role, e in zip(ROLES, (a, b), strict=True)
+            site_loop(role, Scenario.from_config(config), e, NetParams(), session)
+            for role, e, session in zip(ROLES, (a, b), sessions, strict=True)
         ]
         logs = [RunLog(loop.layout()) for loop in loops]
         for k in range(ticks + 1):

@@ -1,19 +1,25 @@
-"""Packets that cross the link, and their one fixed binary layout (docs/delay.md).
+"""Packets that cross the link, and their one fixed binary layout (docs/network.md).
 
 A packet carries a sequence number, the sender's time stamp and a flat payload of
 float64 values. A :class:`PacketLayout` names the payload's vectors and their sizes, and
-packs a packet into bytes (the same layout for the simulated link and a real socket):
+packs a packet into bytes (the simulated link hands packets over as they are; a socket
+carries these bytes):
 
-    offset  size  type      field
-    0       4     bytes     magic b"TLNK"
-    4       1     uint8     version (1)
-    5       1     uint8     kind (which layout: master state, slave force, ...)
-    6       2     uint16    count: number of float64 values in the payload
-    8       8     uint64    sequence number
-    16      8     float64   sender's time stamp [s]
-    24      8 n   float64   payload, the layout's vectors in order
+    offset    size  type      field
+    0         4     bytes     magic b"TLNK"
+    4         1     uint8     version (2)
+    5         1     uint8     kind (which layout: master state, slave force, ...)
+    6         2     uint16    count: number of float64 values in the payload
+    8         8     uint64    master's session half (random, chosen by the master)
+    16        8     uint64    slave's session half (random, chosen by the slave; 0 in a hello)
+    24        8     uint64    sequence number
+    32        8     float64   sender's time stamp [s]
+    40        8 n   float64   payload, the layout's vectors in order
+    40 + 8 n  16    bytes     tag: HMAC-SHA256 of the bytes before it, truncated
+                              (:mod:`teleop.link.auth`)
 
-All little-endian, no padding: ``struct`` format ``"<4sBBHQd"`` then ``"<{n}d"``.
+All little-endian, no padding: ``struct`` format ``"<4sBBHQQQd"``, then ``"<{n}d"``, then
+the tag. Version 1 (no session, no tag) is refused as ``wrong_version``.
 """
 
 from __future__ import annotations
@@ -25,10 +31,12 @@ from typing import NamedTuple
 import numpy as np
 
 from teleop.errors import TeleopError, listing
+from teleop.link.auth import TAG_SIZE, tag
 
 MAGIC = b"TLNK"
-VERSION = 1
-HEADER = struct.Struct("<4sBBHQd")
+VERSION = 2  # 2: session halves and the tag (docs/network.md, section 2)
+HEADER = struct.Struct("<4sBBHQQQd")
+NO_SESSION = (0, 0)  # the session halves of a packet outside a session
 
 
 class PacketError(TeleopError):
@@ -90,8 +98,8 @@ class PacketLayout:
 
     @property
     def nbytes(self) -> int:
-        """Size of a packed packet [bytes]."""
-        return HEADER.size + 8 * self.size
+        """Size of a packed packet [bytes]: header, payload and tag."""
+        return HEADER.size + 8 * self.size + TAG_SIZE
 
     def slices(self) -> dict[str, slice]:
         """Where each named vector sits in the payload."""
@@ -134,18 +142,33 @@ class PacketLayout:
         payload = packet.payload
         return {name: payload[sl] for name, sl in self._slices.items()}
 
-    def pack(self, packet: Packet) -> bytes:
-        """The packet as bytes (layout in the module docstring)."""
+    def pack(
+        self, packet: Packet, session: tuple[int, int] = NO_SESSION, key: bytes | None = None
+    ) -> bytes:
+        """The packet as bytes (layout in the module docstring).
+
+        Args:
+            packet: The packet.
+            session: The (master, slave) session halves written in the header.
+            key: The MAC key of the packet's direction; None writes a zero tag (tests).
+        """
         if packet.payload.shape != (self.size,):
             raise PacketError(f"payload of {packet.payload.shape} does not fit ({self.size},)")
-        header = HEADER.pack(MAGIC, VERSION, self.kind, self.size, packet.seq, packet.stamp)
-        return header + np.ascontiguousarray(packet.payload, dtype="<f8").tobytes()
+        body = (
+            HEADER.pack(MAGIC, VERSION, self.kind, self.size, *session, packet.seq, packet.stamp)
+            + np.ascontiguousarray(packet.payload, dtype="<f8").tobytes()
+        )
+        return body + (bytes(TAG_SIZE) if key is None else tag(key, body))
 
     def unpack(self, data: bytes) -> Packet:
-        """A packet from bytes; :class:`PacketError` names what does not match."""
+        """A packet from bytes; :class:`PacketError` names what does not match.
+
+        Only the layout is checked: the session and the tag are the receiver's
+        (:mod:`teleop.link.session`).
+        """
         if len(data) < HEADER.size:
             raise PacketError(f"packet of {len(data)} bytes is shorter than its header")
-        magic, version, kind, count, seq, stamp = HEADER.unpack_from(data)
+        magic, version, kind, count, _, _, seq, stamp = HEADER.unpack_from(data)
         if magic != MAGIC:
             raise PacketError(f"packet magic {magic!r} is not {MAGIC!r}")
         if version != VERSION:

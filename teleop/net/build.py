@@ -6,8 +6,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from teleop.link.auth import LinkKeys
 from teleop.link.channel import Link
+from teleop.link.session import LinkSession, agreed_pair
 from teleop.link.simulated_channel import ChannelParams
+from teleop.net.link_guards import link_guards
 from teleop.net.master_loop import MasterLoop
 from teleop.net.site_loop import SiteLoop
 from teleop.net.slave_loop import SlaveLoop
@@ -36,6 +39,7 @@ class NetParams:
         rate_hz: Packets per second each site sends [Hz], or None: one at every control
             tick (a rate below the control rate sends at the ticks where a new packet
             period has begun, and the receiver holds the newest).
+        key: The link's secret (``--key-file``), or None: an unauthenticated link.
     """
 
     master_to_slave: ChannelParams = ChannelParams()
@@ -44,6 +48,7 @@ class NetParams:
     passivity: str = "none"
     watchdog: WatchdogParams = field(default_factory=WatchdogParams)
     rate_hz: float | None = None
+    key: bytes | None = field(default=None, repr=False)  # never printed nor in a summary
 
     def block(self) -> dict:
         """The summary's description of the impairments and the passivity layer."""
@@ -72,10 +77,11 @@ def warm_up(config, net: NetParams, ticks: int = 10) -> None:
     a, b = UdpEndpoint(0, None, "127.0.0.1"), UdpEndpoint(0, None, "127.0.0.1")
     try:
         a.peer, b.peer = ("127.0.0.1", b.port), ("127.0.0.1", a.port)
-        quiet = NetParams(passivity=net.passivity, watchdog=net.watchdog)
+        quiet = NetParams(passivity=net.passivity, watchdog=net.watchdog, key=net.key)
+        sessions = loopback_sessions(Scenario.from_config(config), a, b, quiet)
         loops = [
-            _build(role, Scenario.from_config(config), e, quiet)
-            for role, e in zip(ROLES, (a, b), strict=True)
+            _build(role, Scenario.from_config(config), e, quiet, session)
+            for role, e, session in zip(ROLES, (a, b), sessions, strict=True)
         ]
         logs = [RunLog(loop.layout()) for loop in loops]
         for k in range(ticks):
@@ -94,17 +100,29 @@ def _observer(scenario: Scenario):
     return scenario.controller.observer
 
 
-def site_loop(role: str, scenario: Scenario, endpoint: UdpEndpoint, net: NetParams) -> SiteLoop:
+def loopback_sessions(scenario: Scenario, master: UdpEndpoint, slave: UdpEndpoint,
+                      net: NetParams) -> tuple[LinkSession, LinkSession]:  # fmt: skip
+    """A master's and a slave's session already agreed, for two loops of one process."""
+    rate_hz = 1.0 / scenario.simulator.control_dt
+    forces = force_codec(scenario.master.task_dim).layout
+    where = [("127.0.0.1", e.port) for e in (master, slave)]
+    return agreed_pair(LinkKeys(net.key), rate_hz, net.watchdog.watchdog_s, forces, *where)
+
+
+def site_loop(role: str, scenario: Scenario, endpoint: UdpEndpoint, net: NetParams,
+              session: LinkSession | None = None) -> SiteLoop:  # fmt: skip
     """The loop of the master or the slave site of ``scenario`` over ``endpoint``, warmed up.
 
     The observer moves from the controller to the master site (as in the simulated split);
-    each site applies the channel model to what it receives.
+    each site applies the channel model to what it receives. ``session``: one already
+    agreed (:func:`loopback_sessions`), or None: the site's own, agreed in the handshake.
     """
     warm_up(scenario.config, net)
-    return _build(role, scenario, endpoint, net)
+    return _build(role, scenario, endpoint, net, session)
 
 
-def _build(role: str, scenario: Scenario, endpoint: UdpEndpoint, net: NetParams) -> SiteLoop:
+def _build(role: str, scenario: Scenario, endpoint: UdpEndpoint, net: NetParams,
+           session: LinkSession | None = None) -> SiteLoop:  # fmt: skip
     controller = scenario.controller
     observer = _observer(scenario)
     controller.observer = None
@@ -114,9 +132,26 @@ def _build(role: str, scenario: Scenario, endpoint: UdpEndpoint, net: NetParams)
     rng_ms, rng_sm = (np.random.default_rng(s) for s in np.random.SeedSequence(net.seed).spawn(2))
     sending = ChannelParams(rate_hz=net.rate_hz)  # the sender's end: its packet rate only
     slave_rx = role == "slave"
+    # the session and the checks of what each channel receives (teleop.net.link_guards)
+    peer = endpoint.peer if slave_rx else None
+    guards = link_guards(role, scenario, states.layout, forces.layout, net, peer, session)
     link = Link(
-        UdpChannel(endpoint, states, net.master_to_slave if slave_rx else sending, rng_ms),
-        UdpChannel(endpoint, forces, sending if slave_rx else net.slave_to_master, rng_sm),
+        UdpChannel(
+            endpoint,
+            states,
+            net.master_to_slave if slave_rx else sending,
+            rng_ms,
+            session=guards.session,
+            checks=guards.state_checks,
+        ),
+        UdpChannel(
+            endpoint,
+            forces,
+            sending if slave_rx else net.slave_to_master,
+            rng_sm,
+            session=guards.session,
+            checks=guards.force_checks,
+        ),
     )
     saturate = scenario.config.model.saturate_torques
     table = scenario.config.model.link  # its [link.tdpa] and [link.tank] parameters

@@ -220,7 +220,8 @@ class SiteLoop(ABC):
                 "late_dropped": stats.late_dropped,
                 "send_errors": self.endpoint.send_errors,
             },
-            "rejected": rx.rejects()._asdict(),
+            "rejected": rx.rejects()._asdict(),  # by reason: teleop.net.udp_channel
+            "session": rx.session.summary(),  # authenticated, sessions taken, id (link.session)
             "one_way_min_s": None if math.isinf(self.one_way_min_s) else self.one_way_min_s,
             "exit": {"status": status, "message": message},
             "ros2": None

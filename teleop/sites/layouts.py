@@ -23,7 +23,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from teleop.link.packet import Packet, PacketLayout
+from teleop.link.packet import NO_SESSION, Packet, PacketLayout
 from teleop.robot.robot_state import RobotState
 
 STATE_KIND = 1
@@ -87,10 +87,12 @@ class MessageCodec:
         """Size of a packed packet [bytes]."""
         return self.layout.nbytes
 
-    def pack(self, packet: Packet) -> bytes:
-        """The packet, its message encoded, as bytes."""
+    def pack(
+        self, packet: Packet, session: tuple[int, int] = NO_SESSION, key: bytes | None = None
+    ) -> bytes:
+        """The packet, its message encoded, as bytes (``session``, ``key``: as PacketLayout's)."""
         payload = self.encode(packet.payload)
-        return self.layout.pack(self.layout.packet(packet.seq, packet.stamp, payload))
+        return self.layout.pack(self.layout.packet(packet.seq, packet.stamp, payload), session, key)
 
     def unpack(self, data: bytes) -> Packet:
         """A packet with its message from bytes (:class:`PacketError` on a mismatch)."""
