@@ -42,6 +42,13 @@ def add_parser(sub) -> None:
     p.add_argument("--peer", help="master: the slave site's HOST:PORT")
     p.add_argument("--listen", type=int, default=None, help="local UDP port (master: any)")
     p.add_argument("--host", default="0.0.0.0", help="local address to bind")
+    p.add_argument(
+        "--key-file",
+        default=None,
+        metavar="FILE",
+        help="the link's secret (random bytes or hex, readable by its owner only; the same "
+        "file at both sites): every packet is authenticated (docs/network.md, section 9)",
+    )
     p.add_argument("--duration", type=float, default=None, help="run time [s]")
     p.add_argument("--out", default=None, help="output folder (default: a new one under runs/)")
     add_set_option(p)
@@ -169,8 +176,10 @@ def run(args: argparse.Namespace) -> int:
     _renice(args.nice)  # (first: the config, the robots and the kernels load at the new policy)
     _realtime(args.realtime)
     config = _site_config(args)
-    net = net_params(args, getattr(config.model, "link", None), config["control_rate_hz"])
     config_file = Path(args.config) if Path(args.config).is_file() else None
+    table = getattr(config.model, "link", None)
+    here = None if config_file is None else config_file.parent  # a relative key_file's folder
+    net = net_params(args, table, config["control_rate_hz"], here)
     folder = OutputFolder.check(args.out, f"{config['name']}-{args.role}", config_file, args.force)
     scenario = Scenario.from_config(config)
     outcome = _run_site(args, scenario, peer, net, float(config["duration_s"]))
@@ -224,6 +233,8 @@ def _run_site(
         loop = site_loop(args.role, scenario, endpoint, net)
         if args.ros2:
             loop.publisher = JointStatePublisher(args.role, loop.robot.joint_names, args.ros2_every)
+        if net.key is None:  # one line: the sites still run (loopback), unauthenticated
+            print(f"teleop site {args.role}: {unauthenticated(endpoint.port)}", flush=True)
         print(
             f"teleop site {args.role}: UDP port {endpoint.port}, waiting for the peer", flush=True
         )
@@ -231,6 +242,15 @@ def _run_site(
             return loop.run(duration_s, stop, on_start=_running(args.role))
     finally:
         endpoint.close()
+
+
+def unauthenticated(port: int) -> str:
+    """The line a site without a key prints."""
+    return (
+        f"the link is unauthenticated (no --key-file or [link] key_file): anyone who can reach "
+        f"UDP port {port} can forge packets; give both sites a key beyond loopback "
+        "(docs/network.md, section 9)"
+    )
 
 
 def _write_site_run(folder: OutputFolder, record: SiteRecord, outcome: SiteRun) -> Path:

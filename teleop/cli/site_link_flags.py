@@ -3,29 +3,33 @@
 Each of ``--delay-ms``, ``--jitter-ms``, ``--jitter``, ``--loss``, ``--seed`` and
 ``--passivity`` overrides the table's key; the table's burst loss (Gilbert-Elliott) is applied
 with the rest of the impairment on the receiving side, and its packet rate ``rate_hz`` by the
-sender (docs/network.md).
+sender (docs/network.md). ``--key-file`` overrides ``key_file``: the link's secret.
 """
 
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
 from pydantic import ValidationError
 
 from teleop.configs.link_config import LinkConfig
 from teleop.errors import ConfigError
+from teleop.link.auth import read_key
 from teleop.link.simulated_channel import ChannelParams
 from teleop.net.build import NetParams
 from teleop.net.watchdog import WatchdogParams
 
 
-def net_params(args: argparse.Namespace, table=None, control_rate_hz: float = 1000.0) -> NetParams:
-    """The impairments, packet rate, passivity layer and watchdog: the flags, else the table.
+def net_params(args: argparse.Namespace, table=None, control_rate_hz: float = 1000.0,
+               config_dir: Path | None = None) -> NetParams:  # fmt: skip
+    """The impairments, packet rate, passivity layer, watchdog and key: the flags, else the table.
 
     Args:
         args: The command's flags.
         table: The config's ``[link]`` table (a ``LinkConfig``), or None.
         control_rate_hz: The sites' control rate [Hz]: a ``rate_hz`` equal to it is no limit.
+        config_dir: The config file's folder (a relative ``key_file`` is read from there).
     """
     delay = _directions(args.delay_ms, table, "delay_ms")
     jitter = _directions(args.jitter_ms, table, "jitter_ms")
@@ -40,7 +44,25 @@ def net_params(args: argparse.Namespace, table=None, control_rate_hz: float = 10
     ]
     seed = _scalar(_checked(args.seed, "seed"), table, "seed", 0)
     passivity = _scalar(args.passivity, table, "passivity", "none")
-    return NetParams(params[0], params[1], seed, passivity, watchdog_params(args), rate)
+    key = link_key(getattr(args, "key_file", None), table, config_dir)
+    return NetParams(params[0], params[1], seed, passivity, watchdog_params(args), rate, key)
+
+
+def link_key(flag: str | None, table, config_dir: Path | None = None) -> bytes | None:
+    """The link's secret: ``--key-file``, else the table's ``key_file``, else None (no key).
+
+    A relative ``key_file`` is read from the config file's folder (``config_dir``; None:
+    the current one). A bad file is one line naming it (:func:`~teleop.link.auth.read_key`).
+    """
+    if flag is not None:
+        return read_key(flag, "--key-file")
+    name = None if table is None else table.key_file
+    if name is None:
+        return None
+    path = Path(name).expanduser()
+    if not path.is_absolute() and config_dir is not None:
+        path = config_dir / path
+    return read_key(path, "link.key_file")
 
 
 def watchdog_params(args: argparse.Namespace) -> WatchdogParams:

@@ -98,6 +98,11 @@ class LinkConfig(Section):
     passivity: Literal["none", "tdpa", "tank"] = "none"
     tank: TankConfig = TankConfig()
     tdpa: TdpaConfig = TdpaConfig()
+    key_file: str | None = Field(
+        None,
+        description="file of the link's secret, relative to the config's folder (teleop site; "
+        "--key-file overrides it; docs/network.md, section 9)",
+    )
 
     def direction(self, key: str, index: int) -> float:
         """A per-direction value (index 0: master -> slave, 1: slave -> master)."""
