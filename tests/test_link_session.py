@@ -179,6 +179,9 @@ def test_a_strangers_first_packet_takes_no_slot_and_the_master_then_connects(end
 def test_a_restarted_master_is_let_in_once_the_first_is_quiet(ends):
     first, slave = ends()
     _connected(first, slave)
+    force = 300  # the slave's packets to the first master: more than a jump allows at once
+    for seq in range(force):
+        slave.out.send(0.0, FORCE.compose(seq, 1e-3 * seq, f1=[0.0, 0.0], energy=0.0))
     second = Master(slave.endpoint.port)
     try:
         second.send(-1.0)  # while the first is live: not answered
@@ -194,6 +197,9 @@ def test_a_restarted_master_is_let_in_once_the_first_is_quiet(ends):
         assert slave.session.summary()["sessions"] == 2 and slave.inc.wire_lost == 0
         first.send(0.003)  # the old master's packets are now another session's
         _refused(slave.inc, "wrong_session")
+        # the slave numbers on (its loop's count): the new master's window starts at the answer
+        slave.out.send(0.0, FORCE.compose(force, 0.3, f1=[1.0, 0.0], energy=0.0))
+        assert _poll(second.inc, lambda rx: rx.seq == force).payload[0] == 1.0
     finally:
         second.endpoint.close()
 

@@ -7,10 +7,12 @@ and the direction (:class:`~teleop.link.auth.LinkKeys`), and come from one addre
 1. The master picks its half m and, while it waits, sends *hellos*: state packets with a
    negative stamp, halves (m, 0), tagged with the hello key.
 2. The slave answers an authentic hello whose values pass the checks with an *answer*: a
-   force packet of zeros, stamp -1, halves (m, s) with s its own random half, tagged with
-   the session's slave -> master key. It keeps (m, s) pending, pinned to the hello's address.
+   force packet of zeros, stamp -1, halves (m, s) with s its own random half, numbered with
+   the slave's next sequence number, tagged with the session's slave -> master key. It keeps
+   (m, s) pending, pinned to the hello's address, its window starting at the hello's number.
 3. The master takes the first authentic answer that carries its half: the session (m, s),
-   pinned to the answer's address. Its state packets carry (m, s).
+   pinned to the answer's address, its window starting at the answer's number (a slave that
+   served another master before counts on from there). Its state packets carry (m, s).
 4. The slave's first authentic state packet of a pending session makes it the session (its
    loop starts there); only then does a packet act on the slave.
 
@@ -185,8 +187,10 @@ class MasterSession(LinkSession):
         """An answer makes the session (and reaches the loop as a handshake), else the base."""
         if screened.step != "answer":
             return super().admit(screened, seq, t)
-        if screened.agreed is not self.current:
-            self.take(screened.agreed, t)
+        a = screened.agreed
+        if a is not self.current:  # the slave's packets are numbered on from the answer's
+            a.window = ReplayWindow(self.rate_hz, seq - 1, t)
+            self.take(a, t)
         self.handshakes += 1
         return HANDSHAKE, None
 
@@ -209,6 +213,14 @@ class SlaveSession(LinkSession):
         self.answer_layout, self.allowed = answer_layout, allowed
         self.pending: OrderedDict[int, Agreed] = OrderedDict()
         self._zeros = np.zeros(answer_layout.size)
+        self._next_seq = 0  # the number of the slave's next packet (an answer's number)
+
+    def seal(self, layout: PacketLayout, packet: Packet) -> bytes | None:
+        """As the base; the packet's number is remembered (the next answer's is after it)."""
+        data = super().seal(layout, packet)
+        if data is not None:
+            self._next_seq = packet.seq + 1
+        return data
 
     def _quiet(self, t: float) -> bool:
         """No session yet, or none of its packets for longer than ``quiet_s`` at t [s]."""
@@ -263,7 +275,7 @@ class SlaveSession(LinkSession):
             while len(self.pending) > PENDING_MAX:
                 self.pending.popitem(last=False)
         self.handshakes += 1
-        answer = Packet(0, ANSWER_STAMP, self._zeros)
+        answer = Packet(self._next_seq, ANSWER_STAMP, self._zeros)
         return self.answer_layout.pack(answer, a.halves, a.tx_key)
 
 
