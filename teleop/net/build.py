@@ -10,7 +10,7 @@ from teleop.link.auth import LinkKeys
 from teleop.link.channel import Link
 from teleop.link.session import LinkSession, agreed_pair
 from teleop.link.simulated_channel import ChannelParams
-from teleop.net.link_guards import link_guards
+from teleop.net.link_guards import Guards, link_guards
 from teleop.net.master_loop import MasterLoop
 from teleop.net.site_loop import SiteLoop
 from teleop.net.slave_loop import SlaveLoop
@@ -121,6 +121,24 @@ def site_loop(role: str, scenario: Scenario, endpoint: UdpEndpoint, net: NetPara
     return _build(role, scenario, endpoint, net, session)
 
 
+def _udp_link(role: str, endpoint: UdpEndpoint, states, forces, net: NetParams,
+              guards: Guards) -> Link:  # fmt: skip
+    """Both channels over the site's endpoint: the impairment on the receiving one only."""
+    rng_ms, rng_sm = (np.random.default_rng(s) for s in np.random.SeedSequence(net.seed).spawn(2))
+    sending = ChannelParams(rate_hz=net.rate_hz)  # the sender's end: its packet rate only
+    slave_rx = role == "slave"
+    ms = net.master_to_slave if slave_rx else sending
+    sm = sending if slave_rx else net.slave_to_master
+    return Link(
+        UdpChannel(
+            endpoint, states, ms, rng_ms, session=guards.session, checks=guards.state_checks
+        ),
+        UdpChannel(
+            endpoint, forces, sm, rng_sm, session=guards.session, checks=guards.force_checks
+        ),
+    )
+
+
 def _build(role: str, scenario: Scenario, endpoint: UdpEndpoint, net: NetParams,
            session: LinkSession | None = None) -> SiteLoop:  # fmt: skip
     controller = scenario.controller
@@ -129,30 +147,10 @@ def _build(role: str, scenario: Scenario, endpoint: UdpEndpoint, net: NetParams,
     master = scenario.master
     states = state_codec(master.update(scenario.q1_0, np.zeros(master.nv)))
     forces = force_codec(master.task_dim)
-    rng_ms, rng_sm = (np.random.default_rng(s) for s in np.random.SeedSequence(net.seed).spawn(2))
-    sending = ChannelParams(rate_hz=net.rate_hz)  # the sender's end: its packet rate only
-    slave_rx = role == "slave"
     # the session and the checks of what each channel receives (teleop.net.link_guards)
-    peer = endpoint.peer if slave_rx else None
+    peer = endpoint.peer if role == "slave" else None
     guards = link_guards(role, scenario, states.layout, forces.layout, net, peer, session)
-    link = Link(
-        UdpChannel(
-            endpoint,
-            states,
-            net.master_to_slave if slave_rx else sending,
-            rng_ms,
-            session=guards.session,
-            checks=guards.state_checks,
-        ),
-        UdpChannel(
-            endpoint,
-            forces,
-            sending if slave_rx else net.slave_to_master,
-            rng_sm,
-            session=guards.session,
-            checks=guards.force_checks,
-        ),
-    )
+    link = _udp_link(role, endpoint, states, forces, net, guards)
     saturate = scenario.config.model.saturate_torques
     table = scenario.config.model.link  # its [link.tdpa] and [link.tank] parameters
     tdpa, tank = (None, None) if table is None else (tdpa_params(table), tank_params(table))
