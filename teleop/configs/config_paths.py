@@ -20,6 +20,8 @@ import copy
 import os
 from pathlib import Path
 
+from teleop.user_files import is_file
+
 #: The keys whose values name files: (section, key, always a path).
 PATH_KEYS = (("master", "urdf", False), ("slave", "urdf", False), ("operator", "csv", True))
 
@@ -57,7 +59,7 @@ def _looks_like_path(value: str, base: Path) -> bool:
     seps = {os.sep, "/"} | ({os.altsep} if os.altsep else set())
     if value.endswith(".urdf") or value.startswith("~") or any(s in value for s in seps):
         return True
-    return (base / value).is_file()
+    return is_file(base / value)
 
 
 def _absolute(value: str, base: Path) -> Path:
@@ -65,6 +67,6 @@ def _absolute(value: str, base: Path) -> Path:
     if path.is_absolute():
         return Path(os.path.normpath(path))
     beside = Path(os.path.normpath(base.absolute() / path))
-    if not beside.exists() and path.exists():  # named from the current folder, as before
+    if not os.path.exists(beside) and os.path.exists(path):  # from the current folder, as before
         return Path(os.path.normpath(path.absolute()))
     return beside

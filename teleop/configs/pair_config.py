@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import tomllib
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -16,9 +15,12 @@ from teleop.configs.config_model import PairConfigModel
 from teleop.configs.config_paths import absolute_paths
 from teleop.configs.overrides import with_changes
 from teleop.errors import ConfigError, listing
+from teleop.user_files import MiB, is_file, read_toml
 
 #: Every key a config may hold, with its type, unit and range (see :mod:`config_model`).
 SCHEMA = PairConfigModel
+#: The most a config file may hold [bytes] (the shipped ones hold a few KiB).
+CONFIG_LIMIT = 4 * MiB
 
 
 @dataclass(frozen=True)
@@ -64,23 +66,19 @@ class PairConfig:
     def load(cls, name_or_path: str | Path) -> PairConfig:
         """Load a shipped config by name (``"paper"``) or a TOML file by path.
 
-        Relative paths in the file are read from the file's folder.
+        Relative paths in the file are read from the file's folder. The file must be a
+        regular file of at most :data:`CONFIG_LIMIT` bytes.
         """
         path = Path(name_or_path)
         shipped = shipped_configs()
-        if not path.is_file():
+        if not is_file(path):
             if str(name_or_path) not in shipped:
                 raise ConfigError(
                     f"config {str(name_or_path)!r} is neither a TOML file nor a shipped config; "
                     f"shipped configs: {listing(shipped)}"
                 )
             path = shipped[str(name_or_path)]
-        try:
-            raw = tomllib.loads(path.read_text())
-        except (tomllib.TOMLDecodeError, UnicodeDecodeError) as err:
-            raise ConfigError(f"config {str(path)!r} is not valid TOML: {err}") from None
-        except OSError as err:
-            raise ConfigError(f"cannot read config {str(path)!r}: {err.strerror}") from None
+        raw = read_toml(path, f"config {str(path)!r}", CONFIG_LIMIT)
         return cls.from_dict(raw, str(path), base=path.parent)
 
     @property

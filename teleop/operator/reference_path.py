@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from teleop.errors import ConfigError
+from teleop.user_files import read_text
 
 
 class ReferencePath:
@@ -41,11 +42,15 @@ class ReferencePath:
 
     @classmethod
     def from_csv(cls, path: str | Path, interpolation: str = "linear") -> ReferencePath:
-        """Read a CSV with columns t, x_0, ..., x_{m-1} (a header row is allowed)."""
-        try:
-            data = np.genfromtxt(path, delimiter=",", comments="#", skip_header=0)
-        except OSError as err:
-            raise ConfigError(f"cannot read operator path {str(path)!r}: {err}") from None
+        """Read a CSV with columns t, x_0, ..., x_{m-1} (a header row is allowed).
+
+        A regular file of at most :data:`~teleop.simulation.operator_csv.OPERATOR_CSV_LIMIT`
+        bytes (:func:`~teleop.user_files.read_text`).
+        """
+        from teleop.simulation.operator_csv import OPERATOR_CSV_LIMIT
+
+        text = read_text(path, f"operator path {str(path)!r}", OPERATOR_CSV_LIMIT)
+        data = np.genfromtxt(text.splitlines(), delimiter=",", comments="#", skip_header=0)
         data = data[~np.isnan(data).any(axis=1)] if data.ndim == 2 else data
         if data.ndim != 2 or data.shape[1] < 2:
             raise ConfigError(f"operator path {str(path)!r} needs columns t, x_0, ...")

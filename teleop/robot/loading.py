@@ -16,6 +16,7 @@ from teleop.robot.urdf_loading import (
     packaged_urdfs,
     resolve_urdf_path,
 )
+from teleop.user_files import is_file
 
 
 def load_robot(
@@ -41,8 +42,8 @@ def load_robot(
         RobotModelError: the spec names no file, shipped URDF or example-robot-data robot.
     """
     text = str(spec)
-    is_file = Path(text).expanduser().is_file() or text.endswith(".urdf")
-    if is_file or text in packaged_urdfs():
+    named_file = is_file(Path(text).expanduser()) or text.endswith(".urdf")
+    if named_file or text in packaged_urdfs():
         if frame is None:
             frame = default_frame(build_model(check_urdf(resolve_urdf_path(text)), mimic=False))
         return Robot.from_urdf(

@@ -22,9 +22,13 @@ import numpy as np
 import pinocchio as pin
 
 from teleop.catalog import packaged_urdfs
-from teleop.errors import RobotModelError, listing
+from teleop.errors import ConfigError, RobotModelError, listing
 from teleop.robot.urdf_checks import check_physics
 from teleop.robot.urdf_structure import check_structure
+from teleop.user_files import MiB, is_file, read_bytes, what_is
+
+#: The most a URDF file may hold [bytes] (the meshes it names are files of their own).
+URDF_LIMIT = 32 * MiB
 
 
 @dataclass(frozen=True)
@@ -61,13 +65,14 @@ def resolve_urdf_path(path_or_name: str | Path) -> Path:
         RobotModelError: neither a file nor a shipped URDF name.
     """
     path = Path(path_or_name).expanduser()
-    if path.is_file():
+    if is_file(path):
         return path.resolve()
     shipped = packaged_urdfs()
     if str(path_or_name) in shipped:
         return shipped[str(path_or_name)]
-    if path.exists():
-        raise RobotModelError(f"URDF path {str(path)!r} is not a file")
+    found = what_is(path)
+    if found is not None:
+        raise RobotModelError(f"URDF path {str(path)!r} is {found}, not a file; give a .urdf file")
     raise RobotModelError(
         f"URDF file {str(path)!r} not found; give a path to a .urdf file or one of the "
         f"shipped URDFs: {listing(shipped)}"
@@ -93,7 +98,9 @@ def check_urdf(path: Path, package_dirs: tuple[str, ...] = ()) -> UrdfSource:
             physically invalid (:func:`check_physics`).
     """
     try:
-        root = ET.parse(path).getroot()
+        root = ET.fromstring(read_bytes(path, f"URDF {str(path)!r}", URDF_LIMIT))
+    except ConfigError as err:
+        raise RobotModelError(str(err)) from None
     except ET.ParseError as err:
         raise RobotModelError(f"URDF {str(path)!r} is not well-formed XML: {err}") from None
     if root.tag != "robot":

@@ -3,17 +3,24 @@
 from __future__ import annotations
 
 import csv
+import io
+import itertools
 import math
 from pathlib import Path
 
 from teleop.configs.config_errors import where_note
 from teleop.errors import ConfigError
+from teleop.user_files import MiB, read_text
+
+#: The most an operator path CSV may hold [bytes] (a 1 kHz path of 10 min is about 20 MiB).
+OPERATOR_CSV_LIMIT = 32 * MiB
 
 
 def check_operator_csv(path: str | Path, k: int, source: str = "<dict>") -> None:
     """Check a CSV of t [s], x_0 .. x_{k-1} [m]: rectangular, finite, times increasing.
 
-    An optional header row and ``#`` comment lines are allowed.
+    An optional header row and ``#`` comment lines are allowed. The file must be a regular
+    file of at most :data:`OPERATOR_CSV_LIMIT` bytes (not a device or a FIFO).
 
     Args:
         path: The CSV file.
@@ -24,21 +31,15 @@ def check_operator_csv(path: str | Path, k: int, source: str = "<dict>") -> None
         ConfigError: one line naming the file, the line and what is wrong.
     """
     name = f"operator.csv {str(path)!r}{where_note(source)}"
-    try:
-        text = Path(path).read_text()
-    except OSError as err:
-        raise ConfigError(f"cannot read {name}: {err.strerror}") from None
-    except UnicodeDecodeError as err:
-        raise ConfigError(f"cannot read {name}: not text ({err.reason})") from None
-    rows = [
+    text = read_text(path, name, OPERATOR_CSV_LIMIT)
+    rows = (
         (n, row)
-        for n, row in enumerate(csv.reader(text.splitlines()), start=1)
+        for n, row in enumerate(csv.reader(io.StringIO(text)), start=1)
         if row and not row[0].lstrip().startswith("#")
-    ]
-    if rows and not _numeric(rows[0][1][0]):
-        rows = rows[1:]  # a header row
-    if not rows:
-        raise ConfigError(f"{name} holds no rows of t, x_0 .. x_{k - 1}")
+    )
+    first = next(rows, None)
+    if first is not None and _numeric(first[1][0]):
+        rows = itertools.chain([first], rows)  # (else a header row, skipped)
     last_t = -math.inf
     for n, row in rows:
         if len(row) != k + 1:
@@ -51,6 +52,8 @@ def check_operator_csv(path: str | Path, k: int, source: str = "<dict>") -> None
         if values[0] <= last_t:
             raise ConfigError(f"{name} line {n}: times must increase, got t = {values[0]}")
         last_t = values[0]
+    if last_t == -math.inf:
+        raise ConfigError(f"{name} holds no rows of t, x_0 .. x_{k - 1}")
 
 
 def _numeric(text: str) -> bool:

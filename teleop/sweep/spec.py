@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import itertools
 import math
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -31,11 +30,14 @@ from teleop.catalog import shipped_sweeps
 from teleop.configs.config_paths import absolute_path_at, absolute_paths
 from teleop.configs.config_types import plain_name
 from teleop.errors import ConfigError, listing
+from teleop.user_files import MiB, is_file, read_toml, resolved
 
 #: The keys of a spec that are not config overrides.
 RESERVED = ("name", "base", "axes", "samples", "seed", "plot")
 MAX_POINTS = 100_000  # points of one sweep at most (each one a run folder)
 PLOT_KEYS = ("x", "y", "by", "metric")
+#: The most a spec file (and a sweep folder's ``sweep.toml``) may hold [bytes].
+SPEC_LIMIT = 16 * MiB
 
 
 @dataclass(frozen=True)
@@ -94,7 +96,7 @@ class SweepSpec:
     def load(cls, name_or_path: str | Path) -> SweepSpec:
         """Read a spec file, or a shipped spec by name (``teleop/configs/sweeps/NAME.toml``)."""
         path = Path(name_or_path)
-        if not path.is_file():
+        if not is_file(path):
             shipped = shipped_sweeps()
             if str(name_or_path) not in shipped:
                 raise ConfigError(
@@ -102,12 +104,7 @@ class SweepSpec:
                     f"sweep; shipped sweeps: {listing(shipped)}"
                 )
             path = shipped[str(name_or_path)]
-        try:
-            raw = tomllib.loads(path.read_text())
-        except (tomllib.TOMLDecodeError, UnicodeDecodeError) as err:
-            raise ConfigError(f"sweep spec {str(path)!r} is not valid TOML: {err}") from None
-        except OSError as err:
-            raise ConfigError(f"cannot read sweep spec {str(path)!r}: {err.strerror}") from None
+        raw = read_toml(path, f"sweep spec {str(path)!r}", SPEC_LIMIT)
         return cls.from_dict(raw, str(path), default_name=path.stem)
 
     @classmethod
@@ -119,7 +116,7 @@ class SweepSpec:
             raise ConfigError(f"{where}: give base = a shipped config name, a TOML file or a table")
         if isinstance(base, str) and source != "<dict>" and not Path(base).is_absolute():
             beside = Path(source).parent / base
-            base = str(beside) if beside.is_file() else base
+            base = str(beside) if is_file(beside) else base
         folder = spec_folder(source)
         if isinstance(base, dict):
             base = absolute_paths(base, folder)
@@ -195,8 +192,8 @@ def spec_folder(source: str) -> Path:
 
 def resolved_base(base: str | dict) -> str | dict:
     """A base that is a file as its absolute path; a shipped name or a table as it is."""
-    if isinstance(base, str) and Path(base).is_file():
-        return str(Path(base).resolve())
+    if isinstance(base, str) and is_file(base):
+        return str(resolved(base, f"base {base!r}"))
     return base
 
 
