@@ -82,13 +82,12 @@ def resolved(path: str | Path, name: str) -> Path:
     try:
         real = Path(path).expanduser().resolve()
         os.lstat(real)  # (resolve is not strict: a name too long comes out here)
-    except FileNotFoundError:
-        return real
     except RuntimeError:  # (Python < 3.13: a loop of links)
         raise ConfigError(f"{name} is {PATH_ERRORS[errno.ELOOP]}; give another path") from None
     except OSError as err:
-        raise ConfigError(f"{name} is {why(err)}; give another path") from None
-    return real
+        if err.errno in PATH_ERRORS:
+            raise ConfigError(f"{name} is {why(err)}; give another path") from None
+    return real  # (also when nothing is there yet)
 
 
 def read_bytes(path: str | Path, name: str, limit: int) -> bytes:

@@ -42,7 +42,7 @@ DAMAGES = {
         lambda d: _lines(d / "log.csv", 3) or open(d / "log.csv", "a").write("x" * 40 + "\n"),
         "log.csv",
     ),
-    "summary-not-json": (lambda d: (d / "summary.json").write_text("{"), "not a readable JSON"),
+    "summary-not-json": (lambda d: (d / "summary.json").write_text("{"), "is not JSON"),
     "summary-a-list": (lambda d: (d / "summary.json").write_text("[]"), "not a run summary"),
     "summary-of-one-site": (
         lambda d: (d / "summary.json").write_text('{"name": "paper", "site": "slave"}'),
@@ -88,8 +88,8 @@ def test_a_damaged_run_is_refused_in_one_line_and_nothing_is_written(
 def test_a_missing_folder_or_a_file_is_refused(tmp_path, monkeypatch, capsys, command):
     (tmp_path / "file.csv").write_text("t\n0\n")
     monkeypatch.chdir(tmp_path)
-    assert_refused([command, "nowhere"], capsys, tmp_path, "is not a folder")
-    assert_refused([command, "file.csv"], capsys, tmp_path, "is not a folder")
+    assert_refused([command, "nowhere"], capsys, tmp_path, "'nowhere' does not exist")
+    assert_refused([command, "file.csv"], capsys, tmp_path, "is a file, not a folder")
 
 
 def test_the_python_reader_raises_a_teleop_error(finished, tmp_path):

@@ -27,11 +27,14 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from teleop.errors import ConfigError, WriteError, listing
+from teleop.user_files import PATH_ERRORS, resolved, what_is
 
 #: What a run folder holds (``layout.json``: the log's column layout).
 RUN_ENTRIES = ("log.csv", "layout.json", "summary.json", "config.toml", "plots")
 _SIGNALS = {signal.SIGINT, signal.SIGTERM}
 _WRITE_BITS = stat.S_IWUSR | stat.S_IWGRP | stat.S_IWOTH
+NAME_MAX = 255  # the longest name of a file on Linux's file systems [bytes]
+_STAGING_SUFFIX = len(".partial-") + 1 + 8  # "." NAME ".partial-" and mkdtemp's 8 characters
 
 
 @dataclass(frozen=True)
@@ -71,17 +74,16 @@ class OutputFolder:
             return cls(path, False, fresh=True)
         if not out.strip():
             raise ConfigError("--out is empty; give a folder name, e.g. --out runs/mine")
-        target = Path(out).expanduser().resolve()  # a link: the folder it names
+        check_links(Path(out).expanduser().absolute(), out)
+        target = resolved(out, f"--out {out!r}")  # a link: the folder it names
         if Path.cwd() == target or target in Path.cwd().parents:
             raise ConfigError(
                 f"--out {out!r} is the current folder or holds it; give a new folder, "
                 "e.g. --out runs/mine"
             )
+        check_writable(target, out)
         if not target.exists():
-            check_writable(target, out)
             return cls(target, False)
-        if not target.is_dir():
-            raise ConfigError(f"--out {out!r} is a file, not a folder; choose another --out")
         entries = sorted(p.name for p in target.iterdir())
         foreign = [e for e in entries if e not in RUN_ENTRIES]  # hidden files too
         if foreign:
@@ -89,7 +91,6 @@ class OutputFolder:
                 f"--out {out!r} holds files that are not a teleop run ({listing(foreign, 3)}); "
                 "choose a new or empty folder"
             )
-        check_writable(target, out)
         if entries and not force:
             own = config_file is not None and _same(config_file.parent, target)
             why = "holds the config file you run from" if own else "holds an earlier run"
@@ -200,41 +201,71 @@ def discard(staging: Path | None) -> None:
         shutil.rmtree(staging, ignore_errors=True)
 
 
-def check_writable(target: Path, out: str) -> None:
+def check_writable(target: Path, out: str, flag: str = "--out") -> None:
     """``target`` is a folder, or can be made as one, that this user may write into.
 
     The folder itself when it exists, else its nearest existing ancestor (which must be a
     folder). A folder without any write bit (``chmod a-w``) is read-only also for root, to
-    whom ``os.access`` says yes. Nothing is written here.
+    whom ``os.access`` says yes. Its name must leave room for the staging folder's beside
+    it. Nothing is written here.
 
     Args:
         target: The absolute folder.
-        out: The ``--out`` argument as given (for the message).
+        out: The flag's argument as given (for the message).
+        flag: The flag that names it (``--out``).
 
     Raises:
-        ConfigError: a file on the way, or a read-only folder.
+        ConfigError: a file on the way, a link that leads nowhere, a name too long, or a
+            read-only folder.
     """
-    if target.exists() and not target.is_dir():
-        raise ConfigError(f"--out {out!r} is a file, not a folder; choose another --out")
-    _check_ancestors(target, out)
-    folder = next(p for p in (target, *target.parents) if p.exists())
-    if os.access(folder, os.W_OK | os.X_OK) and folder.stat().st_mode & _WRITE_BITS:
+    found = what_is(target)
+    if found not in (None, "a folder"):
+        raise ConfigError(f"{flag} {out!r} is {found}, not a folder; choose another {flag}")
+    check_links(target, out, flag)
+    if len(os.fsencode(target.name)) > NAME_MAX - _STAGING_SUFFIX:
+        raise ConfigError(
+            f"{flag} {out!r}: its name is longer than the {NAME_MAX - _STAGING_SUFFIX} bytes "
+            f"a run folder's name may have; choose a shorter {flag}"
+        )
+    folder = next(p for p in (target, *target.parents) if os.path.exists(p))
+    if found is None and not folder.is_dir():
+        raise ConfigError(
+            f"{flag} {out!r}: {str(folder)!r} is a file, not a folder; choose another {flag}"
+        )
+    if writable(folder):
         return
     where = "" if folder == target else f" cannot be made: {str(folder)!r}"
     raise ConfigError(
-        f"--out {out!r}{where} is read-only; choose another --out, or make it writable"
+        f"{flag} {out!r}{where} is read-only; choose another {flag}, or make it writable"
     )
 
 
-def _check_ancestors(target: Path, out: str) -> None:
-    """The nearest existing ancestor of a new target must be a folder."""
-    for parent in target.parents:
-        if parent.exists():
-            if not parent.is_dir():
-                raise ConfigError(
-                    f"--out {out!r}: {str(parent)!r} is a file, not a folder; choose another --out"
-                )
-            return
+def writable(folder: Path) -> bool:
+    """Whether this user may write into the existing ``folder`` (for root: a write bit set)."""
+    return os.access(folder, os.W_OK | os.X_OK) and bool(folder.stat().st_mode & _WRITE_BITS)
+
+
+def check_links(path: Path, out: str, flag: str = "--out") -> None:
+    """No symbolic link on the way to the absolute ``path`` leads nowhere or in a loop.
+
+    A link to a folder that does not exist would be followed: the run would create the
+    link's target and its parents wherever the link points.
+
+    Raises:
+        ConfigError: the link, and where it points.
+    """
+    for p in (path, *path.parents):
+        if not os.path.islink(p):
+            continue
+        found = what_is(p)
+        if found is None:
+            raise ConfigError(
+                f"{flag} {out!r}: {str(p)!r} is a symbolic link to {os.readlink(p)!r}, which "
+                f"does not exist; give a folder that exists, or make the link's target first"
+            )
+        if found in PATH_ERRORS.values():
+            raise ConfigError(f"{flag} {out!r}: {str(p)!r} is {found}; choose another {flag}")
+        return  # (a link to a folder: what lies above it is checked where it points)
 
 
 def _umask() -> int:

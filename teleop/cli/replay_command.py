@@ -10,8 +10,10 @@ import webbrowser
 from pathlib import Path
 
 from teleop.cli.commands import add_command
+from teleop.cli.output_folder import writable
 from teleop.cli.stop_request import stop_if_requested
 from teleop.extras import require
+from teleop.user_files import what_is
 
 EXIT_BAD_INPUT = 2
 
@@ -62,29 +64,37 @@ def html_problem(path: Path, run_dir: str | Path, force: bool = False) -> str | 
     """Why the HTML animation cannot be written at ``path`` (with the way out), or None.
 
     Never into the run folder ``run_dir`` (as written or through a link: it would replace
-    the run's own files), and never over an existing file unless ``force``.
+    the run's own files), never into a read-only folder (as ``teleop run --out``), and
+    never over an existing file unless ``force``.
     """
-    if path.is_dir():
-        return "is a folder; give a file name (e.g. run.html)"
-    if not path.resolve().parent.is_dir():
+    found = what_is(path)
+    if found not in (None, "a file"):
+        return f"is {found}; give a file name (e.g. run.html)"
+    folder = Path(os.path.realpath(path)).parent
+    if what_is(folder) != "a folder":
         return "its folder does not exist; give a file in an existing folder"
+    if not writable(folder):
+        return (
+            f"its folder {str(folder)!r} is read-only; give a file in another folder, or make "
+            "it writable"
+        )
     if _inside(path, Path(run_dir)):
         return (
             f"is inside the run folder {str(run_dir)!r} (it would replace the run's files); "
             "give a file outside it (e.g. run.html)"
         )
-    if path.exists() and not force:
+    if found is not None and not force:
         return "exists; give another file name, or --force to replace it"
     return None
 
 
 def _inside(path: Path, folder: Path) -> bool:
     """Whether ``path`` lies in ``folder``, as written or once the links are resolved."""
-    if not folder.is_dir():
+    if what_is(folder) != "a folder":
         return False
-    pairs = ((Path(os.path.abspath(path)), Path(os.path.abspath(folder))),
-             (path.resolve(), folder.resolve()))  # fmt: skip
-    return any(inner == outer or outer in inner.parents for inner, outer in pairs)
+    pairs = ((os.path.abspath(path), os.path.abspath(folder)),
+             (os.path.realpath(path), os.path.realpath(folder)))  # fmt: skip
+    return any(inner == outer or Path(outer) in Path(inner).parents for inner, outer in pairs)
 
 
 def _play(scenario, log, args: argparse.Namespace) -> int:

@@ -23,8 +23,10 @@ from functools import cached_property
 from pathlib import Path
 
 from teleop.errors import TeleopError
+from teleop.user_files import read_json
 
 LAYOUT_FILE = "layout.json"
+LAYOUT_LIMIT = 1 << 20  # the most a layout file may hold [bytes] (teleop writes about 2 KiB)
 FORMAT, VERSION = "teleop-log", 1
 #: Prefix of a loose object's pose group (:func:`object_pose_groups`).
 POSE_PREFIX = "pose_"
@@ -122,8 +124,8 @@ class LogLayout:
                 f"{str(Path(folder))!r} holds no {LAYOUT_FILE} (a log written before the "
                 "layout was stored with the run?); re-run 'teleop run' to write one"
             )
+        doc = read_json(path, repr(str(path)), LAYOUT_LIMIT)
         try:
-            doc = json.loads(path.read_text())
             if doc.get("format") != FORMAT or doc.get("version") != VERSION:
                 raise ValueError(f"format {doc.get('format')!r} version {doc.get('version')!r}")
             groups = tuple(
@@ -131,7 +133,7 @@ class LogLayout:
                 for g in doc["groups"]
             )
             return cls(groups, int(doc["position_dim"]))
-        except (ValueError, KeyError, TypeError) as e:
+        except (ValueError, KeyError, TypeError, AttributeError) as e:
             raise TeleopError(
                 f"{str(path)!r} is not a {FORMAT} layout of version {VERSION} ({e}); "
                 "re-run 'teleop run' to write one"

@@ -8,18 +8,22 @@ naming what is missing or broken.
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import NamedTuple
 
 from teleop.configs.pair_config import PairConfig
 from teleop.errors import ConfigError
 from teleop.simulation.log_layout import LAYOUT_FILE
-from teleop.simulation.run_log import LOG_FILE, RunLog
+from teleop.simulation.run_log import LOG_FILE, RunLog, check_rows
 from teleop.sweep.files import FAILURE_FILE
 from teleop.sweep.files import SWEEP_FILE as SWEEP_SPEC_FILE
+from teleop.user_files import MiB, read_json, resolved, what_is
 
 SUMMARY_FILE = "summary.json"
+#: The most a summary may hold [bytes] (teleop writes a few KiB).
+SUMMARY_LIMIT = 4 * MiB
+#: The groups of a run's log that hold the arms' states: finite in every row it keeps.
+STATES = ("q1", "dq1", "q2", "dq2", "x1", "x2")
 CONFIG_FILE = "config.toml"
 #: The files every run folder holds.
 RUN_FILES = (LOG_FILE, LAYOUT_FILE, SUMMARY_FILE, CONFIG_FILE)
@@ -49,9 +53,7 @@ def load_run(folder: str | Path) -> RunFolder:
             file, a log that is empty, header-only or truncated, a summary that is not
             JSON, a config that does not validate).
     """
-    path = Path(folder)
-    if not path.is_dir():
-        raise ConfigError(f"{str(path)!r} is not a folder: give a folder written by 'teleop run'")
+    path = checked_folder(folder)
     missing = [name for name in RUN_FILES if not (path / name).is_file()]
     if missing and (hint := not_a_run(path)) is not None:
         raise ConfigError(hint)
@@ -65,13 +67,32 @@ def load_run(folder: str | Path) -> RunFolder:
     summary = read_summary(path / SUMMARY_FILE)
     config = PairConfig.load(path / CONFIG_FILE)
     log = RunLog.read(path)
+    check_rows(log, path / LOG_FILE, ("t",), STATES)
     _check_length(log, summary, path, config["control_rate_hz"])
     return RunFolder(path, config, summary, log)
 
 
+def checked_folder(folder: str | Path, what: str = "a folder written by 'teleop run'") -> Path:
+    """``folder`` as a path, if it is a folder (one line saying what it is, if it is not).
+
+    Args:
+        folder: The folder given.
+        what: What to give instead, for the message.
+
+    Raises:
+        ConfigError: nothing there, a file, a loop of links, a name too long, ...
+    """
+    path = Path(folder)
+    found = what_is(path)
+    if found != "a folder":
+        it = "does not exist" if found is None else f"is {found}, not a folder"
+        raise ConfigError(f"{str(path)!r} {it}: give {what}")
+    return path
+
+
 def is_sweep_point(folder: str | Path) -> bool:
     """Whether ``folder`` is one point of a sweep (``SWEEP/points/<id>``, beside ``sweep.toml``)."""
-    path = Path(folder).resolve()
+    path = resolved(folder, repr(str(folder)))
     return path.parent.name == "points" and (path.parent.parent / SWEEP_SPEC_FILE).is_file()
 
 
@@ -107,7 +128,7 @@ def load_summary(folder: str | Path) -> tuple[Path, dict]:
     A sweep point kept without its log (``teleop sweep`` without ``--logs``) has only its
     ``summary.json`` to show: that is read and checked alone.
     """
-    path = Path(folder)
+    path = checked_folder(folder, "a folder written by 'teleop run' (or a sweep's point)")
     if is_sweep_point(path) and not (path / LOG_FILE).is_file() and (path / SUMMARY_FILE).is_file():
         return path, read_summary(path / SUMMARY_FILE)
     run = load_run(path)
@@ -115,11 +136,11 @@ def load_summary(folder: str | Path) -> tuple[Path, dict]:
 
 
 def read_summary(path: Path) -> dict:
-    """``summary.json`` as a dict (one-line error when it is not a JSON object)."""
-    try:
-        summary = json.loads(path.read_text())
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as err:
-        raise ConfigError(f"{str(path)!r} is not a readable JSON summary: {err}") from None
+    """``summary.json`` as a dict (one-line error when it is not a JSON object).
+
+    A regular file of at most :data:`SUMMARY_LIMIT` bytes (:func:`~teleop.user_files.read_json`).
+    """
+    summary = read_json(path, f"summary {str(path)!r}", SUMMARY_LIMIT)
     if isinstance(summary, dict) and "site" in summary and "duration_s" not in summary:
         raise ConfigError(
             f"{str(path)!r} is one site's summary (a teleop site folder): join the two sites' "

@@ -194,6 +194,47 @@ class RunLog:
         return log
 
 
+def check_rows(log: RunLog, path: Path, clocks: tuple[str, ...], states: tuple[str, ...]) -> None:
+    """The rows of a log read back: each clock finite and increasing, each state finite.
+
+    A run's rows follow its ticks and hold the arms' states before the next step, which a
+    run that diverged also keeps finite: a row that breaks this was damaged (or moved) after
+    the run wrote it. Read chunk by chunk.
+
+    Args:
+        log: The log (read from ``path``).
+        path: Its ``log.csv`` (for the message; its line 2 is row 0).
+        clocks: Scalar groups that must be finite and increase strictly (``t``, ``t_wall``).
+        states: Groups that must be finite in every row (``q1``, ``x2``, ...).
+
+    Raises:
+        TeleopError: one line naming the file, the line and the column group.
+    """
+    last, line = dict.fromkeys(clocks, -np.inf), 2
+    for chunk in log.chunks():
+        for name in clocks:
+            values = chunk.column(name)
+            steps = np.diff(np.concatenate(([last[name]], values)))
+            bad = np.flatnonzero(~(np.isfinite(values) & (steps > 0)))
+            if len(bad):
+                i = int(bad[0])
+                before = last[name] if i == 0 else values[i - 1]
+                _damaged(path, line + i, f"{name} = {values[i]:.10g} after {before:.10g}")
+            last[name] = float(values[-1])
+        for name in states:
+            bad = np.flatnonzero(~np.isfinite(chunk.block(name)).all(axis=1))
+            if len(bad):
+                _damaged(path, line + int(bad[0]), f"{name} is not finite")
+        line += chunk.rows
+
+
+def _damaged(path: Path, line: int, what: str) -> None:
+    raise TeleopError(
+        f"{str(path)!r} line {line}: {what}; the log is damaged (or its rows were moved): "
+        "give the folder as teleop wrote it, or run it again"
+    )
+
+
 def _parse(lines: list[str], width: int, path: Path, first_line: int) -> np.ndarray:
     try:
         block = np.loadtxt(lines, delimiter=",", ndmin=2)
