@@ -14,15 +14,17 @@ path (``File name too long``, ``Symlink loop``) as a plain answer or a one-line 
 
 from __future__ import annotations
 
+import contextlib
 import errno
 import json
 import os
 import stat
+import tempfile
 import tomllib
 from pathlib import Path
 from typing import Any
 
-from teleop.errors import ConfigError
+from teleop.errors import ConfigError, WriteError
 
 MiB = 1 << 20
 #: Errors of a path itself (not of what it names), each with what it means.
@@ -158,6 +160,46 @@ def read_toml(path: str | Path, name: str, limit: int) -> dict:
         raise ConfigError(f"{name} is not valid TOML: {err}") from None
     except RecursionError:
         raise ConfigError(f"{name} is nested too deeply to be read") from None
+
+
+def write_text(path: Path, text: str, name: str) -> None:
+    """Write ``text`` (UTF-8) to ``path`` in whole or not at all.
+
+    It is written to a hidden file beside ``path`` and renamed onto it once complete (with
+    the permissions a new file gets), so that a full disk or a stop leaves no part of it and
+    an earlier file at ``path`` as it was.
+
+    Args:
+        path: The file.
+        text: Its content.
+        name: How a message names it (``the HTML file 'run.html'``).
+
+    Raises:
+        WriteError: it could not be written; nothing of it is left.
+    """
+    data = text.encode("utf-8")
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.partial-", dir=path.parent)
+    except OSError as err:
+        raise WriteError(f"cannot write {name}: {why(err)}; nothing was written") from None
+    try:
+        with open(fd, "wb") as file:
+            file.write(data)
+        os.chmod(tmp, 0o666 & ~_umask())  # (mkstemp's file is 0600)
+        os.replace(tmp, path)
+    except OSError as err:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise WriteError(
+            f"cannot write {name}: {why(err)}; nothing was written (a file that was there is "
+            "as it was)"
+        ) from None
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
 
 
 def _check_regular(mode: int, name: str) -> None:

@@ -3,12 +3,17 @@
 from __future__ import annotations
 
 import argparse
+import os
+import shutil
+import tempfile
 from pathlib import Path
 
 from teleop.cli.commands import add_command
-from teleop.errors import ConfigError
+from teleop.cli.output_folder import check_writable
+from teleop.errors import ConfigError, WriteError
 from teleop.simulation.run_folder import RUN_FILES, load_run
 from teleop.simulation.run_log import RunLog
+from teleop.user_files import what_is, why
 
 
 def add_parser(sub) -> None:
@@ -23,19 +28,48 @@ def add_parser(sub) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Read and check the whole run, then write the figures."""
+    """Read and check the whole run, then write the figures (all of them, or none).
+
+    Exit codes: 0 done, 2 bad input (nothing written), 5 the figures could not be written
+    (none was: the folder is as it was).
+    """
     folder = load_run(args.run_dir)  # checked before anything is written
     out = Path(args.out) if args.out else folder.path / "plots"
     problem = out_problem(out, folder.path, args.force)
     if problem is not None:
         raise ConfigError(f"--out {str(out)!r} {problem}")
-    try:
-        paths = write_plots(folder.log, out)
-    except OSError as err:
-        raise ConfigError(f"cannot write the figures into {str(out)!r}: {err.strerror}") from None
-    for path in paths:
+    check_writable(out.absolute(), str(out))
+    for path in write_staged(folder.log, out):
         print(path)
     return 0
+
+
+def write_staged(log: RunLog, out: Path) -> list[Path]:
+    """Write the figures into a hidden folder in ``out``, then move each one into ``out``.
+
+    Returns:
+        The figures' paths in ``out``.
+
+    Raises:
+        WriteError: a figure could not be written (a full disk): none is moved, and ``out``
+            is as it was (a folder made for them is removed).
+    """
+    made = not out.exists()
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        staging = Path(tempfile.mkdtemp(prefix=".plots.partial-", dir=out))
+    except OSError as err:
+        raise WriteError(f"cannot write the figures into {str(out)!r}: {why(err)}") from None
+    try:
+        return [Path(shutil.move(p, out / p.name)) for p in write_plots(log, staging)]
+    except OSError as err:
+        raise WriteError(
+            f"cannot write the figures into {str(out)!r}: {why(err)}; none was written"
+        ) from None
+    finally:
+        shutil.rmtree(staging, ignore_errors=True)
+        if made and not any(out.iterdir()):
+            out.rmdir()
 
 
 def out_problem(out: Path, run_dir: Path, force: bool) -> str | None:
@@ -44,9 +78,10 @@ def out_problem(out: Path, run_dir: Path, force: bool) -> str | None:
     The run's own ``plots/`` is redrawn (what ``teleop plot`` is for); any other folder must
     not be a run folder, nor hold PNG files the figures would replace unless ``force``.
     """
-    if not str(out).strip() or (out.exists() and not out.is_dir()):
-        return "is not a folder; choose another --out"
-    if not out.is_dir() or out.resolve() == (run_dir / "plots").resolve():
+    found = what_is(out) if str(out).strip() else "empty"
+    if found not in (None, "a folder"):
+        return f"is {found}, not a folder; choose another --out"
+    if found is None or os.path.realpath(out) == os.path.realpath(run_dir / "plots"):
         return None
     if any((out / name).exists() for name in RUN_FILES):
         return "is a run folder; give its plots folder or another --out"

@@ -16,6 +16,7 @@ from meshcat.animation import Animation
 from teleop.errors import ConfigError
 from teleop.simulation.run_log import RunLog
 from teleop.simulation.scenario import Scenario
+from teleop.user_files import write_text
 from teleop.viz.object_nodes import logged_poses
 from teleop.viz.replay import delayed_master, frame_run, scene_for
 from teleop.viz.scene import GHOST_TRAIL, MASTER_NODE, SLAVE_NODE, TeleopScene, static_viewer
@@ -71,13 +72,18 @@ def animated_scene(scenario: Scenario, log: RunLog, fps: float = ANIMATION_FPS) 
 def write_html(scenario: Scenario, log: RunLog, path: str | Path, fps: float = ANIMATION_FPS):
     """Write the run as one self-contained HTML page at ``path``; return the path.
 
+    The page is written beside ``path`` and renamed onto it once whole: a full disk leaves
+    no part of a page, and an earlier file at ``path`` as it was.
+
     Raises:
         ConfigError: ``path`` is a folder (nothing is written).
+        WriteError: the page could not be written (nothing is left of it).
     """
     path = Path(path)
     if path.is_dir():
         raise ConfigError(f"HTML file {str(path)!r} is a folder; give a file name (e.g. run.html)")
-    path.write_text(animated_scene(scenario, log, fps).static_html(), encoding="utf-8")
+    html = animated_scene(scenario, log, fps).static_html()
+    write_text(path, html, f"the HTML file {str(path)!r}")
     return path
 
 
