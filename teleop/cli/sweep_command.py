@@ -96,8 +96,8 @@ def _checked(args: argparse.Namespace) -> tuple[SweepSpec, Path, list[Point]]:
     from teleop.sweep.maps import check_plot
     from teleop.sweep.plan import plan
     from teleop.sweep.resume import check_points, check_same_spec
-    from teleop.sweep.runner import check_address, check_out
     from teleop.sweep.spec import SweepSpec
+    from teleop.sweep.sweep_folder import check_address, check_out
 
     spec = SweepSpec.load(args.spec)
     check_plot(spec)
@@ -123,17 +123,23 @@ def _checked(args: argparse.Namespace) -> tuple[SweepSpec, Path, list[Point]]:
 
 def sweep_plot(args: argparse.Namespace) -> int:
     """Draw the maps of a sweep folder into ``DIR/plots``."""
-    from teleop.simulation.run_folder import SUMMARY_FILE
+    from teleop.cli.output_folder import writable
+    from teleop.simulation.run_folder import SUMMARY_FILE, checked_folder
+    from teleop.user_files import is_file
 
     require("sweep", "teleop sweep-plot")
-    folder = Path(args.folder)
-    if not folder.is_dir():
-        what = "is not a folder" if folder.exists() else "does not exist"
-        raise ConfigError(f"{args.folder!r} {what}: give a folder written by 'teleop sweep'")
-    if (folder / SUMMARY_FILE).is_file():
+    folder = checked_folder(args.folder, "a folder written by 'teleop sweep'")
+    if is_file(folder / SUMMARY_FILE):
         raise ConfigError(
             f"{args.folder!r} is a run folder, not a sweep: 'teleop plot {args.folder}' draws "
             "its figures"
+        )
+    plots = folder / "plots"
+    into = plots if plots.is_dir() else folder
+    if not writable(into):
+        raise ConfigError(
+            f"{str(into)!r} is read-only: the maps are drawn into {str(plots)!r}; make it "
+            "writable (chmod u+w) to draw them"
         )
     _plot(folder)
     return 0

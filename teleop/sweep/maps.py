@@ -11,7 +11,6 @@ objects, no pyplot (as :mod:`teleop.viz.plots`).
 from __future__ import annotations
 
 import math
-import tomllib
 from pathlib import Path
 
 import numpy as np
@@ -20,9 +19,10 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Patch
 
 from teleop.errors import ConfigError, listing
+from teleop.sweep.files import SWEEP_FILE
 from teleop.sweep.results import NUMBERS, PARQUET_FILE, STATUSES, read_table
-from teleop.sweep.runner import SWEEP_FILE
-from teleop.sweep.spec import SweepSpec
+from teleop.sweep.spec import SPEC_LIMIT, SweepSpec
+from teleop.user_files import read_toml
 
 COLOURS = ("#2ca02c", "#ff7f0e", "#d62728", "#7f7f7f")  # stable, unstable, diverged, failed
 DEFAULT_METRIC = "coordination_error_rms_m"
@@ -80,8 +80,9 @@ def _read(out: Path) -> tuple[SweepSpec, list[dict]]:
             f"{str(out)!r} is not a finished sweep: it holds no {' and no '.join(missing)}; "
             "give a folder written by 'teleop sweep' (or run it with --resume)"
         )
-    raw = tomllib.loads((out / SWEEP_FILE).read_text())
-    return SweepSpec.from_dict(raw, str(out / SWEEP_FILE)), read_table(out)
+    path = out / SWEEP_FILE
+    spec = SweepSpec.from_dict(read_toml(path, repr(str(path)), SPEC_LIMIT), str(path))
+    return spec, read_table(out, spec.keys)
 
 
 def _choice(spec: SweepSpec, rows: list[dict]) -> tuple[str | None, str, str | None, str]:

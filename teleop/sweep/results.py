@@ -31,13 +31,18 @@ import pyarrow as pa
 import pyarrow.csv as pa_csv
 import pyarrow.parquet as pq
 
+from teleop.errors import ConfigError, TeleopError
 from teleop.simulation.run_folder import SUMMARY_FILE, read_summary
 from teleop.sweep.plan import Point
 from teleop.sweep.point_run import FAILURE_FILE
+from teleop.user_files import MiB, is_file, read_bytes, read_json
 
 PARQUET_FILE = "results.parquet"
 CSV_FILE = "results.csv"
 STATUSES = ("stable", "unstable", "diverged", "failed")
+FAILURE_LIMIT = 4 * MiB  # the most a point's failure.json may hold [bytes] (its traceback)
+RESULTS_LIMIT = 1 << 30  # the most a results.parquet may hold [bytes] (100,000 points: ~50 MiB)
+REBUILD = "'teleop sweep DIR/sweep.toml --out DIR --resume' writes it again from the points"
 #: Energy the link may generate, as a fraction of the run's total absolute work, before a
 #: point counts as unstable [-].
 W_LINK_TOL = 0.01
@@ -127,15 +132,35 @@ def point_row(
         lost: The error of its Dask task, when its worker was lost.
     """
     row: dict[str, Any] = {"point": point.id} | cells
-    if (folder / SUMMARY_FILE).is_file():
-        row |= figures(read_summary(folder / SUMMARY_FILE)) | {"failed": False}
-    elif (folder / FAILURE_FILE).is_file() or lost is not None:
-        cause = lost or json.loads((folder / FAILURE_FILE).read_text())["cause"]
-        row |= {"diverged": False, "cause": cause} | dict.fromkeys(NUMBERS, NAN)
+    result = None if lost is not None else point_result(folder)
+    if isinstance(result, dict):
+        row |= figures(result) | {"failed": False}
+    elif isinstance(result, str) or lost is not None:
+        row |= {"diverged": False, "cause": lost or result} | dict.fromkeys(NUMBERS, NAN)
         row["failed"] = True
     else:
         return None
     return {"point": row.pop("point"), "status": status(row)} | row
+
+
+def point_result(folder: Path) -> dict | str | None:
+    """What a point folder holds: its run's summary, the cause it failed of, or None.
+
+    None for a folder that holds neither in a form that reads back (empty, a loop of links,
+    a damaged ``summary.json`` or ``failure.json``): the point is not finished, and
+    ``--resume`` runs it again.
+    """
+    try:
+        if is_file(folder / SUMMARY_FILE):
+            summary = read_summary(folder / SUMMARY_FILE)
+            figures(summary)  # (every figure the table takes is there)
+            return summary
+        if is_file(folder / FAILURE_FILE):
+            failure = read_json(folder / FAILURE_FILE, FAILURE_FILE, FAILURE_LIMIT)
+            return failure["cause"] if isinstance(failure.get("cause"), str) else None
+    except (TeleopError, KeyError, TypeError, AttributeError):
+        return None
+    return None
 
 
 def write_table(rows: list[dict[str, Any]], out: Path) -> pa.Table:
@@ -152,9 +177,39 @@ def write_table(rows: list[dict[str, Any]], out: Path) -> pa.Table:
     return table
 
 
-def read_table(out: Path) -> list[dict[str, Any]]:
-    """The rows of ``results.parquet`` in ``out``."""
-    return pq.read_table(out / PARQUET_FILE).to_pylist()
+def read_table(out: Path, keys: tuple[str, ...] = ()) -> list[dict[str, Any]]:
+    """The rows of ``results.parquet`` in ``out``, checked to be a sweep's results table.
+
+    Args:
+        out: The sweep folder.
+        keys: The sweep's axes: columns the table must hold, with ``status``.
+
+    Raises:
+        ConfigError: not a Parquet file (or above :data:`RESULTS_LIMIT` bytes), or no table
+            of a sweep's results (a column missing, a status teleop does not write, no row).
+    """
+    path = out / PARQUET_FILE
+    name = f"{str(path)!r}"
+    data = read_bytes(path, name, RESULTS_LIMIT)
+    try:
+        rows = pq.read_table(pa.BufferReader(data)).to_pylist()
+    except (pa.ArrowException, OSError, ValueError) as err:
+        raise ConfigError(f"{name} is not a Parquet table ({err}); {REBUILD}") from None
+    problem = _table_problem(rows, ("status", *keys))
+    if problem is not None:
+        raise ConfigError(f"{name} is not this sweep's results table ({problem}); {REBUILD}")
+    return rows
+
+
+def _table_problem(rows: list[dict[str, Any]], columns: tuple[str, ...]) -> str | None:
+    """What makes ``rows`` no results table with ``columns`` (None: they are one)."""
+    if not rows:
+        return "it holds no row"
+    missing = [c for c in columns if c not in rows[0]]
+    if missing:
+        return f"it has no column {missing[0]!r}"
+    odd = sorted({str(row["status"]) for row in rows} - set(STATUSES))
+    return f"it holds the status {odd[0]!r}" if odd else None
 
 
 def axis_cells(points: list[Point]) -> dict[str, dict[str, Any]]:

@@ -14,9 +14,10 @@ import tomllib
 from pathlib import Path
 
 from teleop.errors import ConfigError, listing
+from teleop.sweep.files import SWEEP_FILE
 from teleop.sweep.plan import Point
-from teleop.sweep.runner import POINTS_DIR, SWEEP_FILE
 from teleop.sweep.spec import SweepSpec, resolved_base
+from teleop.sweep.sweep_folder import POINTS_DIR
 
 #: What makes two specs the same sweep (spec field -> how a message names it).
 SAME = {

@@ -14,16 +14,17 @@ from numba's on-disk cache (``teleop/jit/__pycache__``, or ``NUMBA_CACHE_DIR`` w
 a LocalCluster's worker processes inherit): :func:`warm_up` compiles anything missing once, in
 this process, before the workers start (a point that raises there is left to fail on its
 worker). A point that raises, diverges or loses its worker is a row of the table, never the end
-of the sweep. ``DIR`` is checked before anything runs (:func:`check_out`); a table that cannot
-be written is a :class:`~teleop.errors.WriteError` (the finished points stay in ``DIR/points``;
-``--resume`` rebuilds the table). A LocalCluster's workers ignore SIGINT
-(:mod:`teleop.sweep.worker_signals`): a Ctrl-C stops this process alone.
+of the sweep. ``DIR`` is checked before anything runs
+(:func:`~teleop.sweep.sweep_folder.check_out`); a table that cannot be written is a
+:class:`~teleop.errors.WriteError` (the finished points stay in ``DIR/points``; ``--resume``
+rebuilds the table). A point folder that holds no result that reads back (empty, a link, a
+damaged summary) is not finished: ``--resume`` runs it again. A LocalCluster's workers ignore
+SIGINT (:mod:`teleop.sweep.worker_signals`): a Ctrl-C stops this process alone.
 """
 
 from __future__ import annotations
 
 import logging
-import re
 import shutil
 import time
 from collections.abc import Iterator
@@ -33,21 +34,16 @@ from pathlib import Path
 
 import tomli_w
 
-from teleop.cli.output_folder import check_writable
 from teleop.cli.stop_request import stop_if_requested
-from teleop.errors import ConfigError, WriteError, listing
+from teleop.errors import ConfigError, WriteError
 from teleop.simulation.scenario import Scenario
 from teleop.sweep.files import SWEEP_FILE
 from teleop.sweep.plan import Point
 from teleop.sweep.point_run import run_point
 from teleop.sweep.progress import SweepProgress
-from teleop.sweep.results import CSV_FILE, PARQUET_FILE, axis_cells, point_row, write_table
+from teleop.sweep.results import axis_cells, point_result, point_row, write_table
 from teleop.sweep.spec import SweepSpec
-
-POINTS_DIR = "points"
-#: What a sweep folder holds.
-ENTRIES = (SWEEP_FILE, POINTS_DIR, PARQUET_FILE, CSV_FILE, "plots")
-_ADDRESS = re.compile(r"^(tcp|tls)://[^\s:/]+:\d{1,5}$")
+from teleop.sweep.sweep_folder import POINTS_DIR, clear_unfinished
 
 
 @dataclass(frozen=True)
@@ -69,42 +65,6 @@ class SweepReport:
     diverged: int
     wall_clock_s: float
     rows: list[dict]
-
-
-def check_out(out: Path, resume: bool, given: str | None = None) -> None:
-    """``DIR`` is new, empty, or (with ``resume``) an earlier sweep, and writable.
-
-    Nothing is written here.
-
-    Args:
-        out: The absolute sweep folder.
-        resume: ``--resume`` was given.
-        given: ``--out`` as given (None: the default folder; messages show ``out``).
-    """
-    check_writable(out, given or str(out))
-    entries = sorted(p.name for p in out.iterdir()) if out.is_dir() else []
-    foreign = [e for e in entries if e not in ENTRIES]
-    if foreign:
-        raise ConfigError(
-            f"--out {str(out)!r} holds files that are not a sweep ({listing(foreign, 3)}); "
-            "choose a new or empty folder"
-        )
-    if entries and not resume:
-        raise ConfigError(
-            f"--out {str(out)!r} holds an earlier sweep; pass --resume to finish it "
-            "(finished points are kept) or choose another --out"
-        )
-    if (out / POINTS_DIR).is_dir():
-        check_writable(out / POINTS_DIR, given or str(out))
-
-
-def check_address(address: str) -> None:
-    """A scheduler address is ``tcp://HOST:PORT`` (or ``tls://``)."""
-    if not _ADDRESS.match(address):
-        raise ConfigError(
-            f"--scheduler {address!r} is not a scheduler address; give tcp://HOST:PORT, "
-            "e.g. tcp://127.0.0.1:8786 (from 'dask scheduler')"
-        )
 
 
 @contextmanager
@@ -197,7 +157,8 @@ def run_sweep(
     _prepare(spec, out, folder)
     for stale in folder.glob(".*"):  # staging folders of a sweep that was stopped
         shutil.rmtree(stale, ignore_errors=True)
-    todo = [p for p in points if not (folder / p.id).is_dir()]
+    todo = [p for p in points if point_result(folder / p.id) is None]
+    clear_unfinished(folder, todo)
     bar = SweepProgress(len(todo), f"sweep {spec.name}", enabled=progress)
     start, lost = time.perf_counter(), {}
     try:

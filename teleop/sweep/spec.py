@@ -27,13 +27,12 @@ from typing import Any
 import numpy as np
 
 from teleop.catalog import shipped_sweeps
-from teleop.configs.config_paths import absolute_path_at, absolute_paths
+from teleop.configs.config_paths import absolute_paths
 from teleop.configs.config_types import plain_name
 from teleop.errors import ConfigError, listing
+from teleop.sweep.spec_paths import RESERVED, with_absolute_paths
 from teleop.user_files import MiB, is_file, read_toml, resolved
 
-#: The keys of a spec that are not config overrides.
-RESERVED = ("name", "base", "axes", "samples", "seed", "plot")
 MAX_POINTS = 100_000  # points of one sweep at most (each one a run folder)
 PLOT_KEYS = ("x", "y", "by", "metric")
 #: The most a spec file (and a sweep folder's ``sweep.toml``) may hold [bytes].
@@ -120,8 +119,9 @@ class SweepSpec:
         folder = spec_folder(source)
         if isinstance(base, dict):
             base = absolute_paths(base, folder)
-        raw = _with_absolute_paths(raw, folder)  # kept so: DIR/sweep.toml names the same files
-        axes = tuple(_axis(k, v, where) for k, v in _flatten(raw.get("axes", {}), axes=True))
+        raw = with_absolute_paths(raw, folder)  # kept so: DIR/sweep.toml names the same files
+        swept = _once(_flatten(raw.get("axes", {}), axes=True), "axis", where)
+        axes = tuple(_axis(k, v, where) for k, v in swept)
         if not axes:
             raise ConfigError(f'{where}: no [axes]; give e.g. "link.delay_ms" = [0, 10, 50]')
         samples, seed = raw.get("samples"), raw.get("seed", 0)
@@ -141,11 +141,19 @@ class SweepSpec:
                 f"{where}: {count} points is more than {MAX_POINTS}; split the sweep, or "
                 "give fewer samples or grid values"
             )
-        fixed = {k: v for k, v in raw.items() if k not in RESERVED}
+        fixed = dict(
+            _once(_flatten({k: v for k, v in raw.items() if k not in RESERVED}), "key", where)
+        )
+        both = next((a.key for a in axes if a.key in fixed), None)
+        if both is not None:
+            raise ConfigError(
+                f"{where}: {both!r} is both a fixed key and an axis; give it once (an axis: "
+                "the values it takes)"
+            )
         return cls(
             name=_name(raw.get("name", default_name), where),
             base=base,
-            overrides=dict(_flatten(fixed)),
+            overrides=fixed,
             axes=axes,
             samples=samples,
             seed=seed,
@@ -209,29 +217,24 @@ def _flatten(table: Any, prefix: str = "", axes: bool = False):
             yield dotted, value
 
 
-def _with_absolute_paths(raw: dict, folder: Path) -> dict:
-    """A copy of a spec table whose fixed keys and axes name files by absolute paths."""
-    out = dict(raw) | _absolute_table({k: v for k, v in raw.items() if k not in RESERVED}, folder)
-    if isinstance(raw.get("axes"), dict):
-        out["axes"] = _absolute_table(raw["axes"], folder, axes=True)
-    return out
+def _once(pairs, what: str, where: str) -> list[tuple[str, Any]]:
+    """The (dotted key, value) pairs, each key once: a key given twice is refused.
 
+    TOML takes ``"link.delay_ms" = [0, 10]`` beside ``[link] delay_ms = [25]`` (a quoted
+    dotted key and a table): two spellings of one config key.
 
-def _absolute_table(table: dict, folder: Path, prefix: str = "", axes: bool = False) -> dict:
-    """A copy of nested spec tables with relative file paths read from ``folder`` (the spec's).
-
-    The tables nest as :func:`_flatten` reads them (with ``axes``: a range stays a value).
+    Raises:
+        ConfigError: the key, and the way out.
     """
-    out = {}
-    for key, value in table.items():
-        dotted = f"{prefix}.{key}" if prefix else str(key)
-        if isinstance(value, dict) and not (axes and {"min", "max"} & set(value)):
-            out[key] = _absolute_table(value, folder, dotted, axes)
-        elif axes:
-            out[key] = _absolute(dotted, value, folder)
-        else:
-            out[key] = absolute_path_at(dotted, value, folder)
-    return out
+    seen: dict[str, Any] = {}
+    for key, value in pairs:
+        if key in seen:
+            raise ConfigError(
+                f"{where}: {what} {key!r} is given twice (a quoted dotted key and a table spell "
+                "the same key); give it once"
+            )
+        seen[key] = value
+    return list(seen.items())
 
 
 def _axis(key: str, value: Any, where: str) -> Axis:
@@ -255,13 +258,6 @@ def _axis(key: str, value: Any, where: str) -> Axis:
     raise ConfigError(
         f"{where}: axis {key!r} = {value!r}: give a list of values or a range {{min, max}}"
     )
-
-
-def _absolute(key: str, value: Any, folder: Path) -> Any:
-    """An axis's values with relative file paths read from ``folder`` (the spec's)."""
-    if isinstance(value, list):
-        return [absolute_path_at(key, v, folder) for v in value]
-    return value
 
 
 def _integer(value: Any) -> bool:
