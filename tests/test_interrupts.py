@@ -23,13 +23,19 @@ from teleop.simulation.run_folder import load_run
 TIMEOUT_S = 120.0
 
 
-def start(cwd: Path, *args: str) -> subprocess.Popen:
+def start(cwd: Path, *args: str, nohup: bool = False) -> subprocess.Popen:
+    """``teleop run ARGS`` from ``cwd``; with ``nohup``, SIGHUP ignored as ``nohup`` starts it."""
+
+    def ignore_hangups() -> None:
+        signal.signal(signal.SIGHUP, signal.SIG_IGN)
+
     return subprocess.Popen(
         [sys.executable, "-m", "teleop", "run", *args],
         cwd=cwd,
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
+        preexec_fn=ignore_hangups if nohup else None,
     )
 
 
@@ -57,7 +63,7 @@ def kill(proc: subprocess.Popen) -> None:
         proc.wait(timeout=TIMEOUT_S)
 
 
-@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM])
+@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM, signal.SIGHUP])
 def test_a_signalled_run_keeps_its_log_summary_and_config(tmp_path, signum):
     proc = start(tmp_path, "paper", "--duration", "60", "--no-plots", "--out", "run")
     try:
@@ -76,6 +82,18 @@ def test_a_signalled_run_keeps_its_log_summary_and_config(tmp_path, signum):
     assert run.log.rows == round(stopped_at * 1000) + 1
     assert run.config["duration_s"] == 60.0  # the config repeats the whole run
     assert sorted(p.name for p in tmp_path.iterdir()) == ["run"]  # no staging left
+
+
+def test_a_run_started_with_hangups_ignored_outlives_its_terminal(tmp_path):
+    proc = start(tmp_path, "paper", "--duration", "2", "--no-plots", "--out", "run", nohup=True)
+    try:
+        wait_for(lambda: staged(tmp_path, "run"), proc)  # simulating now
+        os.kill(proc.pid, signal.SIGHUP)  # (as a closed terminal sends it)
+        code, err = finish(proc)
+    finally:
+        kill(proc)
+    assert code == 0, err
+    assert load_run(tmp_path / "run").summary["interrupted"] is False
 
 
 def _earlier_run(tmp_path: Path, monkeypatch) -> dict[str, str]:

@@ -18,6 +18,7 @@ from teleop.cli.stop_request import (
     interrupted_early,
     note_early,
     stop_if_requested,
+    stop_signals,
 )
 from teleop.errors import TeleopError, WriteError
 from teleop.extras import extra_of
@@ -108,7 +109,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run the CLI; a :class:`TeleopError` becomes one line on stderr and exit code 2.
 
     A :class:`~teleop.errors.WriteError` (outputs not written in whole; the line says where
-    they are kept) exits with 5, SIGINT or SIGTERM with 130. While the command modules load,
+    they are kept) exits with 5, SIGINT, SIGTERM or SIGHUP (a closed terminal) with 130
+    (:func:`~teleop.cli.stop_request.stop_signals`). While the command modules load,
     a signal is only noted (:func:`~teleop.cli.stop_request.note_early`) and ends the command
     once they are in; after that it interrupts, except inside an import, where it is only
     noted, and is remembered for the next :class:`~teleop.cli.stop_request.StopRequest`
@@ -133,7 +135,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 def _main(argv: Sequence[str] | None) -> int:
     main_thread = threading.current_thread() is threading.main_thread()
-    signals = (signal.SIGINT, signal.SIGTERM) if main_thread else ()  # (only it may set them)
+    signals = stop_signals() if main_thread else ()  # (only the main thread may set them)
     previous = {s: signal.signal(s, note_early) for s in signals}  # while the modules load
     forget_early_interrupts()
     try:

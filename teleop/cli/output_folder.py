@@ -1,7 +1,7 @@
 """The folder a run is written to: checked before simulating, filled beside it, moved in whole.
 
 A run is written into a staging folder next to its target and renamed into place at the
-end (an earlier run is renamed away first and deleted after), with SIGINT and SIGTERM held
+end (an earlier run is renamed away first and deleted after), with the stop signals held
 during the renames: a folder holds one complete run or none, never a mix of two. When the
 outputs cannot be written or moved (a full disk, a folder made read-only, another run that
 took the target meanwhile), the staging folder is kept and the :class:`WriteError` names it.
@@ -26,12 +26,13 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
+from teleop.cli.stop_request import STOP_SIGNALS
 from teleop.errors import ConfigError, WriteError, listing
 from teleop.user_files import PATH_ERRORS, resolved, what_is
 
 #: What a run folder holds (``layout.json``: the log's column layout).
 RUN_ENTRIES = ("log.csv", "layout.json", "summary.json", "config.toml", "plots")
-_SIGNALS = {signal.SIGINT, signal.SIGTERM}
+_SIGNALS = set(STOP_SIGNALS)
 _WRITE_BITS = stat.S_IWUSR | stat.S_IWGRP | stat.S_IWOTH
 NAME_MAX = 255  # the longest name of a file on Linux's file systems [bytes]
 _STAGING_SUFFIX = len(".partial-") + 1 + 8  # "." NAME ".partial-" and mkdtemp's 8 characters

@@ -162,7 +162,7 @@ def run(args: argparse.Namespace) -> int:
 
     Exit codes: 0 done, 2 bad input (nothing written), 3 diverged (the log up to there is
     kept), 5 outputs not written in whole (the staged folder kept and named), 130
-    interrupted by SIGINT or SIGTERM (the log so far is kept).
+    interrupted by SIGINT, SIGTERM or SIGHUP (the log so far is kept).
     """
     if args.view:
         require("viz", "teleop run --view")

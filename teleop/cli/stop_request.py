@@ -1,10 +1,16 @@
-"""A stop request set by SIGINT or SIGTERM: the simulator stops at the next tick."""
+"""A stop request set by SIGINT, SIGTERM or SIGHUP: the simulator stops at the next tick.
+
+SIGHUP is what a closed terminal or SSH session sends: it stops a run as SIGTERM does, the
+log so far kept, unless the process was started with SIGHUP ignored (``nohup``), which it
+then keeps ignoring.
+"""
 
 from __future__ import annotations
 
 import signal
 
-_SIGNALS = (signal.SIGINT, signal.SIGTERM)
+#: The signals that ask a command to stop (:func:`stop_signals`: those it handles).
+STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
 _EARLY: list[int] = []  # a stop signal that came before any StopRequest (while starting up)
 
 
@@ -43,6 +49,16 @@ def unsafe_to_raise(frame) -> bool:
     return False
 
 
+def stop_signals() -> tuple[int, ...]:
+    """The stop signals to handle: :data:`STOP_SIGNALS`, but SIGHUP where it is ignored.
+
+    A process started by ``nohup`` (SIGHUP ignored) is meant to outlive its terminal.
+    """
+    return tuple(
+        s for s in STOP_SIGNALS if s != signal.SIGHUP or signal.getsignal(s) != signal.SIG_IGN
+    )
+
+
 def stop_if_requested() -> None:
     """Raise :class:`KeyboardInterrupt` if a stop signal came while modules were imported."""
     if _EARLY:
@@ -71,7 +87,7 @@ def forget_early_interrupts() -> None:
 class StopRequest:
     """Call it to ask whether a stop was requested; use it as a context manager.
 
-    Inside the ``with`` block the first SIGINT or SIGTERM only records the request (the
+    Inside the ``with`` block the first stop signal only records the request (the
     run stops at its next tick and what it computed is written); a second one raises
     :class:`KeyboardInterrupt` at once, until :meth:`hold`: from then on (the outputs are
     being written) every signal is only recorded. The previous handlers are restored on
@@ -96,7 +112,7 @@ class StopRequest:
 
     def __enter__(self) -> StopRequest:
         stop_if_requested()  # a stop asked for while starting up, not raised then: stop here
-        for signum in _SIGNALS:
+        for signum in stop_signals():
             self._previous[signum] = signal.signal(signum, self._handle)
         return self
 
