@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import socket
 import sys
 from pathlib import Path
 
@@ -99,7 +100,27 @@ def _peer(text: str | None, role: str) -> Peer:
     host, _, port = text.rpartition(":")
     if not host or not port.isdigit() or not 0 < int(port) < 65536:
         raise ConfigError(f"--peer {text!r} is not HOST:PORT; e.g. --peer 192.168.1.20:47001")
-    return host, int(port)
+    return _ipv4(host, int(port), text), int(port)
+
+
+def _ipv4(host: str, port: int, text: str) -> str:
+    """The IPv4 address ``host`` names (the link is UDP over IPv4), resolved once, up front.
+
+    Raises:
+        ConfigError: an IPv6 address, or a name that does not resolve to an IPv4 address.
+    """
+    way_out = "give the peer's IPv4 address or host name, e.g. --peer 192.168.1.20:47001"
+    if host.startswith("[") or ":" in host:
+        raise ConfigError(f"--peer {text!r}: the link runs over IPv4, not IPv6; {way_out}")
+    try:
+        found = socket.getaddrinfo(host, port, socket.AF_INET, socket.SOCK_DGRAM)
+    except (OSError, UnicodeError) as err:
+        why = getattr(err, "strerror", None) or str(err)
+        raise ConfigError(
+            f"--peer {text!r}: the host {host!r} does not resolve to an IPv4 address ({why}); "
+            f"{way_out}"
+        ) from None
+    return found[0][4][0]
 
 
 def _run_defaults() -> dict:

@@ -9,6 +9,7 @@ sender (docs/network.md).
 from __future__ import annotations
 
 import argparse
+import math
 
 from pydantic import ValidationError
 
@@ -51,8 +52,8 @@ def watchdog_params(args: argparse.Namespace) -> WatchdogParams:
         ("--connect-timeout", args.connect_timeout),
         ("--peer-timeout", args.peer_timeout),
     ):
-        if not value > 0:
-            raise ConfigError(f"{name} = {value!r} must be positive")
+        if not (math.isfinite(value) and value > 0):
+            raise ConfigError(f"{name} = {value!r} must be a finite number > 0")
     return WatchdogParams(
         1e-3 * args.watchdog_ms,
         min(0.01, 0.2e-3 * args.watchdog_ms),

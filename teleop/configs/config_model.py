@@ -214,6 +214,14 @@ class PairConfigModel(Section):
                 self.physics_rate_hz,
                 "physics_rate_hz",
             )
+        rate = None if self.link is None else self.link.rate_hz
+        if rate is not None and rate > self.control_rate_hz * (1 + 1e-9):
+            raise invalid(
+                f"must be at most control_rate_hz = {self.control_rate_hz:g} (a site sends one "
+                "packet per control tick at most); lower it, or leave it out to send every tick",
+                rate,
+                "link.rate_hz",
+            )
         if self.duration_s * self.control_rate_hz > MAX_TICKS:
             raise invalid(
                 f"times control_rate_hz must be at most {MAX_TICKS} ticks; shorten the run "
