@@ -7,7 +7,6 @@ plots, so ``teleop plot``, ``summary`` and ``replay`` work on it (docs/network.m
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 
@@ -19,12 +18,17 @@ from teleop.configs.link_config import LinkConfig
 from teleop.configs.pair_config import PairConfig
 from teleop.errors import ConfigError
 from teleop.net.behind_schedule import behind_warning
-from teleop.net.merge import clock_offset, merge_logs
+from teleop.net.merge import merge_logs
+from teleop.net.merge_checks import check_configs, check_log, check_session, divergence
 from teleop.simulation.link_summary import link_summary
-from teleop.simulation.run_folder import CONFIG_FILE, SUMMARY_FILE
+from teleop.simulation.run_folder import CONFIG_FILE, SUMMARY_FILE, SUMMARY_LIMIT
 from teleop.simulation.run_log import RunLog
 from teleop.simulation.run_result import RunResult
 from teleop.simulation.scenario import Scenario
+from teleop.user_files import read_json, resolved
+
+ROLES = ("master", "slave")
+EXIT_INTERRUPTED = 130
 
 
 def add_parser(sub) -> None:
@@ -41,11 +45,10 @@ def add_parser(sub) -> None:
 def _site_summary(folder: str, role: str) -> dict:
     path = Path(folder) / SUMMARY_FILE
     try:
-        summary = json.loads(path.read_text())
-    except (OSError, ValueError):
-        raise ConfigError(
-            f"{str(path)!r} is missing or damaged: give a 'teleop site' folder"
-        ) from None
+        summary = read_json(path, repr(str(path)), SUMMARY_LIMIT)
+    except ConfigError as err:
+        raise ConfigError(f"{str(path)!r} is missing or damaged ({err}): give a 'teleop site' "
+                          "folder") from None  # fmt: skip
     if not isinstance(summary, dict) or summary.get("site") != role:
         raise ConfigError(
             f"{folder!r} is not a {role} site's run: it is {_what(summary)}; "
@@ -65,7 +68,7 @@ def _what(summary) -> str:
 
 def _check_two_folders(master_dir: str, slave_dir: str) -> None:
     """MASTER_DIR and SLAVE_DIR are two folders."""
-    if Path(master_dir).resolve() == Path(slave_dir).resolve():
+    if resolved(master_dir, repr(master_dir)) == resolved(slave_dir, repr(slave_dir)):
         raise ConfigError(
             f"MASTER_DIR {master_dir!r} and SLAVE_DIR {slave_dir!r} are the same folder; "
             "give the master site's folder then the slave site's"
@@ -104,30 +107,60 @@ class MergedRecord:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Read both site folders, join them, write the merged run folder."""
-    _check_two_folders(args.master_dir, args.slave_dir)
-    master, slave = _site_summary(args.master_dir, "master"), _site_summary(args.slave_dir, "slave")
-    config = PairConfig.load(str(Path(args.master_dir) / CONFIG_FILE))
-    for site in (args.master_dir, args.slave_dir):
-        if args.out is not None and Path(args.out).resolve() == Path(site).resolve():
-            raise ConfigError(
-                f"--out {args.out!r} is one of the site folders it merges; choose another --out"
-            )
+    """Read and check both site folders (one session's?), join them, write the merged run."""
+    dirs = (args.master_dir, args.slave_dir)
+    config, sites = _read_sites(dirs)
+    _check_out(args.out, dirs)
     folder = OutputFolder.check(args.out, config["name"], None, args.force)
     scenario = Scenario.from_config(config)
-    mlog, slog = RunLog.read(args.master_dir), RunLog.read(args.slave_dir)
-    theta = clock_offset(mlog.view(), slog.view(), scenario.simulator.control_dt)
-    log = merge_logs(scenario, mlog.view(), slog.view(), theta)
+    mlog, slog = (
+        _site_log(site_dir, role).view() for role, site_dir in zip(ROLES, dirs, strict=True)
+    )
+    dt = scenario.simulator.control_dt
+    theta = check_session(mlog, slog, dt, sites["slave"]["net"], dirs)
+    log = merge_logs(scenario, mlog, slog, theta)
     if log.rows == 0:
         raise ConfigError(f"{args.master_dir!r} and {args.slave_dir!r} share no time span")
-    result = RunResult(log, None, float(mlog.column("t_wall")[-1]))
-    record = MergedRecord(scenario, master, slave, theta)
+    stopped = any((s.get("exit") or {}).get("status") == EXIT_INTERRUPTED for s in sites.values())
+    diverged = divergence(sites, mlog, slog, theta, dt)
+    result = RunResult(log, diverged, float(mlog.column("t_wall")[-1]), stopped)
+    record = MergedRecord(scenario, sites["master"], sites["slave"], theta)
     out, summary = folder.write(
         lambda staging: write_run(record, result, staging, plots=not args.no_plots)
     )
     print(headline(summary, out))
     _warn_behind(summary["net"])
     return 0
+
+
+def _read_sites(dirs: tuple[str, str]) -> tuple[PairConfig, dict[str, dict]]:
+    """The master's config and both sites' summaries, checked to be of one config."""
+    _check_two_folders(*dirs)
+    sites = {
+        role: _site_summary(site_dir, role) for role, site_dir in zip(ROLES, dirs, strict=True)
+    }
+    master, slave = (PairConfig.load(str(Path(d) / CONFIG_FILE)) for d in dirs)
+    check_configs(master, slave, dirs)
+    return master, sites
+
+
+def _check_out(out: str, folders: tuple[str, str]) -> None:
+    """``--out`` is neither one of the site folders nor inside one (it would change them)."""
+    target = resolved(out, f"--out {out!r}")
+    for site in folders:
+        where = resolved(site, repr(site))
+        if target == where or where in target.parents:
+            raise ConfigError(
+                f"--out {out!r} is one of the site folders it merges, or inside one; choose "
+                "another --out"
+            )
+
+
+def _site_log(folder: str, role: str) -> RunLog:
+    """A site folder's log, its rows checked (:func:`~teleop.net.merge_checks.check_log`)."""
+    log = RunLog.read(folder)
+    check_log(log, folder, role)
+    return log
 
 
 def _warn_behind(net: dict) -> None:

@@ -173,7 +173,7 @@ class SiteRecord:
         self.config, self._run, self._net = scenario.config, run, net
 
     def summary(self, result) -> dict:
-        """The site's summary (``result`` is the run's, already in it)."""
+        """The site's summary: the loop's block, and where it diverged (``teleop merge``)."""
         c = self.config
         head = {
             "name": c["name"],
@@ -181,7 +181,9 @@ class SiteRecord:
             "physics_rate_hz": c["physics_rate_hz"],
             "net": self._net.block(),
         }
-        return head | self._run.summary
+        d = result.diverged
+        diverged = None if d is None else {"time_s": d.time_s, "cause": d.cause}
+        return head | self._run.summary | {"diverged": diverged}
 
 
 def run(args: argparse.Namespace) -> int:

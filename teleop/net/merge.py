@@ -29,10 +29,15 @@ from teleop.sites.build import build_split
 
 def clock_offset(master: LogView, slave: LogView, dt: float) -> float:
     """Theta [s]: the slave's wall clock minus the master's (module docstring); dt [s]."""
-    d_ms, d_sm = _min_age(slave, master, dt), _min_age(master, slave, dt)
+    d_ms, d_sm = smallest_ages(master, slave, dt)
     if not (np.isfinite(d_ms) and np.isfinite(d_sm)):
         return 0.0
     return 0.5 * (d_ms - d_sm)
+
+
+def smallest_ages(master: LogView, slave: LogView, dt: float) -> tuple[float, float]:
+    """(d_ms, d_sm) [s] of the module docstring (NaN: no packet crossed that way); dt [s]."""
+    return _min_age(slave, master, dt), _min_age(master, slave, dt)
 
 
 def _min_age(receiver: LogView, sender: LogView, dt: float) -> float:

@@ -26,7 +26,12 @@ def _limit_excess(angles: np.ndarray, limits) -> float:
 
 
 class _Reduction:
-    """Running max / sum / last of named per-row series over the chunks of a log."""
+    """Running max / sum / last of named per-row series over the chunks of a log.
+
+    NaN values (a diverged run's last row, a merged run's rows where a site's log held one)
+    count in none of the max and the sums: the max is that of the other values (NaN when
+    there are none), not their chunk's loss; ``last`` is the last row's, NaN or not.
+    """
 
     def __init__(self):
         self.max: dict[str, float] = {}
@@ -36,9 +41,13 @@ class _Reduction:
     def add(self, name: str, values: np.ndarray, mask: np.ndarray | None = None) -> None:
         """Fold in a chunk's values (``mask``: the rows counted in the max)."""
         chosen = values if mask is None else values[mask]
-        if len(chosen):
-            self.max[name] = max(self.max.get(name, -np.inf), float(chosen.max()))
-        self.sum[name] = self.sum.get(name, 0.0) + float(values.sum())
+        kept = chosen[~np.isnan(chosen)]
+        if len(kept):
+            before = self.max.get(name, -np.inf)
+            self.max[name] = max(-np.inf if np.isnan(before) else before, float(kept.max()))
+        elif len(chosen):
+            self.max.setdefault(name, np.nan)
+        self.sum[name] = self.sum.get(name, 0.0) + float(np.nansum(values))
         if len(values):
             self.last[name] = float(values[-1])
 
@@ -228,9 +237,10 @@ class _EnergyBooks:
         if self.first is None:
             self.first, self.previous = float(energy[0]), works[0]
         residual = energy - self.first - works.sum(axis=1)
-        self.residual = max(self.residual, float(np.abs(residual).max()))
-        steps = np.abs(np.diff(np.vstack([self.previous, works]), axis=0)).sum(axis=0)
-        self.total += float(steps.sum())
+        finite = ~np.isnan(residual)  # (NaN rows count in no figure, as in _Reduction)
+        self.residual = max(self.residual, float(np.abs(residual).max(initial=0.0, where=finite)))
+        steps = np.abs(np.diff(np.vstack([self.previous, works]), axis=0))
+        self.total += float(np.nansum(steps))
         self.previous = works[-1]
         for j, name in enumerate(WORKS):
             self.works.add(name, works[:, j])
