@@ -69,6 +69,14 @@ def test_a_point_that_holds_no_result_is_run_again_and_keeps_its_row(sweep, caps
     assert (second / "summary.json").is_file() and not second.is_symlink()
 
 
+def test_resume_refuses_a_sweep_toml_nested_too_deeply_in_one_line(sweep, capsys):
+    spec, out = sweep
+    (out / "sweep.toml").write_text("x = " + "[" * 50_000 + "]" * 50_000 + "\n")
+    args = ["sweep", str(spec), "--out", str(out), "--resume", *QUIET]
+    err = assert_refused(args, capsys, out.parent, "its sweep.toml is not a sweep spec")
+    assert "nested too deeply" in err
+
+
 def test_a_points_entry_that_is_a_file_is_refused_before_anything_runs(tmp_path, capsys):
     (tmp_path / "out").mkdir()
     (tmp_path / "out" / "points").write_text("not a folder")

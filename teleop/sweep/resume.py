@@ -10,14 +10,14 @@ catches a base file or a teleop version that changed the configs).
 
 from __future__ import annotations
 
-import tomllib
 from pathlib import Path
 
 from teleop.errors import ConfigError, listing
 from teleop.sweep.files import SWEEP_FILE
 from teleop.sweep.plan import Point
-from teleop.sweep.spec import SweepSpec, resolved_base
+from teleop.sweep.spec import SPEC_LIMIT, SweepSpec, resolved_base
 from teleop.sweep.sweep_folder import POINTS_DIR
+from teleop.user_files import read_toml
 
 #: What makes two specs the same sweep (spec field -> how a message names it).
 SAME = {
@@ -44,8 +44,9 @@ def check_same_spec(out: Path, spec: SweepSpec) -> None:
             "sweep; choose another --out"
         )
     try:
-        earlier = SweepSpec.from_dict(tomllib.loads(stored.read_text()), str(stored))
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError, ConfigError) as err:
+        raw = read_toml(stored, repr(str(stored)), SPEC_LIMIT)
+        earlier = SweepSpec.from_dict(raw, str(stored))
+    except ConfigError as err:
         raise ConfigError(
             f"--out {str(out)!r}: its {SWEEP_FILE} is not a sweep spec ({err}); "
             "choose another --out"
