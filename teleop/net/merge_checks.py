@@ -109,15 +109,21 @@ def check_session(
             f"master's (another session's?); {way_out}"
         )
     theta = 0.5 * (d_ms - d_sm)
+    _check_offset(theta, slave_net, folders)
+    return theta
+
+
+def _check_offset(theta: float, slave_net: dict, folders: tuple[str, str]) -> None:
+    """The clock offset theta [s] lies within what a session's start allows (module docstring)."""
     delay_ms = slave_net.get("delay_ms") or [0.0, 0.0]
     jitter_ms = slave_net.get("jitter_ms") or [0.0, 0.0]
     bound = OFFSET_SLACK_S + 1e-3 * (delay_ms[-1] + 4 * jitter_ms[-1])
     if not -OFFSET_SLACK_S <= theta <= bound:
         raise ConfigError(
             f"{folders[0]!r} and {folders[1]!r}: their clock offset {theta:.3g} s is not one of a "
-            f"session (it lies within -{OFFSET_SLACK_S:g} .. {bound:.3g} s); {way_out}"
+            f"session (it lies within -{OFFSET_SLACK_S:g} .. {bound:.3g} s); give the two "
+            "folders of one session"
         )
-    return theta
 
 
 def _matched(master: LogView, slave: LogView, dt: float) -> float:

@@ -9,6 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from teleop.control.energy_terms import COLUMNS
+from teleop.simulation.reduction import Reduction
 from teleop.simulation.run_log import LogView, RunLog
 from teleop.simulation.simulator import RunResult
 
@@ -23,33 +24,6 @@ def _limit_excess(angles: np.ndarray, limits) -> float:
         return 0.0
     excess = np.maximum(angles - limits.angle_upper, limits.angle_lower - angles)
     return float(max(excess.max(), 0.0))
-
-
-class _Reduction:
-    """Running max / sum / last of named per-row series over the chunks of a log.
-
-    NaN values (a diverged run's last row, a merged run's rows where a site's log held one)
-    count in none of the max and the sums: the max is that of the other values (NaN when
-    there are none), not their chunk's loss; ``last`` is the last row's, NaN or not.
-    """
-
-    def __init__(self):
-        self.max: dict[str, float] = {}
-        self.sum: dict[str, float] = {}
-        self.last: dict[str, float] = {}
-
-    def add(self, name: str, values: np.ndarray, mask: np.ndarray | None = None) -> None:
-        """Fold in a chunk's values (``mask``: the rows counted in the max)."""
-        chosen = values if mask is None else values[mask]
-        kept = chosen[~np.isnan(chosen)]
-        if len(kept):
-            before = self.max.get(name, -np.inf)
-            self.max[name] = max(-np.inf if np.isnan(before) else before, float(kept.max()))
-        elif len(chosen):
-            self.max.setdefault(name, np.nan)
-        self.sum[name] = self.sum.get(name, 0.0) + float(np.nansum(values))
-        if len(values):
-            self.last[name] = float(values[-1])
 
 
 def summarize(
@@ -108,7 +82,7 @@ class _SummaryBooks:
             secondary_cost: q2 -> g(q2), the secondary task's cost, if any.
             limits: (master, slave) :class:`JointLimits`, or None.
         """
-        self.all, self.settled = _Reduction(), _Reduction()
+        self.all, self.settled = Reduction(), Reduction()
         self.rows, self.limit_excess_rad, self.energy = 0, 0.0, _EnergyBooks()
         self._k, self._settling_time_s = k, settling_time_s
         self._secondary_cost, self._limits = secondary_cost, limits
@@ -228,7 +202,7 @@ class _EnergyBooks:
         self.previous: np.ndarray | None = None  # last row's works, for the differences
         self.total = 0.0
         self.residual = 0.0
-        self.works = _Reduction()
+        self.works = Reduction()
 
     def add(self, chunk: LogView) -> None:
         """Fold in one chunk."""
@@ -237,7 +211,7 @@ class _EnergyBooks:
         if self.first is None:
             self.first, self.previous = float(energy[0]), works[0]
         residual = energy - self.first - works.sum(axis=1)
-        finite = ~np.isnan(residual)  # (NaN rows count in no figure, as in _Reduction)
+        finite = ~np.isnan(residual)  # (NaN rows count in no figure, as in Reduction)
         self.residual = max(self.residual, float(np.abs(residual).max(initial=0.0, where=finite)))
         steps = np.abs(np.diff(np.vstack([self.previous, works]), axis=0))
         self.total += float(np.nansum(steps))
