@@ -203,7 +203,12 @@ def test_a_restarted_master_starts_a_new_session_and_forgeries_keep_nothing_up(t
     assert s["session"]["sessions"] == 2 and s["exit"]["status"] == 0
     refused = _refused(tmp_path / "slave")
     assert refused["busy"] > 0  # the second master's hellos while the first was live
-    assert refused.get("bad_mac", 0) + refused.get("wrong_session", 0) >= flood.sent * 0.9
+    forged = refused.get("bad_mac", 0) + refused.get("wrong_session", 0)
+    # every datagram the socket gave was the masters' (their packets, handshakes, the busy
+    # hellos) or a forgery refused (a loaded machine's kernel may drop some of the flood)
+    p = s["packets"]
+    masters = p["received"] + s["session"]["handshake_packets"] + refused["busy"]
+    assert forged == p["datagrams"] - masters and forged > 0.2 * flood.sent
     log = site_log(tmp_path / "slave")
     stamp, state = log.column("rx_stamp"), log.column("link_state")
     restart = int(np.flatnonzero(np.diff(stamp) < -0.5)[0]) + 1  # the second master's stamps

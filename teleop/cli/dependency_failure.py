@@ -13,12 +13,13 @@ import sys
 import traceback
 from importlib import metadata
 
-#: Modules installed inside ``cmeel.prefix``: their files do not map to a distribution.
+#: Modules installed inside ``cmeel.prefix``: their files map to no distribution; the
+#: distributions that ship them, newest name first.
 _CMEEL = {
-    "pinocchio": "pin",
-    "coal": "coal",
-    "eigenpy": "eigenpy",
-    "example_robot_data": "example-robot-data-loaders",
+    "pinocchio": ("pin",),
+    "coal": ("coal", "coal-library"),
+    "eigenpy": ("eigenpy",),
+    "example_robot_data": ("example-robot-data-loaders", "example-robot-data"),
 }
 
 
@@ -59,13 +60,13 @@ def _distribution(module: str | None) -> tuple[str, str] | None:
     top = (module or "").partition(".")[0]
     if not top or top in ("teleop", "builtins", "__main__") or top in sys.stdlib_module_names:
         return None
-    names = _CMEEL.get(top) or (metadata.packages_distributions().get(top) or [None])[0]
-    if names is None:
-        return None
-    try:
-        return names, metadata.version(names)
-    except metadata.PackageNotFoundError:
-        return None
+    names = _CMEEL.get(top) or tuple(metadata.packages_distributions().get(top, ()))
+    for name in names:
+        try:
+            return name, metadata.version(name)
+        except metadata.PackageNotFoundError:
+            continue
+    return None
 
 
 def _requirement(distribution: str) -> str | None:

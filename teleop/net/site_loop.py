@@ -219,6 +219,7 @@ class SiteLoop(ABC):
                 "wire_lost": rx.wire_lost,
                 "late_dropped": stats.late_dropped,
                 "send_errors": self.endpoint.send_errors,
+                "datagrams": self.endpoint.datagrams,  # read from the socket, valid or not
             },
             "rejected": rx.rejects()._asdict(),  # by reason: teleop.net.udp_channel
             "session": rx.session.summary(),  # authenticated, sessions taken, id (link.session)

@@ -79,6 +79,7 @@ class UdpEndpoint:
         self.sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, RCVBUF)
         self.peer = peer
         self.send_errors = 0
+        self.datagrams = 0  # every datagram read from the socket, valid or not
 
     @property
     def port(self) -> int:
@@ -106,6 +107,7 @@ class UdpEndpoint:
                 break
             except OSError:  # e.g. an ICMP port-unreachable reported on the socket
                 self.send_errors += 1
+        self.datagrams += len(out)
         return out
 
     def send_to(self, data: bytes, address: tuple) -> None:

@@ -96,7 +96,7 @@ def _neutralise_joints(spec: mujoco.MjSpec) -> None:
             raise RobotModelError(
                 f"joint {joint.name!r}: the MuJoCo plant takes hinge and slide joints"
             )
-        joint.damping = np.zeros(3)
+        joint.damping = np.zeros_like(joint.damping)
         joint.frictionloss, joint.armature = 0.0, 0.0
         joint.limited = mujoco.mjtLimited.mjLIMITED_FALSE
         joint.actfrclimited = mujoco.mjtLimited.mjLIMITED_FALSE
