@@ -43,6 +43,9 @@ STARTUP_S = 90.0  # bound on a site's start (imports, model loading, warm-up) on
 #: A site waits for its peer as long as the peer may take to start (``--connect-timeout``;
 #: the default 10 s is shorter than a start on a loaded machine at the normal policy).
 CONNECT = ["--connect-timeout", str(STARTUP_S)]
+#: A run that must end done keeps its peer through a stall of a loaded machine (the default 2 s
+#: peer timeout ends it with exit 4; the tests of a lost peer give their own).
+STEADY = ["--peer-timeout", "60"]
 
 
 def free_port() -> int:

@@ -19,7 +19,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 from hostile_helpers import LAST_SEQ, Relay
-from net_helpers import CONNECT, PRIORITY, STARTUP_S, SiteProcess, site_log, summary
+from net_helpers import CONNECT, PRIORITY, STARTUP_S, STEADY, SiteProcess, site_log, summary
 
 from teleop.cli.main import main
 from teleop.configs import PairConfig
@@ -62,7 +62,7 @@ def _like_the_simulated_run(tmp_path) -> None:
 def test_forged_and_tampered_datagrams_change_nothing_and_are_counted(tmp_path, keyed):
     secret, key = _key(tmp_path) if keyed else (None, [])
     settle = ["--set", "settling_time_s=4.0", "--watchdog-ms", "500"]
-    common = ["--duration", str(RUN_S), *PRIORITY, *CONNECT, *settle, *key]
+    common = ["--duration", str(RUN_S), *PRIORITY, *CONNECT, *STEADY, *settle, *key]
     slave = SiteProcess(["slave", "paper", "--listen", "0", "--out", str(tmp_path / "slave"),
                          *common], tmp_path)  # fmt: skip
     master = None

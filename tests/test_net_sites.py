@@ -13,6 +13,7 @@ import pytest
 from net_helpers import (
     CONNECT,
     PRIORITY,
+    STEADY,
     SiteProcess,
     free_port,
     site_log,
@@ -53,7 +54,7 @@ def _merge(tmp_path, *extra: str) -> int:
 def test_two_site_processes_match_the_simulated_run(tmp_path):
     # a stall of a loaded machine below 0.5 s must not fire the watchdog (its hold and re-latch
     # are another run: tested below); here the two processes must give the simulated run
-    settle = ["--set", "settling_time_s=4.0", "--watchdog-ms", "500"]
+    settle = ["--set", "settling_time_s=4.0", "--watchdog-ms", "500", *STEADY]
     with site_pair(tmp_path, "paper", RUN_S, settle) as (master, slave, port):
         master.wait_for("running")
         sent = _junk(port)
@@ -115,6 +116,7 @@ def test_a_delayed_lossy_real_link_stays_passive_with_wall_contact(tmp_path, pas
         "3",
         "--watchdog-ms",
         "500",  # a stall of a loaded machine must not turn the run into a hold and re-latch
+        *STEADY,
     ]
     with site_pair(tmp_path, "paper", duration, extra) as (master, slave, _):
         assert master.finish(duration + 90) == 0, master.stderr
